@@ -1,0 +1,7 @@
+file(GLOB_RECURSE GF_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(GF_CALIBRATION_SOURCES)
+  add_library(grainflow_calibration ${GF_CALIBRATION_SOURCES})
+  target_link_libraries(grainflow_calibration PUBLIC grainflow_constitutive grainflow_common Eigen3::Eigen Threads::Threads)
+else()
+  add_library(grainflow_calibration INTERFACE)
+endif()

@@ -1,0 +1,102 @@
+#include "constitutive/zhang_rauenzahn.h"
+
+#include "constitutive/jaumann.h"
+
+namespace grainflow::constitutive {
+
+ZhangRauenzahn::ZhangRauenzahn(std::unique_ptr<CoefficientLaw> law) : law_(std::move(law)) {}
+
+Coefficients ZhangRauenzahn::coefficients(const State& y, const Mat3& L) const {
+  return law_->evaluate(y[kPhi], Kinematics(L).gamma_eq);
+}
+
+Eigen::Matrix<double, 6, 6> corotational_relaxation_operator(const Mat3& W, double inv_tau) {
+  Eigen::Matrix<double, 6, 6> A;
+  for (int j = 0; j < 6; ++j) {
+    const Mat3 E = from_voigt(Vec6::Unit(j));
+    A.col(j) = to_voigt(spin_terms(E, W) - inv_tau * E);
+  }
+  return A;
+}
+
+Mat3 ZhangRauenzahn::production(double phi, const Kinematics& k, const Coefficients& c, const Mat3& Ldot) const {
+  const double r = c.inv_tau();
+  Mat3 p = c.c1 * Mat3::Identity() + (c.c2 - c.c4 * r) * k.D + c.c3 * k.D * k.D;
+  // dc4/dt = dc4/dgamma * dgamma/dt + dc4/dphi * dphi/dt, dgamma/dt = 2 D:Ddot / gamma.
+  double c4dot = 0;
+  if (k.gamma_eq > 0 && Ldot.squaredNorm() > 0) {
+    const Mat3 Ddot = 0.5 * (Ldot + Ldot.transpose());
+    c4dot += law_->d_dgamma(phi, k.gamma_eq).c4 * 2.0 * (k.D.array() * Ddot.array()).sum() / k.gamma_eq;
+  }
+  if (law_->depends_on_phi()) c4dot += law_->d_dphi(phi, k.gamma_eq).c4 * (-phi * k.D.trace());
+  if (c4dot != 0) p -= c4dot * k.D;
+  return p;
+}
+
+Mat3 ZhangRauenzahn::stress(const State& y, const Mat3& L) const {
+  const Kinematics k(L);
+  return from_voigt(y.head<6>()) + law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+}
+
+void ZhangRauenzahn::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
+  const Kinematics k(L);
+  const double phi = y[kPhi];
+  const Coefficients c = law_->evaluate(phi, k.gamma_eq);
+  const Mat3 S = from_voigt(y.head<6>());
+  ydot.resize(7);
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - c.inv_tau() * S + production(phi, k, c, Ldot));
+  ydot[kPhi] = -phi * k.D.trace();
+}
+
+void ZhangRauenzahn::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
+  if (law_->depends_on_phi()) {
+    Model::rate_jacobian(y, L, Ldot, J);
+    return;
+  }
+  const Kinematics k(L);
+  J = Eigen::MatrixXd::Zero(7, 7);
+  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, law_->evaluate(y[kPhi], k.gamma_eq).inv_tau());
+  J(kPhi, kPhi) = -k.D.trace();
+}
+
+bool ZhangRauenzahn::affine_rate(double phi, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& A,
+                                 Eigen::VectorXd& b) const {
+  const Kinematics k(L);
+  // With phi changing (tr D != 0) a phi-dependent law makes the rate non-linear in the state.
+  if (law_->depends_on_phi() && k.D.trace() != 0) return false;
+  const Coefficients c = law_->evaluate(phi, k.gamma_eq);
+  A = Eigen::MatrixXd::Zero(7, 7);
+  b = Eigen::VectorXd::Zero(7);
+  A.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau());
+  A(kPhi, kPhi) = -k.D.trace();
+  b.head<6>() = to_voigt(production(phi, k, c, Ldot));
+  return true;
+}
+
+State ZhangRauenzahn::steady_state(const Mat3& L, double phi) const {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  const Kinematics k(L);
+  const Coefficients c = law_->evaluate(phi, k.gamma_eq);
+  if (!(c.inv_tau() > 0)) throw NumericalError("no steady state: tau_p and tau_f are both infinite");
+  const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, c.inv_tau());
+  State y = rest_state(phi);
+  y.head<6>() = A6.fullPivLu().solve(-to_voigt(production(phi, k, c, Mat3::Zero())));
+  return y;
+}
+
+void ZhangRauenzahn::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {
+  // sigma jumps by c4(before) (D+ - D-): sigma_p absorbs (c4(before) - c4(after)) D+.
+  const Kinematics kb(L_before), ka(L_after);
+  const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
+  const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
+  if (c4b != c4a) y.head<6>() += (c4b - c4a) * to_voigt(ka.D);
+}
+
+GRAINFLOW_REGISTER(Model, "zhang_rauenzahn",
+                   "Zhang-Rauenzahn Jaumann-rate stress evolution (MODEL.md section 2)", {},
+                   [](const ParameterValues& v) {
+                     return std::unique_ptr<Model>(new ZhangRauenzahn(create_coefficient_law(v)));
+                   })
+
+}  // namespace grainflow::constitutive

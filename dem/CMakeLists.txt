@@ -1,0 +1,7 @@
+file(GLOB_RECURSE GF_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(GF_DEM_SOURCES)
+  add_library(grainflow_dem ${GF_DEM_SOURCES})
+  target_link_libraries(grainflow_dem PUBLIC grainflow_constitutive grainflow_common Eigen3::Eigen Threads::Threads)
+else()
+  add_library(grainflow_dem INTERFACE)
+endif()
