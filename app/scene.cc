@@ -258,6 +258,13 @@ CommandLine parse_command_line(const std::vector<std::string>& args, const std::
   return c;
 }
 
+std::string resolve_relative_to(const std::string& scene_file, const std::string& path) {
+  if (path.empty() || path[0] == '/' || scene_file.empty()) return path;
+  const auto slash = scene_file.find_last_of('/');
+  if (slash == std::string::npos) return path;
+  return scene_file.substr(0, slash + 1) + path;
+}
+
 std::string command_help(const std::string& usage, const std::string& description, const Scene& scene) {
   return "usage: " + usage + "\n\n" + description +
          "\n\noptions:\n"

@@ -53,6 +53,10 @@ class Scene {
   std::map<std::string, ParameterValues> values_;
 };
 
+/// A file named in a scene is relative to the scene file's directory (absolute paths and
+/// scenes given only by overrides are left as they are).
+std::string resolve_relative_to(const std::string& scene_file, const std::string& path);
+
 /// Help text of a command: usage line, description and the parameter reference.
 std::string command_help(const std::string& usage, const std::string& description, const Scene& scene);
 

@@ -27,8 +27,6 @@ class LoadingPath {
   /// True if L is constant on (t0, t1) (the exact integrator needs no quadrature there).
   virtual bool constant_on(double t0, double t1) const = 0;
   virtual double end_time() const = 0;
-  /// L just before t = 0 (the state the run starts from: rest or steady at this L).
-  virtual Mat3 L_initial() const { return L_before(0.0); }
 };
 
 /// Simple-shear protocols of MODEL.md: gamma_dot(t) in u_x = gamma_dot(t) * y.

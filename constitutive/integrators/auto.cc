@@ -1,0 +1,41 @@
+// `auto` (the default): `exact` wherever the model's rate is affine in the state for the
+// current velocity gradient, `implicit` elsewhere.
+#include "constitutive/integrators/integrator.h"
+
+namespace grainflow::constitutive {
+namespace {
+
+class AutoIntegrator final : public Integrator {
+ public:
+  explicit AutoIntegrator(const ParameterValues& v)
+      : exact_(IntegratorRegistry::instance().create("exact", v)),
+        implicit_(IntegratorRegistry::instance().create("implicit", v)) {}
+  std::string name() const override { return "auto"; }
+  void advance(const Model& model, State& y, double t0, double t1, const LoadingPath& path) override {
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    const double mid = 0.5 * (t0 + t1);
+    Integrator& use = model.affine_rate(y[Model::kPhi], path.L(mid), path.Ldot(mid), A, b) ? *exact_ : *implicit_;
+    use.advance(model, y, t0, t1, path);
+    const auto& e = exact_->stats();
+    const auto& i = implicit_->stats();
+    stats_.steps = e.steps + i.steps;
+    stats_.rate_evaluations = e.rate_evaluations + i.rate_evaluations;
+    stats_.jacobian_evaluations = e.jacobian_evaluations + i.jacobian_evaluations;
+    stats_.factorizations = e.factorizations + i.factorizations;
+  }
+  void reset() override {
+    exact_->reset();
+    implicit_->reset();
+  }
+
+ private:
+  std::unique_ptr<Integrator> exact_, implicit_;
+};
+
+}  // namespace
+
+GRAINFLOW_REGISTER(Integrator, "auto", "exact where the rate is affine in the state, implicit elsewhere", {},
+                   [](const ParameterValues& v) { return std::unique_ptr<Integrator>(new AutoIntegrator(v)); })
+
+}  // namespace grainflow::constitutive

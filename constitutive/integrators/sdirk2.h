@@ -1,0 +1,33 @@
+// Alexander's two-stage SDIRK scheme (gamma = 1 - 1/sqrt 2): second order, L-stable and
+// stiffly accurate, so tau -> 0 gives the viscous limit instead of the oscillation a
+// trapezoidal rule would leave. Shared by the `implicit` integrator and update_stress.
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+
+#include "constitutive/integrators/integrator.h"
+
+namespace grainflow::constitutive::sdirk2 {
+
+inline const double gamma = 1.0 - 1.0 / std::sqrt(2.0);
+
+/// Velocity gradient and its rate at a time inside the step.
+using PathAt = std::function<void(double t, Mat3& L, Mat3& Ldot)>;
+
+struct StageData {
+  State Y;                // stage value
+  Eigen::MatrixXd J;      // d f / d y at the stage
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of I - gamma h J
+};
+
+/// Solves Y = base + gamma h f(Y, L, Ldot) by Newton (direct solve when the rate is affine).
+/// Throws NumericalError naming `where` if Newton does not converge.
+void solve_stage(const Model& model, const State& base, double gh, const Mat3& L, const Mat3& Ldot,
+                 const State& guess, StageData& out, IntegratorStats& stats, const char* where);
+
+/// One step from t to t + h; returns the new state, fills the two stages if asked.
+State step(const Model& model, const State& y, double t, double h, const PathAt& path, IntegratorStats& stats,
+           StageData* s1 = nullptr, StageData* s2 = nullptr);
+
+}  // namespace grainflow::constitutive::sdirk2
