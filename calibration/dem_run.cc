@@ -1,0 +1,187 @@
+#include "calibration/dem_run.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "calibration/csv_table.h"
+#include "common/parameters.h"
+
+namespace grainflow::calibration {
+
+StressPart stress_part(const std::string& name) {
+  if (name == "contact") return StressPart::contact;
+  if (name == "total") return StressPart::total;
+  throw InputError("Stress = '" + name + "' is not contact or total");
+}
+
+std::string DemRun::label() const {
+  std::ostringstream s;
+  s << std::filesystem::path(dir).filename().string();
+  return s.str();
+}
+
+StressSeries read_stress_csv(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  StressSeries s;
+  s.t = t.column("t");
+  s.gamma_dot = t.column("gamma_dot");
+  const char* comp[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  std::vector<const std::vector<double>*> sc(6), kc(6);
+  for (int i = 0; i < 6; ++i) {
+    sc[i] = &t.column(std::string("s") + comp[i]);
+    kc[i] = &t.column(std::string("k") + comp[i]);
+  }
+  s.Z = t.column("Z");
+  if (t.rows() < 2) throw InputError(path + ": fewer than two rows");
+  s.contact.resize(t.rows());
+  s.kinetic.resize(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (int i = 0; i < 6; ++i) {
+      s.contact[r][i] = (*sc[i])[r];
+      s.kinetic[r][i] = (*kc[i])[r];
+    }
+    if (r > 0 && !(s.t[r] >= s.t[r - 1]))
+      throw InputError(path + ": time column t is not non-decreasing at row " + std::to_string(r + 2));
+  }
+  return s;
+}
+
+AgeHistogram read_ages_csv(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  AgeHistogram h;
+  h.path = path;
+  h.lo = t.column_any({"age_lo", "bin_lo", "lo"});
+  h.hi = t.column_any({"age_hi", "bin_hi", "hi"});
+  h.live = t.column_any({"live", "live_count", "n_live"});
+  if (t.has("ended") || t.has("ended_count") || t.has("n_ended")) h.ended = t.column_any({"ended", "ended_count", "n_ended"});
+  for (std::size_t i = 0; i < h.lo.size(); ++i) {
+    if (!(h.hi[i] > h.lo[i])) throw InputError(path + ": bin " + std::to_string(i) + " has hi <= lo");
+    if (i > 0 && h.lo[i] < h.hi[i - 1] - 1e-12 * std::abs(h.hi[i - 1]))
+      throw InputError(path + ": bins overlap at row " + std::to_string(i + 2));
+  }
+  return h;
+}
+
+namespace {
+
+using json = nlohmann::json;
+
+double json_real(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    try {
+      return parse_real(j.get<std::string>(), "");
+    } catch (const InputError&) {
+      return NAN;
+    }
+  }
+  return NAN;
+}
+
+const json* find_any(const json& j, const std::vector<std::string>& keys) {
+  if (!j.is_object()) return nullptr;
+  for (const auto& k : keys)
+    if (j.contains(k)) return &j.at(k);
+  return nullptr;
+}
+
+}  // namespace
+
+RunSummary read_run_summary(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path);
+  json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  RunSummary s;
+  const json* g = find_any(j, {"shear_rate", "gamma_dot"});
+  if (!g) throw InputError(path + ": missing key \"shear_rate\"");
+  s.shear_rate = json_real(*g);
+  const json* phi = find_any(j, {"volume_fraction", "phi"});
+  if (!phi) throw InputError(path + ": missing key \"volume_fraction\"");
+  s.volume_fraction = json_real(*phi);
+  if (!std::isfinite(s.shear_rate) || !std::isfinite(s.volume_fraction))
+    throw InputError(path + ": shear_rate and volume_fraction must be numbers");
+  if (const json* p = find_any(j, {"protocol"})) {
+    if (p->is_string()) s.protocol = p->get<std::string>();
+    if (p->is_object()) {
+      if (const json* k = find_any(*p, {"kind", "name", "type"}); k && k->is_string()) s.protocol = k->get<std::string>();
+      if (const json* t = find_any(*p, {"switch_time"})) s.switch_time = json_real(*t);
+    }
+  }
+  if (const json* t = find_any(j, {"switch_time"})) s.switch_time = json_real(*t);
+  if (const json* c = find_any(j, {"contact_law", "contact"})) {
+    if (c->is_string()) s.contact_law = c->get<std::string>();
+    if (c->is_object()) {
+      if (const json* n = find_any(*c, {"name", "kind", "law", "type"}); n && n->is_string()) s.contact_law = n->get<std::string>();
+      for (const auto& [k, v] : c->items())
+        if (v.is_number()) s.contact_parameters[k] = v.get<double>();
+      if (const json* p = find_any(*c, {"parameters"}); p && p->is_object())
+        for (const auto& [k, v] : p->items())
+          if (v.is_number()) s.contact_parameters[k] = v.get<double>();
+    }
+  }
+  if (const json* p = find_any(j, {"contact_parameters"}); p && p->is_object())
+    for (const auto& [k, v] : p->items())
+      if (v.is_number()) s.contact_parameters[k] = v.get<double>();
+  if (const json* sd = find_any(j, {"seed"}); sd && sd->is_number_integer()) s.seed = sd->get<long>();
+  return s;
+}
+
+RunProtocol detect_protocol(const StressSeries& s, const RunSummary& summary, const std::string& where) {
+  RunProtocol p;
+  const double g0 = s.gamma_dot.front();
+  p.shear_rate = g0;
+  if (!(std::abs(g0) > 0)) throw InputError(where + ": the run starts at rest (gamma_dot = 0 in the first row)");
+  if (std::isfinite(summary.shear_rate) && std::abs(std::abs(g0) - std::abs(summary.shear_rate)) > 1e-6 * std::abs(g0))
+    throw InputError(where + ": summary.json shear_rate " + std::to_string(summary.shear_rate) +
+                     " differs from the first gamma_dot in stress.csv " + std::to_string(g0));
+  p.switch_index = s.size();
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (std::abs(s.gamma_dot[i] - g0) > 1e-6 * std::abs(g0)) {
+      p.switch_index = i;
+      break;
+    }
+  if (p.switch_index == s.size()) {
+    p.kind = "steady";
+    return p;
+  }
+  const double after = s.gamma_dot[p.switch_index];
+  if (std::abs(after) < 1e-6 * std::abs(g0))
+    p.kind = "cessation";
+  else if (std::abs(after + g0) < 1e-6 * std::abs(g0))
+    p.kind = "reversal";
+  else
+    throw InputError(where + ": gamma_dot changes from " + std::to_string(g0) + " to " + std::to_string(after) +
+                     ", which is neither a reversal nor a cessation");
+  for (std::size_t i = p.switch_index; i < s.size(); ++i)
+    if (std::abs(s.gamma_dot[i] - after) > 1e-6 * std::abs(g0))
+      throw InputError(where + ": gamma_dot changes more than once (row " + std::to_string(i + 2) + ")");
+  // The switch lies between the last sample at the old rate and the first at the new one.
+  p.switch_time = std::isfinite(summary.switch_time) ? summary.switch_time : s.t[p.switch_index - 1];
+  if (!summary.protocol.empty() && summary.protocol != p.kind && !(summary.protocol == "startup" && p.kind == "steady"))
+    throw InputError(where + ": summary.json says protocol " + summary.protocol + " but gamma_dot shows a " + p.kind);
+  // Samples at exactly the switch time with the old rate belong before the switch.
+  while (p.switch_index < s.size() && s.t[p.switch_index] < p.switch_time) ++p.switch_index;
+  return p;
+}
+
+DemRun read_dem_run(const std::string& dir, bool need_ages) {
+  DemRun r;
+  r.dir = dir;
+  if (!std::filesystem::is_directory(dir)) throw InputError("run directory " + dir + " does not exist");
+  r.summary = read_run_summary(dir + "/summary.json");
+  r.stress = read_stress_csv(dir + "/stress.csv");
+  if (need_ages) r.ages = read_ages_csv(dir + "/ages.csv");
+  else if (std::filesystem::exists(dir + "/ages.csv")) r.ages = read_ages_csv(dir + "/ages.csv");
+  r.protocol = detect_protocol(r.stress, r.summary, dir);
+  return r;
+}
+
+}  // namespace grainflow::calibration

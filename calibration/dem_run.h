@@ -1,0 +1,77 @@
+// One DEM run as the engine writes it (docs/dem.md): DIR/stress.csv (t, gamma_dot, the
+// contact part sxx..syz and the kinetic part kxx..kyz of the Cauchy stress, tension
+// positive, Z, more columns optional), DIR/ages.csv (histograms of live-contact ages and
+// ended-contact lifetimes) and DIR/summary.json (shear rate, volume fraction, contact law).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "constitutive/tensor.h"
+
+namespace grainflow::calibration {
+
+using constitutive::Vec6;
+
+enum class StressPart { contact, total };
+StressPart stress_part(const std::string& name);  // "contact" | "total"
+
+struct StressSeries {
+  std::vector<double> t, gamma_dot, Z;
+  std::vector<Vec6> contact, kinetic;  // Voigt xx yy zz xy xz yz
+  std::size_t size() const { return t.size(); }
+  /// The stress the fit uses: contact part, or contact + kinetic.
+  Vec6 stress(std::size_t i, StressPart part) const {
+    return part == StressPart::contact ? contact[i] : Vec6(contact[i] + kinetic[i]);
+  }
+};
+
+/// Age histograms: bins [lo, hi) (hi may be inf for an overflow bin) with counts.
+struct AgeHistogram {
+  std::vector<double> lo, hi;
+  std::vector<double> live;   // live-contact ages
+  std::vector<double> ended;  // ended-contact lifetimes (empty if not written)
+  std::string path;
+};
+
+struct RunSummary {
+  double shear_rate = NAN;
+  double volume_fraction = NAN;
+  std::string protocol;          // steady | startup | reversal | cessation ("" if not stated)
+  double switch_time = NAN;      // reversal / cessation time if stated
+  std::string contact_law;       // parallel | serial | ... ("" if not stated)
+  std::map<std::string, double> contact_parameters;  // e.g. K, R, kn, mu, e
+  long seed = -1;
+};
+
+/// The protocol as read from the gamma_dot column (and the summary where it says more).
+struct RunProtocol {
+  std::string kind;                // steady (constant rate from t = 0) | reversal | cessation
+  double shear_rate = NAN;         // rate before the switch
+  double switch_time = INFINITY;   // inf for steady
+  std::size_t switch_index = 0;    // first sample at or after the switch (size() if none)
+};
+
+struct DemRun {
+  std::string dir;
+  RunSummary summary;
+  StressSeries stress;
+  std::optional<AgeHistogram> ages;
+  RunProtocol protocol;
+  std::string label() const;  // short name for reports
+};
+
+/// Reads DIR/stress.csv, DIR/summary.json and (if need_ages) DIR/ages.csv. Errors name the
+/// file and the missing column or key.
+DemRun read_dem_run(const std::string& dir, bool need_ages);
+
+StressSeries read_stress_csv(const std::string& path);
+AgeHistogram read_ages_csv(const std::string& path);
+RunSummary read_run_summary(const std::string& path);
+/// Finds the switch in the gamma_dot column (a change by more than 1e-6 of the initial
+/// rate) and classifies it; the summary's protocol and switch time take precedence if given.
+RunProtocol detect_protocol(const StressSeries& s, const RunSummary& summary, const std::string& where);
+
+}  // namespace grainflow::calibration
