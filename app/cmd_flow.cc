@@ -1,0 +1,63 @@
+// grainflow flow: continuum Couette flows (planar or cylindrical) with the constitutive model.
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/command.h"
+#include "app/scene.h"
+#include "common/io.h"
+#include "fem/couette.h"
+
+namespace grainflow::app {
+namespace {
+
+int run_flow_command(const std::vector<std::string>& args) {
+  const CommandLine cl = parse_command_line(args, {"quiet"});
+  Scene scene(fem::couette_sections());
+  const std::string usage = "grainflow flow SCENE.prm [-s Section/Key=value]... [-o DIR] [--quiet]";
+  if (cl.help || cl.print_parameters) {
+    std::cout << (cl.help ? command_help(usage,
+                                         "Solves planar or cylindrical Couette flow (start-up, reversal, cessation) "
+                                         "with the constitutive model; writes DIR/wall.csv, DIR/profiles.csv and "
+                                         "a VTU/PVD series (DIR/solution.pvd).",
+                                         scene)
+                          : scene.reference());
+    return 0;
+  }
+  if (!cl.positional.empty()) throw InputError("unexpected argument '" + cl.positional[0] + "'");
+  scene.load(cl.scene_file, cl.overrides);
+  fem::CouetteSettings settings =
+      fem::parse_couette_settings([&](const std::string& s) { return scene.section(s); });
+  settings.output.directory = cl.output_dir.empty() ? "out/flow" : cl.output_dir;
+  settings.output.progress = !cl.flags.count("quiet");
+  const auto model = constitutive::create_model(settings.material.values);
+  make_directories(settings.output.directory);
+  write_file_atomic(settings.output.directory + "/parameters.prm", scene.used_parameters());
+
+  const fem::CouetteResult r = fem::run_couette(settings, *model);
+
+  const auto& last = r.wall.back();
+  nlohmann::json j;
+  j["geometry"] = settings.geometry.type == fem::CouetteGeometry::planar ? "planar" : "cylindrical";
+  j["protocol"] = settings.boundary.protocol;
+  j["end_time"] = last.t;
+  j["wall_stress_lower"] = last.s_lower;
+  j["wall_stress_upper"] = last.s_upper;
+  if (settings.geometry.type == fem::CouetteGeometry::cylindrical) j["torque_inner"] = last.torque_lower;
+  j["cells"] = r.stats.cells;
+  j["dofs"] = r.stats.dofs;
+  j["steps"] = r.stats.steps;
+  j["newton_iterations"] = r.stats.newton_iterations;
+  j["step_cuts"] = r.stats.step_cuts;
+  j["run_seconds"] = r.stats.run_seconds;
+  write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+GRAINFLOW_COMMAND("flow", "continuum Couette flow (planar or cylindrical): start-up, reversal, cessation",
+                  run_flow_command)
+
+}  // namespace grainflow::app

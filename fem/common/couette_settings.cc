@@ -1,0 +1,102 @@
+#include "fem/common/couette_settings.h"
+
+#include "constitutive/parameters.h"
+
+namespace grainflow::fem {
+
+constitutive::ShearProtocol BoundarySettings::shape() const {
+  constitutive::ShearProtocol p;
+  p.kind = protocol;
+  p.shear_rate = 1.0;
+  p.switch_time = switch_time;
+  p.end_time = end_time;
+  return p;
+}
+
+std::vector<SectionSpec> couette_sections() {
+  using K = PatternKind;
+  const double inf = 1e300;
+  SectionSpec geometry{"Geometry",
+                       {{"Type", "planar", K::Selection, 0, 0, "planar|cylindrical",
+                         "planar: plates at y = 0 (fixed) and y = Gap (moving in x); cylindrical: inner "
+                         "cylinder (moving) and outer cylinder (fixed)"},
+                        {"Gap", "1", K::Double, 1e-300, inf, "", "planar gap H [length]"},
+                        {"Inner radius", "1", K::Double, 1e-300, inf, "", "cylindrical: R_i, the moving wall [length]"},
+                        {"Outer radius", "2", K::Double, 1e-300, inf, "", "cylindrical: R_o, fixed [length]"}}};
+  SectionSpec boundary{
+      "Boundary",
+      {{"Protocol", "startup", K::Selection, 0, 0, "startup|reversal|cessation",
+        "wall motion: startup (U for t > 0), reversal (U, then -U after Switch time), cessation (U, then 0)"},
+       {"Wall speed", "1", K::Double, -inf, inf, "", "U: speed of the moving wall (planar: top plate in x; "
+                                                      "cylindrical: inner surface, along e_theta) [length/time]"},
+       {"Switch time", "1", K::Double, 0, inf, "", "time of the reversal or cessation [time]"},
+       {"End time", "2", K::Double, 1e-300, inf, "", "end of the run [time]"},
+       {"Initial state", "rest", K::Selection, 0, 0, "rest|steady",
+        "rest: u = 0 and zero stress; steady: the steady flow at wall speed U (planar: homogeneous shear; "
+        "cylindrical: the semi-analytic steady profile)"}}};
+
+  SectionSpec material = constitutive::material_section();
+  material.entries.push_back({"Density", "1", K::Double, 0, inf, "", "mass density rho of the material [mass/length^3]"});
+
+  SectionSpec discretization{
+      "Discretization",
+      {{"Cells", "32", K::Integer, 1, 1e6, "", "number of cells across the gap (before adaptive refinement)"},
+       {"Degree", "2", K::Integer, 1, 6, "", "polynomial degree of the continuous Lagrange velocity element"},
+       {"Time step", "0.01", K::Double, 1e-300, inf, "", "time step (BDF2 momentum, SDIRK2 stress) [time]"},
+       {"Refinement", "uniform", K::Selection, 0, 0, "uniform|graded|adaptive",
+        "uniform cells; graded: geometric grading toward the moving wall (ratio `Grading`); adaptive: "
+        "`Adaptive cycles` Kelly cycles on the steady profile (resolves a shear band)"},
+       {"Grading", "10", K::Double, 1, 1e6, "", "graded mesh: largest / smallest cell [-]"},
+       {"Adaptive cycles", "3", K::Integer, 0, 20, "", "adaptive mesh: refinement cycles (30 % of cells each)"},
+       {"Switch substeps", "10", K::Integer, 0, 40, "",
+        "after a jump of the wall speed the first step is Time step / 2^n, then steps double"}}};
+  SectionSpec output{
+      "Output",
+      {{"Interval", "0", K::Double, 0, inf, "", "time between rows of wall.csv and VTU frames (0: every step, no VTU)"},
+       {"Profiles at", "", K::DoubleList, 0, inf, "", "times at which profiles.csv gets a profile (hit exactly)"},
+       {"VTU", "true", K::Bool, 0, 0, "", "write a VTU/PVD series for ParaView every Interval"}}};
+  return {geometry, boundary, material, discretization, output};
+}
+
+CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, const ParameterValues& boundary,
+                                            const ParameterValues& material, const ParameterValues& discretization,
+                                            const ParameterValues& output) {
+  CouetteSettings s;
+  s.geometry.type = geometry.text("Type") == "cylindrical" ? CouetteGeometry::cylindrical : CouetteGeometry::planar;
+  s.geometry.gap = geometry.real("Gap");
+  s.geometry.inner_radius = geometry.real("Inner radius");
+  s.geometry.outer_radius = geometry.real("Outer radius");
+  if (s.geometry.type == CouetteGeometry::cylindrical && !(s.geometry.outer_radius > s.geometry.inner_radius))
+    throw InputError("Geometry/Outer radius must exceed Geometry/Inner radius");
+
+  s.boundary.protocol = boundary.text("Protocol");
+  s.boundary.wall_speed = boundary.real("Wall speed");
+  s.boundary.switch_time = boundary.real("Switch time");
+  s.boundary.end_time = boundary.real("End time");
+  s.boundary.initial_steady = boundary.text("Initial state") == "steady";
+  if (s.boundary.protocol != "startup" && !(s.boundary.switch_time > 0 && s.boundary.switch_time < s.boundary.end_time))
+    throw InputError("Boundary/Switch time must lie in (0, End time) for protocol " + s.boundary.protocol);
+
+  s.material.values = material;
+  s.material.density = material.real("Density");
+  s.material.volume_fraction = material.real("Volume fraction");
+  if (!(s.material.density > 0))
+    throw InputError("Material/Density must be positive (use a small value, e.g. 1e-9, for the quasi-static limit)");
+
+  auto& d = s.discretization;
+  d.cells = int(discretization.integer("Cells"));
+  d.degree = int(discretization.integer("Degree"));
+  d.time_step = discretization.real("Time step");
+  const std::string r = discretization.text("Refinement");
+  d.refinement = r == "graded" ? Refinement::graded : r == "adaptive" ? Refinement::adaptive : Refinement::uniform;
+  d.grading = discretization.real("Grading");
+  d.adaptive_cycles = int(discretization.integer("Adaptive cycles"));
+  d.switch_substeps = int(discretization.integer("Switch substeps"));
+
+  s.output.interval = output.real("Interval");
+  s.output.profiles_at = output.reals("Profiles at");
+  s.output.vtu = output.boolean("VTU");
+  return s;
+}
+
+}  // namespace grainflow::fem

@@ -1,0 +1,86 @@
+// What a Couette scene asks for: geometry, wall motion, material, discretisation, output.
+// Declared as plain SectionSpecs (the CLI builds the ParameterHandler from them) and parsed
+// into one struct per concern, as in step-44. No deal.II here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "constitutive/point_driver/loading_path.h"
+
+namespace grainflow::fem {
+
+enum class CouetteGeometry { planar, cylindrical };
+
+struct GeometrySettings {
+  CouetteGeometry type = CouetteGeometry::planar;
+  double gap = 1.0;           // planar: H
+  double inner_radius = 1.0;  // cylindrical: R_i (the moving wall)
+  double outer_radius = 2.0;  // cylindrical: R_o (fixed)
+  double lower() const { return type == CouetteGeometry::planar ? 0.0 : inner_radius; }
+  double upper() const { return type == CouetteGeometry::planar ? gap : outer_radius; }
+};
+
+struct BoundarySettings {
+  std::string protocol = "startup";  // startup | reversal | cessation
+  double wall_speed = 1.0;           // U [length/time]
+  double switch_time = 1.0;          // [time]
+  double end_time = 2.0;             // [time]
+  bool initial_steady = false;       // false: rest; true: steady flow at U
+  /// The protocol with shear rate 1: U(t) = wall_speed * protocol_shear_rate(shape, t).
+  constitutive::ShearProtocol shape() const;
+};
+
+struct MaterialSettings {
+  double density = 1.0;          // rho [mass/length^3]
+  double volume_fraction = 0.6;  // phi at t = 0
+  ParameterValues values;        // the whole Material section (create_model reads it)
+};
+
+enum class Refinement { uniform, graded, adaptive };
+
+struct DiscretizationSettings {
+  int cells = 32;
+  int degree = 2;
+  double time_step = 1e-2;
+  Refinement refinement = Refinement::uniform;
+  double grading = 10.0;      // graded: largest / smallest cell
+  int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
+  int switch_substeps = 10;   // first step after a jump is time_step / 2^switch_substeps
+};
+
+struct OutputSettings {
+  std::string directory;            // empty: nothing written
+  double interval = 0.0;            // wall.csv and VTU every interval (0: every step, no VTU)
+  std::vector<double> profiles_at;  // times of profiles.csv rows (hit exactly)
+  bool vtu = true;
+  bool progress = true;
+};
+
+struct CouetteSettings {
+  GeometrySettings geometry;
+  BoundarySettings boundary;
+  MaterialSettings material;
+  DiscretizationSettings discretization;
+  OutputSettings output;
+};
+
+/// Geometry, Boundary, Material (model, law and their keys, Density, Volume fraction),
+/// Discretization, Output.
+std::vector<SectionSpec> couette_sections();
+
+/// Parses the five sections into settings; throws InputError naming the key.
+CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, const ParameterValues& boundary,
+                                            const ParameterValues& material, const ParameterValues& discretization,
+                                            const ParameterValues& output);
+
+/// Same, with `section(path)` giving each section (app::Scene::section).
+template <typename SectionLookup>
+CouetteSettings parse_couette_settings(const SectionLookup& section) {
+  return parse_couette_settings_from(section("Geometry"), section("Boundary"), section("Material"),
+                                     section("Discretization"), section("Output"));
+}
+
+
+}  // namespace grainflow::fem

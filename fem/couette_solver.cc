@@ -1,0 +1,489 @@
+#include "fem/couette_solver.h"
+
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_refinement.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/numerics/matrix_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "common/io.h"
+#include "constitutive/stress_update.h"
+#include "fem/couette_output.h"
+
+namespace grainflow::fem {
+
+using constitutive::Mat3;
+using constitutive::NumericalError;
+using constitutive::simple_shear;
+
+std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {
+  std::vector<double> s(cells);
+  const double q = cells > 1 ? std::pow(grading, 1.0 / (cells - 1)) : 1.0;
+  double sum = 0;
+  for (int i = 0; i < cells; ++i) sum += (s[i] = std::pow(q, i));
+  for (auto& v : s) v *= (b - a) / sum;
+  if (!toward_a) std::reverse(s.begin(), s.end());
+  return s;
+}
+
+CouetteSolver::CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model,
+                             const ManufacturedTerms& mms)
+    : settings_(settings), model_(model), mms_(mms), fe_(settings.discretization.degree), dof_handler_(triangulation_) {}
+
+CouetteSolver::~CouetteSolver() = default;
+
+// Refinement where gamma_dot varies: cells are marked by h * (variation of the steady
+// gamma_dot over the cell), which is the size of the interpolation error of u' there.
+void CouetteSolver::setup_mesh() {
+  make_grid(triangulation_);
+  const auto& d = settings_.discretization;
+  if (d.refinement != Refinement::adaptive) return;
+  for (int cycle = 0; cycle < d.adaptive_cycles; ++cycle) {
+    dealii::Vector<float> indicator(triangulation_.n_active_cells());
+    for (const auto& cell : triangulation_.active_cell_iterators()) {
+      const double a = cell->vertex(0)[0], b = cell->vertex(1)[0];
+      double lo = INFINITY, hi = -INFINITY;
+      for (int k = 0; k <= 8; ++k) {
+        const double g = steady_shear_rate(a + (b - a) * k / 8.0);
+        lo = std::min(lo, g);
+        hi = std::max(hi, g);
+      }
+      indicator[cell->active_cell_index()] = float((b - a) * (hi - lo));
+    }
+    if (!(indicator.linfty_norm() > 0)) break;
+    dealii::GridRefinement::refine_and_coarsen_fixed_number(triangulation_, indicator, 0.3, 0.0);
+    triangulation_.execute_coarsening_and_refinement();
+  }
+}
+
+void CouetteSolver::setup_system() {
+  dof_handler_.distribute_dofs(fe_);
+  const unsigned int n = dof_handler_.n_dofs();
+  dealii::DynamicSparsityPattern dsp(n);
+  dealii::DoFTools::make_sparsity_pattern(dof_handler_, dsp);
+  sparsity_.copy_from(dsp);
+  system_matrix_.reinit(sparsity_);
+  for (auto* v : {&u_, &u_n_, &u_nm1_, &history_, &residual_, &du_}) v->reinit(n);
+
+  const dealii::QGauss<1> quadrature(fe_.degree + 1);
+  dealii::FEValues<1> fe_values(fe_, quadrature,
+                                dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+                                    dealii::update_JxW_values);
+  const unsigned int nd = fe_.n_dofs_per_cell(), nq = quadrature.size();
+  qp_ = QuadratureHistory();
+  qp_.n_q = nq;
+  qp_.dofs_per_cell = nd;
+  std::vector<dealii::types::global_dof_index> local(nd);
+  const double x_lo = settings_.geometry.lower(), x_hi = settings_.geometry.upper();
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fe_values.reinit(cell);
+    cell->get_dof_indices(local);
+    for (unsigned int i = 0; i < nd; ++i) qp_.dofs.push_back(local[i]);
+    // FE_Q numbers the two vertex dofs first: local dof f sits on face f.
+    for (unsigned int f = 0; f < 2; ++f)
+      if (cell->at_boundary(f)) {
+        const double xf = cell->vertex(f)[0];
+        (std::abs(xf - x_lo) < std::abs(xf - x_hi) ? lower_dof_ : upper_dof_) = local[f];
+      }
+    for (unsigned int q = 0; q < nq; ++q) {
+      const double x = fe_values.quadrature_point(q)[0];
+      qp_.x.push_back(x);
+      qp_.wJxW.push_back(weight(x) * fe_values.JxW(q));
+      qp_.k.push_back(curvature(x));
+      for (unsigned int i = 0; i < nd; ++i) {
+        qp_.phi.push_back(fe_values.shape_value(i, q));
+        qp_.dphi.push_back(fe_values.shape_grad(i, q)[0]);
+      }
+    }
+  }
+  const std::size_t np = qp_.size();
+  qp_.y.resize(np);
+  qp_.y_trial.resize(np);
+  qp_.g.assign(np, 0.0);
+  qp_.g_trial.assign(np, 0.0);
+  qp_.sigma.assign(np, Mat3::Zero());
+  qp_.sigma_trial.assign(np, Mat3::Zero());
+  stats_.cells = int(triangulation_.n_active_cells());
+  stats_.dofs = int(n);
+}
+
+namespace {
+// u and gamma_dot = u' - k u of the field v at point p.
+inline void point_values(const QuadratureHistory& qp, const dealii::Vector<double>& v, std::size_t p, double& u,
+                         double& g) {
+  const std::size_t c = p / qp.n_q, nd = qp.dofs_per_cell;
+  const unsigned* dofs = &qp.dofs[c * nd];
+  const double* phi = &qp.phi[p * nd];
+  const double* dphi = &qp.dphi[p * nd];
+  double val = 0, der = 0;
+  for (std::size_t i = 0; i < nd; ++i) {
+    val += v[dofs[i]] * phi[i];
+    der += v[dofs[i]] * dphi[i];
+  }
+  u = val;
+  g = der - qp.k[p] * val;
+}
+}  // namespace
+
+std::pair<double, double> CouetteSolver::wall_speeds(double t, bool left) const {
+  if (mms_.lower_wall || mms_.upper_wall)
+    return {mms_.lower_wall ? mms_.lower_wall(t) : 0.0, mms_.upper_wall ? mms_.upper_wall(t) : 0.0};
+  const WallMotion motion(settings_.boundary);
+  const double U = left ? motion.before(t) : motion.after(t);
+  return lower_moves() ? std::make_pair(U, 0.0) : std::make_pair(0.0, U);
+}
+
+void CouetteSolver::set_initial_state() {
+  // Nodal interpolation (FE_Q support points) of the initial velocity.
+  std::vector<dealii::Point<1>> support(dof_handler_.n_dofs());
+  dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dof_handler_, support);
+  const bool steady = settings_.boundary.initial_steady && !mms_.initial_velocity;
+  for (unsigned int i = 0; i < support.size(); ++i) {
+    const double x = support[i][0];
+    u_[i] = mms_.initial_velocity ? mms_.initial_velocity(x) : steady ? steady_velocity(x) : 0.0;
+  }
+  const auto [lo, up] = wall_speeds(0.0, true);
+  u_[lower_dof_] = lo;
+  u_[upper_dof_] = up;
+  const double phi = settings_.material.volume_fraction;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    double u, g;
+    point_values(qp_, u_, p, u, g);
+    qp_.g[p] = g;
+    const Mat3 L = simple_shear(g);
+    qp_.y[p] = steady ? model_.steady_state(L, phi) : model_.rest_state(phi);
+    qp_.sigma[p] = model_.stress(qp_.y[p], L);
+  }
+  u_n_ = u_;
+  u_nm1_ = u_;
+  have_history_ = false;
+}
+
+// A jump of the wall speed at t: for rho > 0 the interior velocity is continuous, only the wall
+// values jump; where that changes gamma_dot (the wall cells) Model::jump applies the
+// instantaneous c4 (D+ - D-) jump of the stress. The BDF2 history restarts.
+void CouetteSolver::apply_jump(double t) {
+  const auto [lo, up] = wall_speeds(t, false);
+  u_[lower_dof_] = lo;
+  u_[upper_dof_] = up;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    double u, g;
+    point_values(qp_, u_, p, u, g);
+    if (g == qp_.g[p]) continue;
+    model_.jump(qp_.y[p], simple_shear(qp_.g[p]), simple_shear(g));
+    qp_.g[p] = g;
+    qp_.sigma[p] = model_.stress(qp_.y[p], simple_shear(g));
+  }
+  u_n_ = u_;
+  u_nm1_ = u_;
+  have_history_ = false;
+}
+
+// Residual of the step at the current iterate u_ (all rows; the wall rows are the reactions):
+//   R_i = integral [rho (a0 u + history) phi_i + s gamma_dot(phi_i) - f phi_i] w dx,
+// and, if asked, its Jacobian with the consistent tangent d s / d gamma_dot.
+double CouetteSolver::assemble_system(double t1, double h, const BdfCoefficients& bdf, bool want_matrix,
+                                      double& scale) {
+  const double rho = settings_.material.density;
+  const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
+  residual_ = 0;
+  if (want_matrix) system_matrix_ = 0;
+  std::vector<double> magnitude(residual_.size(), 0.0);
+  dealii::FullMatrix<double> cell_matrix(nd, nd);
+  std::vector<dealii::types::global_dof_index> local(nd);
+  std::vector<double> gi(nd);
+  for (std::size_t c = 0; c < qp_.cells(); ++c) {
+    cell_matrix = 0;
+    for (unsigned int i = 0; i < nd; ++i) local[i] = qp_.dofs[c * nd + i];
+    for (unsigned int q = 0; q < nq; ++q) {
+      const std::size_t p = c * nq + q;
+      double u, g, hist, dummy;
+      point_values(qp_, u_, p, u, g);
+      point_values(qp_, history_, p, hist, dummy);
+      constitutive::StressUpdateResult r;
+      try {
+        r = constitutive::update_stress(model_, qp_.y[p], simple_shear(qp_.g[p]), simple_shear(g), h, want_matrix);
+      } catch (const NumericalError& e) {
+        std::ostringstream m;
+        m << e.what() << " (stress update at x = " << qp_.x[p] << ")";
+        throw NumericalError(m.str());
+      }
+      ++stats_.stress_updates;
+      qp_.y_trial[p] = r.y;
+      qp_.g_trial[p] = g;
+      qp_.sigma_trial[p] = r.sigma;
+      const double s = r.sigma(0, 1), dsdg = r.tangent(3, 1);
+      const double ut = bdf.a0 * u + hist;
+      const double f = mms_.body_force ? mms_.body_force(qp_.x[p], t1) : 0.0;
+      const double wj = qp_.wJxW[p], k = qp_.k[p];
+      const double* phi = &qp_.phi[p * nd];
+      const double* dphi = &qp_.dphi[p * nd];
+      for (unsigned int i = 0; i < nd; ++i) gi[i] = dphi[i] - k * phi[i];
+      for (unsigned int i = 0; i < nd; ++i) {
+        const double inertia = rho * ut * phi[i] * wj, internal = s * gi[i] * wj, body = f * phi[i] * wj;
+        residual_[local[i]] += inertia + internal - body;
+        magnitude[local[i]] += std::abs(inertia) + std::abs(internal) + std::abs(body);
+        if (want_matrix)
+          for (unsigned int j = 0; j < nd; ++j)
+            cell_matrix(i, j) += (rho * bdf.a0 * phi[i] * phi[j] + dsdg * gi[i] * gi[j]) * wj;
+      }
+    }
+    if (want_matrix) system_matrix_.add(local, cell_matrix);
+  }
+  double norm = 0;
+  scale = 0;
+  for (unsigned int i = 0; i < residual_.size(); ++i) {
+    if (i == lower_dof_ || i == upper_dof_) continue;
+    norm = std::max(norm, std::abs(residual_[i]));
+    scale = std::max(scale, magnitude[i]);
+  }
+  return norm;
+}
+
+void CouetteSolver::solve() {
+  dealii::Vector<double> rhs(residual_);
+  rhs *= -1.0;
+  std::map<dealii::types::global_dof_index, double> fixed = {{lower_dof_, 0.0}, {upper_dof_, 0.0}};
+  du_ = 0;
+  dealii::MatrixTools::apply_boundary_values(fixed, system_matrix_, du_, rhs, true);
+  direct_.initialize(system_matrix_);
+  direct_.vmult(du_, rhs);
+}
+
+bool CouetteSolver::step(double t, double h, bool bdf2) {
+  const double t1 = t + h;
+  const BdfCoefficients bdf = bdf2 ? BdfCoefficients::bdf2(h, h_prev_) : BdfCoefficients::euler(h);
+  // history = a1 u_n + a2 u_{n-1}; predictor: linear extrapolation of the last two steps.
+  history_.equ(bdf.a1, u_n_);
+  u_ = u_n_;
+  if (bdf2) {
+    history_.add(bdf.a2, u_nm1_);
+    u_.add(h / h_prev_, u_n_);
+    u_.add(-h / h_prev_, u_nm1_);
+  }
+  const auto [lo, up] = wall_speeds(t1, true);
+  u_[lower_dof_] = lo;
+  u_[upper_dof_] = up;
+  bool small_update = false;
+  const double u_scale = std::max({std::abs(lo), std::abs(up), u_n_.linfty_norm(), 1e-300});
+  for (int it = 0; it < 25; ++it) {
+    double scale = 0, norm = 0;
+    try {
+      norm = assemble_system(t1, h, bdf, true, scale);
+    } catch (const NumericalError& e) {
+      failure_ = e.what();
+      return false;
+    }
+    if (!std::isfinite(norm)) {
+      failure_ = "non-finite residual";
+      return false;
+    }
+    if (small_update || norm <= 1e-10 * scale) {
+      stats_.newton_iterations += it;
+      return true;
+    }
+    solve();
+    u_ += du_;
+    const double dn = du_.linfty_norm();
+    if (!std::isfinite(dn)) {
+      failure_ = "non-finite Newton update";
+      return false;
+    }
+    small_update = dn <= 1e-13 * u_scale;
+  }
+  failure_ = "Newton did not converge in 25 iterations";
+  return false;
+}
+
+WallSample CouetteSolver::wall_sample(double t) {
+  const double x0 = settings_.geometry.lower(), x1 = settings_.geometry.upper();
+  const bool cyl = settings_.geometry.type == CouetteGeometry::cylindrical;
+  WallSample w;
+  w.t = t;
+  const double R0 = residual_[lower_dof_], R1 = residual_[upper_dof_];
+  // Reactions: R_upper = w(x1) s(x1), R_lower = -w(x0) s(x0).
+  w.s_lower = -R0 / weight(x0);
+  w.s_upper = R1 / weight(x1);
+  if (cyl) {
+    w.torque_lower = -2 * M_PI * x0 * x0 * w.s_lower;
+    w.torque_upper = 2 * M_PI * x1 * x1 * w.s_upper;
+  }
+  w.wall_speed = lower_moves() ? u_[lower_dof_] : u_[upper_dof_];
+  const double rho = settings_.material.density;
+  double stress_power = 0;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    double u, g;
+    point_values(qp_, u_, p, u, g);
+    const double m = cyl ? qp_.x[p] : 1.0;  // r^2 dr = r * (r dr)
+    w.momentum += rho * u * m * qp_.wJxW[p];
+    w.kinetic_energy += 0.5 * rho * u * u * qp_.wJxW[p];
+    stress_power += qp_.sigma_trial[p](0, 1) * g * qp_.wJxW[p];
+  }
+  const double wall_power = R1 * u_[upper_dof_] + R0 * u_[lower_dof_];
+  const double force = cyl ? x1 * R1 + x0 * R0 : R1 + R0;
+  // Trapezoid over the step from the previous sample (integrated quantities).
+  const double dt = t - last_.t;
+  w.wall_work = last_.wall_work + 0.5 * dt * (wall_power + last_wall_power_);
+  w.stress_work = last_.stress_work + 0.5 * dt * (stress_power + last_stress_power_);
+  w.wall_impulse = last_.wall_impulse + 0.5 * dt * (force + last_force_);
+  last_wall_power_ = wall_power;
+  last_stress_power_ = stress_power;
+  last_force_ = force;
+  return w;
+}
+
+Profile CouetteSolver::profile(double t) const {
+  Profile pr;
+  pr.t = t;
+  std::vector<std::size_t> order(qp_.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return qp_.x[a] < qp_.x[b]; });
+  for (const std::size_t p : order) {
+    double u, g;
+    point_values(qp_, u_, p, u, g);
+    const Mat3& s = qp_.sigma[p];
+    pr.x.push_back(qp_.x[p]);
+    pr.u.push_back(u);
+    pr.gamma_dot.push_back(g);
+    pr.sxx.push_back(s(0, 0));
+    pr.syy.push_back(s(1, 1));
+    pr.szz.push_back(s(2, 2));
+    pr.sxy.push_back(s(0, 1));
+  }
+  return pr;
+}
+
+void CouetteSolver::initial_reactions() {
+  residual_ = 0;
+  const unsigned int nd = qp_.dofs_per_cell;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    const std::size_t c = p / qp_.n_q;
+    for (unsigned int i = 0; i < nd; ++i)
+      residual_[qp_.dofs[c * nd + i]] +=
+          qp_.sigma[p](0, 1) * (qp_.dphi[p * nd + i] - qp_.k[p] * qp_.phi[p * nd + i]) * qp_.wJxW[p];
+  }
+  qp_.sigma_trial = qp_.sigma;
+  u_ = u_n_;
+}
+
+void CouetteSolver::accept(double t1, double h) {
+  u_nm1_ = u_n_;
+  u_n_ = u_;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    qp_.y[p] = qp_.y_trial[p];
+    qp_.g[p] = qp_.g_trial[p];
+    qp_.sigma[p] = qp_.sigma_trial[p];
+  }
+  h_prev_ = h;
+  have_history_ = true;
+  ++stats_.steps;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    std::ostringstream where;
+    where << "at t = " << t1 << ", x = " << qp_.x[p];
+    constitutive::check_finite(qp_.y[p], where.str());
+  }
+}
+
+CouetteResult CouetteSolver::run() {
+  const double start = wall_seconds();
+  setup_mesh();
+  setup_system();
+  set_initial_state();
+
+  const auto& b = settings_.boundary;
+  const auto& out = settings_.output;
+  const double end = b.end_time, eps = 1e-12 * std::max(1.0, end);
+  std::vector<double> jumps;
+  if (!(mms_.lower_wall || mms_.upper_wall)) jumps = WallMotion(b).jumps();
+  // Breakpoints the step sequence hits exactly: jumps, output times, profile times, the end.
+  std::vector<double> breaks = jumps, frames, profile_times;
+  if (out.interval > 0)
+    for (long k = 1; k * out.interval < end - eps; ++k) frames.push_back(k * out.interval);
+  frames.push_back(end);
+  for (const double tp : out.profiles_at)
+    if (tp >= 0 && tp <= end + eps) profile_times.push_back(std::min(tp, end));
+  breaks.insert(breaks.end(), frames.begin(), frames.end());
+  breaks.insert(breaks.end(), profile_times.begin(), profile_times.end());
+  std::sort(breaks.begin(), breaks.end());
+  auto is_in = [&](const std::vector<double>& v, double t) {
+    return std::any_of(v.begin(), v.end(), [&](double s) { return std::abs(s - t) <= eps; });
+  };
+
+  CouetteResult result;
+  if (!out.directory.empty()) output_ = std::make_unique<CouetteOutput>(settings_, *this);
+
+  // t = 0: the reactions of the initial stress (no inertia term).
+  {
+    initial_reactions();
+    last_ = WallSample();
+    last_ = wall_sample(0.0);
+    last_.wall_work = last_.stress_work = last_.wall_impulse = 0;
+    result.wall.push_back(last_);
+    if (output_) {
+      output_->wall(last_);
+      if (out.interval > 0 && out.vtu) output_->frame(0.0, profile(0.0));
+    }
+    if (is_in(profile_times, 0.0)) {
+      result.profiles.push_back(profile(0.0));
+      if (output_) output_->profile(result.profiles.back());
+    }
+  }
+
+  const double dt = settings_.discretization.time_step;
+  double t = 0, h_goal = dt;
+  std::size_t next_jump = 0;
+  Progress progress("flow", end, out.progress);
+  try {
+    while (t < end - eps) {
+      if (next_jump < jumps.size() && std::abs(jumps[next_jump] - t) <= eps) {
+        apply_jump(t);
+        ++next_jump;
+        h_goal = dt / std::pow(2.0, settings_.discretization.switch_substeps);
+      }
+      const double bp = *std::upper_bound(breaks.begin(), breaks.end(), t + eps);
+      double h = std::min(h_goal, bp - t);
+      if (bp - t > h && bp - t < h + 0.5 * h_goal) h = 0.5 * (bp - t);  // no sliver before a breakpoint
+      int cuts = 0;
+      while (!step(t, h, have_history_ && h / h_prev_ <= BdfCoefficients::max_ratio)) {
+        ++stats_.step_cuts;
+        if (++cuts > 30) {
+          std::ostringstream m;
+          m << "the step from t = " << t << " failed down to h = " << h << ": " << failure_;
+          throw NumericalError(m.str());
+        }
+        h *= 0.25;
+      }
+      accept(t + h, h);
+      t = std::abs(bp - (t + h)) <= eps ? bp : t + h;
+      h_goal = std::min(dt, 2 * h);
+      last_ = wall_sample(t);
+      result.wall.push_back(last_);
+      if (output_ && (out.interval == 0 || is_in(frames, t))) {
+        output_->wall(last_);
+        if (out.interval > 0 && out.vtu) output_->frame(t, profile(t));
+      }
+      if (is_in(profile_times, t)) {
+        result.profiles.push_back(profile(t));
+        if (output_) output_->profile(result.profiles.back());
+      }
+      progress.update(t);
+    }
+  } catch (...) {
+    if (output_) output_->close();
+    throw;
+  }
+  progress.finish();
+  if (output_) output_->close();
+  stats_.run_seconds = wall_seconds() - start;
+  result.stats = stats_;
+  return result;
+}
+
+}  // namespace grainflow::fem

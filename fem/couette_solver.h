@@ -1,0 +1,101 @@
+// The Couette solver common to both geometries (step-22/step-44 layout): setup_system,
+// assemble_system, solve, output_results, run. The geometry enters only through the weight
+// of the 1D integral and the shear rate gamma_dot = du/dx - k(x) u (planar: weight 1, k = 0;
+// cylindrical: weight r, k = 1/r), so both are the same code.
+//
+// Weak form (test function w vanishing on the walls), cylindrical written out:
+//   integral rho u_t w r dr + integral s(gamma_dot(u)) gamma_dot(w) r dr = [r s w]_{R_i}^{R_o}
+// with gamma_dot(w) = w' - w/r: this is rho u_t = r^-2 (r^2 s)' multiplied by w r and
+// integrated by parts (the virtual power). The tangent is symmetric, w = u gives the energy
+// balance and w = r (in the space for every degree) gives d/dt integral rho u r^2 dr =
+// [r^2 s]: angular momentum is balanced exactly by the wall torques, which are the residuals
+// of the wall rows (reaction forces), as is the planar wall stress.
+#pragma once
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+
+#include <memory>
+
+#include "fem/common/quadrature_history.h"
+#include "fem/common/time_stepping.h"
+#include "fem/couette.h"
+
+namespace grainflow::fem {
+
+class CouetteOutput;
+
+class CouetteSolver {
+ public:
+  CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model, const ManufacturedTerms& mms);
+  virtual ~CouetteSolver();
+  CouetteResult run();
+
+ protected:
+  /// Mesh over [lower, upper] before adaptive refinement.
+  virtual void make_grid(dealii::Triangulation<1>& tria) const = 0;
+  /// Weight of the 1D integrals: 1 (planar) or r.
+  virtual double weight(double x) const = 0;
+  /// k(x) in gamma_dot = du/dx - k u: 0 (planar) or 1/r.
+  virtual double curvature(double x) const = 0;
+  /// Steady velocity and shear rate at wall speed U (initial state `steady`, adaptive refinement).
+  virtual double steady_velocity(double x) const = 0;
+  virtual double steady_shear_rate(double x) const = 0;
+  bool lower_moves() const { return settings_.geometry.type == CouetteGeometry::cylindrical; }
+
+  const CouetteSettings settings_;
+  const constitutive::Model& model_;
+  const ManufacturedTerms mms_;
+
+ private:
+  void setup_mesh();
+  void setup_system();
+  void set_initial_state();
+  /// Wall speeds (lower, upper) just after t, or just before t when `left`.
+  std::pair<double, double> wall_speeds(double t, bool left) const;
+  void apply_jump(double t);
+  /// Newton on one coupled step from t over h; false if it did not converge.
+  bool step(double t, double h, bool bdf2);
+  /// Residual, tangent and trial stresses at u_ for the step (h, bdf, history term).
+  double assemble_system(double t1, double h, const BdfCoefficients& bdf, bool want_matrix, double& scale);
+  void solve();
+  void accept(double t, double h);
+  void initial_reactions();
+  WallSample wall_sample(double t);
+  Profile profile(double t) const;
+
+  dealii::Triangulation<1> triangulation_;
+  dealii::FE_Q<1> fe_;
+  dealii::DoFHandler<1> dof_handler_;
+  dealii::SparsityPattern sparsity_;
+  dealii::SparseMatrix<double> system_matrix_;
+  dealii::SparseDirectUMFPACK direct_;
+  dealii::Vector<double> u_, u_n_, u_nm1_, history_, residual_, du_;
+  unsigned int lower_dof_ = 0, upper_dof_ = 0;
+  QuadratureHistory qp_;
+  double h_prev_ = 0;
+  bool have_history_ = false;
+  double wall_work_ = 0, stress_work_ = 0, impulse_ = 0;
+  WallSample last_;
+  double last_wall_power_ = 0, last_stress_power_ = 0, last_force_ = 0;
+  std::string failure_;
+  CouetteStats stats_;
+  std::unique_ptr<CouetteOutput> output_;
+  friend class CouetteOutput;
+};
+
+/// The solver for the scene's geometry.
+std::unique_ptr<CouetteSolver> make_couette_solver(const CouetteSettings& settings, const constitutive::Model& model,
+                                                   const ManufacturedTerms& mms = {});
+
+/// Cells for [a, b] with ratio `grading` between the largest and the smallest, the smallest at
+/// `a` (toward_a) or at b; uniform for grading 1.
+std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a);
+
+}  // namespace grainflow::fem
