@@ -92,7 +92,7 @@ Coefficients TableLaw::at_row(const Row& row, double gamma) const {
   if (n.size() == 1) {
     // Rate-independent dense scaling about the single point (table.h).
     const double r = std::exp(x - n[0].ln_g);
-    const double scale[4] = {r, 1.0, 1.0 / r, 1.0 / r};
+    const double scale[4] = {r, 1.0, 1.0, 1.0};
     for (int i = 0; i < 4; ++i) *c[i] = n[0].c[i] * scale[i];
     k.tau_p = std::exp(n[0].ln_tau_p) / r;
     k.tau_f = n[0].inv_tau_f > 0 ? 1.0 / n[0].inv_tau_f : INFINITY;

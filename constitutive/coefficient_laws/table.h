@@ -10,8 +10,10 @@
 // the two interpolants are blended linearly in phi.
 // Outside [g_first, g_last] (or the phi range) the law throws InputError unless
 // `Extrapolate = true`; it then continues the end segment. A table with one rate at some phi
-// extrapolates with the rate-independent dense scaling (seed 001/003: stress independent of
-// rate when tau_p = kappa/gamma_eq): c1 ~ gamma_eq, c2 const, c3, c4, tau_p ~ 1/gamma_eq.
+// extrapolates with the dense law of seed 001, tau_p = kappa/gamma_eq (kappa = tau_p gamma_dot
+// of the point), c1 ~ gamma_eq (so the isotropic stress c1 tau at rest stays that of the
+// point) and c2, c3, c4 held at the point's values (c4 ~ 1/gamma_eq would make the start-up
+// jump c4(rest) D diverge, since a jump uses c4 before it).
 // Rest: the law is evaluated at max(gamma_eq, gamma_min), gamma_min from the file (by
 // default the slowest calibrated rate). A gamma_min below the table needs Extrapolate = true.
 #pragma once

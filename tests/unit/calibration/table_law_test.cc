@@ -154,18 +154,19 @@ TEST(TableLaw, SteadyStressAtANodeIsTheInvertedStress) {
   EXPECT_NEAR(sigma(0, 1), s.sxy, 1e-12);
 }
 
-TEST(TableLaw, SingleRateExtrapolatesWithRateIndependentScaling) {
+TEST(TableLaw, SingleRateExtrapolatesWithTheDenseLaw) {
   ParametersFile f;
   f.gamma_min = 1e-3;
   f.points = {point(0.6, 0.1, 5.0, 0.2, 1.0, 3.0, 4.0)};
   const TableLaw law(f, true, "p.json");
-  const double g = 0.01;
-  const auto k0 = law.evaluate(0.6, 0.1), k = law.evaluate(0.6, g);
-  EXPECT_NEAR(k.tau_p, 50.0, 1e-12);
-  // Steady stress unchanged by the scaling (rate-independent dense flow).
-  const auto s0 = constitutive::steady_shear_stress(k0, 0.1), s = constitutive::steady_shear_stress(k, g);
-  EXPECT_NEAR(s.sxy, s0.sxy, 1e-12);
-  EXPECT_NEAR(s.syy, s0.syy, 1e-12);
+  const auto k = law.evaluate(0.6, 0.01), rest = law.evaluate(0.6, 0.0);
+  // tau_p gamma_eq = kappa = 0.5 (seed 001), c1 tau_p fixed, c2..c4 held.
+  EXPECT_NEAR(k.tau_p * 0.01, 0.5, 1e-12);
+  EXPECT_NEAR(rest.tau_p, 0.5 / 1e-3, 1e-9);
+  EXPECT_NEAR(k.c1 * k.tau_p, 0.2 * 5.0, 1e-12);
+  EXPECT_DOUBLE_EQ(k.c2, 1.0);
+  EXPECT_DOUBLE_EQ(k.c3, 3.0);
+  EXPECT_DOUBLE_EQ(k.c4, 4.0);
 }
 
 }  // namespace

@@ -1,0 +1,73 @@
+#include "calibration/synthetic.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "calibration/dem_run.h"
+#include "calibration/model_series.h"
+#include "common/io.h"
+
+namespace grainflow::calibration {
+
+void write_synthetic_run(const std::string& dir, const constitutive::Model& model, const SyntheticRun& spec) {
+  make_directories(dir);
+  std::mt19937_64 rng(spec.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const long n = long(std::floor(spec.end_time / spec.dt + 1e-9)) + 1;
+  std::vector<double> t(n);
+  std::size_t switch_index = n;
+  for (long i = 0; i < n; ++i) {
+    t[i] = i * spec.dt;
+    if (spec.protocol != "steady" && switch_index == std::size_t(n) && t[i] > spec.switch_time + 1e-9 * spec.dt)
+      switch_index = i;
+  }
+  ProtocolSpec p;
+  p.kind = spec.protocol;
+  p.shear_rate = spec.gamma_dot;
+  p.switch_time = spec.protocol == "steady" ? INFINITY : spec.switch_time;
+  p.t0 = 0;
+  p.end_time = spec.end_time;
+  const auto sigma = model_series(model, p, spec.phi, t, switch_index);
+  {
+    CsvWriter csv(dir + "/stress.csv", {"t", "gamma_dot", "sxx", "syy", "szz", "sxy", "sxz", "syz", "kxx", "kyy", "kzz",
+                                        "kxy", "kxz", "kyz", "Z", "pressure"},
+                  15);
+    for (long i = 0; i < n; ++i) {
+      const double g = std::size_t(i) < switch_index ? spec.gamma_dot
+                                                     : (spec.protocol == "reversal" ? -spec.gamma_dot : 0.0);
+      Vec6 k = spec.kinetic_fraction * sigma[i];
+      Vec6 c = sigma[i] - k;
+      for (int j = 0; j < 6; ++j) c[j] += spec.noise * normal(rng);
+      const double Z = 4.5 + 0.05 * normal(rng);
+      csv.row({t[i], g, c[0], c[1], c[2], c[3], c[4], c[5], k[0], k[1], k[2], k[3], k[4], k[5], Z,
+               -(c[0] + c[1] + c[2] + k[0] + k[1] + k[2]) / 3});
+    }
+    csv.close();
+  }
+  {
+    // Live-contact ages: expected counts of a two-exponential mixture, Poisson sampled;
+    // ended lifetimes the same shape with independent counts.
+    CsvWriter csv(dir + "/ages.csv", {"age_lo", "age_hi", "live", "ended"}, 15);
+    for (int b = 0; b < spec.bins; ++b) {
+      const double lo = b * spec.bin_width, hi = (b + 1) * spec.bin_width;
+      auto mass = [&](double tau) { return std::exp(-lo / tau) - std::exp(-hi / tau); };
+      const double mu = spec.contacts * (spec.head_fraction * mass(spec.tau_head) + (1 - spec.head_fraction) * mass(spec.tau_p));
+      std::poisson_distribution<long> pl(std::max(mu, 1e-300)), pe(std::max(mu, 1e-300));
+      csv.row({lo, hi, double(mu > 0 ? pl(rng) : 0), double(mu > 0 ? pe(rng) : 0)});
+    }
+    csv.close();
+  }
+  nlohmann::json j;
+  j["shear_rate"] = spec.gamma_dot;
+  j["volume_fraction"] = spec.phi;
+  j["protocol"] = {{"kind", spec.protocol}, {"switch_time", spec.protocol == "steady" ? nlohmann::json(nullptr) : nlohmann::json(spec.switch_time)}};
+  nlohmann::json cl = {{"name", spec.contact_law}};
+  for (const auto& [k, v] : spec.contact_parameters) cl[k] = v;
+  j["contact_law"] = cl;
+  j["seed"] = spec.seed;
+  j["synthetic"] = true;
+  write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
+}
+
+}  // namespace grainflow::calibration

@@ -1,0 +1,39 @@
+// Synthetic DEM output: the constitutive model's series plus noise, written in the DEM
+// output format (stress.csv, ages.csv, summary.json). For the round-trip tests and demos
+// of the calibration: calibrating these must give back the parameters that made them.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "constitutive/model.h"
+
+namespace grainflow::calibration {
+
+struct SyntheticRun {
+  std::string protocol = "steady";  // steady | reversal | cessation
+  double phi = 0.6;
+  double gamma_dot = 0.1;
+  double switch_time = 50;
+  double end_time = 100;
+  double dt = 0.1;                 // output interval
+  double noise = 0.0;              // standard deviation of white noise on each contact component
+  double kinetic_fraction = 0.0;   // kinetic part = fraction * model stress; contact part the rest
+  unsigned long seed = 1;
+  // Age histogram: live contacts, a fraction `head_fraction` of short contacts with mean
+  // age tau_head, the rest with the exponential tail tau_p.
+  double tau_p = 10;
+  double tau_head = 0.05;
+  double head_fraction = 0.5;
+  double contacts = 2e5;   // expected number of counted contacts
+  double bin_width = 0.5;
+  int bins = 120;
+  std::string contact_law = "parallel";
+  std::map<std::string, double> contact_parameters;
+};
+
+/// Runs `model` along the protocol (from rest) and writes DIR/stress.csv, DIR/ages.csv and
+/// DIR/summary.json.
+void write_synthetic_run(const std::string& dir, const constitutive::Model& model, const SyntheticRun& spec);
+
+}  // namespace grainflow::calibration

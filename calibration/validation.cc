@@ -1,0 +1,102 @@
+#include "calibration/validation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "calibration/model_series.h"
+
+namespace grainflow::calibration {
+
+ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector<double>& sxy,
+                                 const std::vector<double>& p, std::size_t k0, double ts, double g,
+                                 const std::string& kind) {
+  ProtocolMetrics m;
+  const std::size_t n = t.size();
+  if (k0 == 0 || k0 >= n) return m;
+  const double t_start = t.front(), span = ts - t_start;
+  double s = 0, q = 0;
+  int c = 0;
+  for (std::size_t i = 0; i < k0; ++i)
+    if (t[i] >= ts - 0.05 * span) s += sxy[i], q += p[i], ++c;
+  if (c == 0) s = sxy[k0 - 1], q = p[k0 - 1], c = 1;
+  m.steady_sxy = s / c;
+  m.steady_pressure = q / c;
+  m.jump_sxy = sxy[k0] - m.steady_sxy;
+  m.jump_fraction = m.jump_sxy / m.steady_sxy;
+  if (kind == "reversal")
+    for (std::size_t i = k0; i < n; ++i)
+      if (sxy[i] * m.steady_sxy <= 0) {
+        double tc = t[i];
+        if (i > k0) tc = t[i - 1] + (t[i] - t[i - 1]) * sxy[i - 1] / (sxy[i - 1] - sxy[i]);
+        m.zero_crossing_strain = std::abs(g) * (tc - ts);
+        break;
+      }
+  if (kind == "cessation") {
+    const std::size_t tail = std::max<std::size_t>(1, (n - k0) / 10);
+    double e = 0;
+    for (std::size_t i = n - tail; i < n; ++i) e += sxy[i] / tail;
+    m.residual_fraction = e / m.steady_sxy;
+  }
+  std::size_t imin = k0;
+  for (std::size_t i = k0; i < n; ++i)
+    if (p[i] < p[imin]) imin = i;
+  m.pressure_min_fraction = p[imin] / m.steady_pressure;
+  m.pressure_min_strain = std::abs(g) * (t[imin] - ts);
+  return m;
+}
+
+Validation validate(const DemRun& run, const constitutive::Model& model, StressPart part, const std::string& mode,
+                    bool held_out) {
+  Validation v;
+  v.run = run.dir;
+  v.mode = mode;
+  v.kind = run.protocol.kind;
+  v.held_out = held_out;
+  v.phi = run.summary.volume_fraction;
+  v.gamma_dot = std::abs(run.protocol.shear_rate);
+  const auto& s = run.stress;
+  const std::size_t n = s.size(), k0 = run.protocol.switch_index;
+  v.t = s.t;
+  v.Z = s.Z;
+  v.dem_stress.resize(n);
+  for (std::size_t i = 0; i < n; ++i) v.dem_stress[i] = s.stress(i, part);
+  v.model_stress = model_series(model, protocol_of(run), v.phi, s.t, k0);
+  std::vector<double> ds(n), dp(n), ms(n), mp(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    ds[i] = v.dem_stress[i][3];
+    ms[i] = v.model_stress[i][3];
+    dp[i] = -(v.dem_stress[i][0] + v.dem_stress[i][1] + v.dem_stress[i][2]) / 3;
+    mp[i] = -(v.model_stress[i][0] + v.model_stress[i][1] + v.model_stress[i][2]) / 3;
+  }
+  const std::size_t from = k0 < n ? k0 : 0;
+  auto nrms = [&](auto get) {
+    double e = 0, r = 0;
+    for (std::size_t i = from; i < n; ++i) {
+      const double d = get(v.dem_stress[i]), m = get(v.model_stress[i]);
+      e += (m - d) * (m - d);
+      r += d * d;
+    }
+    return r > 0 ? std::sqrt(e / r) : NAN;
+  };
+  v.nrms_sxy = nrms([](const Vec6& x) { return x[3]; });
+  v.nrms_syy = nrms([](const Vec6& x) { return x[1]; });
+  v.nrms_pressure = nrms([](const Vec6& x) { return -(x[0] + x[1] + x[2]) / 3; });
+  const double ts = run.protocol.switch_time, g = run.protocol.shear_rate;
+  v.dem = protocol_metrics(s.t, ds, dp, k0, ts, g, v.kind);
+  v.model = protocol_metrics(s.t, ms, mp, k0, ts, g, v.kind);
+  if (k0 > 0 && k0 < n) {
+    double z = 0;
+    int c = 0;
+    for (std::size_t i = 0; i < k0; ++i)
+      if (s.t[i] >= ts - 0.05 * (ts - s.t.front())) z += s.Z[i], ++c;
+    v.Z_steady = c ? z / c : s.Z[k0 - 1];
+    std::size_t imin = k0;
+    for (std::size_t i = k0; i < n; ++i)
+      if (s.Z[i] < s.Z[imin]) imin = i;
+    v.Z_min_fraction = s.Z[imin] / v.Z_steady;
+    v.Z_min_strain = std::abs(g) * (s.t[imin] - ts);
+  }
+  return v;
+}
+
+}  // namespace grainflow::calibration
