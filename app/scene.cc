@@ -155,7 +155,7 @@ void Scene::load(const std::string& file, const std::vector<std::string>& overri
 void Scene::load_text(const std::string& prm_text, const std::vector<std::string>& overrides) {
   if (!trim(prm_text).empty()) {
     try {
-      impl_->prm.parse_input_from_string(prm_text, "scene", true);
+      impl_->prm.parse_input_from_string(prm_text, "scene", false);
     } catch (const std::exception& e) {
       throw InputError(gist(e));
     }
