@@ -21,8 +21,15 @@ class ExactIntegrator final : public Integrator {
     const int n = model.state_size();
     if (path.constant_on(t0, t1)) {
       const Mat3 L = path.L(0.5 * (t0 + t1));
-      affine(model, y, L, Mat3::Zero(), t0);
-      if (!(h == h_ && A_ == cachedA_ && b_ == cachedb_)) {
+      // The affine operator is a function of (L, phi) alone: a repeated step at the same L,
+      // phi and h reuses the propagator without evaluating the model.
+      // Output times k*dt make h differ in its last bits from step to step: equal within 1e-13.
+      const bool hit = std::abs(h - h_) <= 1e-13 * h && L == cachedL_ && y[Model::kPhi] == cachedPhi_ && &model == cachedModel_;
+      if (!hit) {
+        affine(model, y, L, Mat3::Zero(), t0);
+        cachedL_ = L;
+        cachedPhi_ = y[Model::kPhi];
+        cachedModel_ = &model;
         // y(h) = y* + e^{Ah} (y0 - y*) with the fixed point y* = -A^-1 b. Written this way a
         // stiff A (tau_f -> 0) costs no accuracy: e^{Ah} underflows to 0 and y* comes from one
         // LU solve. Where A is singular (no relaxation), the augmented exponential is used.
@@ -42,8 +49,6 @@ class ExactIntegrator final : public Integrator {
           Phi_ = E.topLeftCorner(n, n);
           Gamma_ = E.topRightCorner(n, 1);
         }
-        cachedA_ = A_;
-        cachedb_ = b_;
         h_ = h;
       }
       y = Phi_ * y + Gamma_;
@@ -52,29 +57,41 @@ class ExactIntegrator final : public Integrator {
     }
     // Fourth-order Magnus on the augmented system: Omega = h/2 (M1 + M2) + sqrt(3)/12 h^2 [M2, M1].
     const int steps = std::max(1, int(std::ceil(h / dt_ - 1e-9)));
-    const double k = h / steps;
+    if (n == 7)
+      magnus<8>(model, y, t0, h / steps, steps, path);  // the ZR state: fixed-size, no heap
+    else
+      magnus<Eigen::Dynamic>(model, y, t0, h / steps, steps, path);
+  }
+
+ private:
+  template <int N>
+  void magnus(const Model& model, State& y, double t0, double k, int steps, const LoadingPath& path) {
+    using Mat = Eigen::Matrix<double, N, N>;
+    using Vec = Eigen::Matrix<double, N, 1>;
+    const int n = model.state_size();
     const double c1 = 0.5 - std::sqrt(3.0) / 6.0, c2 = 0.5 + std::sqrt(3.0) / 6.0;
-    Eigen::VectorXd ya(n + 1);
+    Vec ya(n + 1);
     ya.head(n) = y;
     ya[n] = 1.0;
-    Eigen::MatrixXd M1 = Eigen::MatrixXd::Zero(n + 1, n + 1), M2 = M1;
+    Mat M1 = Mat::Zero(n + 1, n + 1), M2 = Mat::Zero(n + 1, n + 1);
+    State yn(n);
     for (int s = 0; s < steps; ++s) {
       const double t = t0 + s * k;
       const double ta = t + c1 * k, tb = t + c2 * k;
-      affine(model, ya.head(n), path.L(ta), path.Ldot(ta), ta);
+      yn = ya.head(n);
+      affine(model, yn, path.L(ta), path.Ldot(ta), ta);
       M1.topLeftCorner(n, n) = A_;
       M1.topRightCorner(n, 1) = b_;
-      affine(model, ya.head(n), path.L(tb), path.Ldot(tb), tb);
+      affine(model, yn, path.L(tb), path.Ldot(tb), tb);
       M2.topLeftCorner(n, n) = A_;
       M2.topRightCorner(n, 1) = b_;
-      const Eigen::MatrixXd Omega = 0.5 * k * (M1 + M2) + (std::sqrt(3.0) / 12.0) * k * k * (M2 * M1 - M1 * M2);
+      const Mat Omega = 0.5 * k * (M1 + M2) + (std::sqrt(3.0) / 12.0) * k * k * (M2 * M1 - M1 * M2);
       ya = Omega.exp() * ya;
       ++stats_.steps;
     }
     y = ya.head(n);
   }
 
- private:
   void affine(const Model& model, const State& y, const Mat3& L, const Mat3& Ldot, double t) {
     if (!model.affine_rate(y[Model::kPhi], L, Ldot, A_, b_))
       throw InputError("integration method 'exact' needs a rate that is affine in the state (model " + model.name() +
@@ -82,9 +99,11 @@ class ExactIntegrator final : public Integrator {
     ++stats_.rate_evaluations;
   }
   double dt_;
-  Eigen::MatrixXd A_, cachedA_, Phi_;
-  Eigen::VectorXd b_, cachedb_, Gamma_;
-  double h_ = -1;
+  Eigen::MatrixXd A_, Phi_;
+  Eigen::VectorXd b_, Gamma_;
+  double h_ = -1, cachedPhi_ = NAN;
+  Mat3 cachedL_ = Mat3::Constant(NAN);
+  const Model* cachedModel_ = nullptr;
 };
 
 }  // namespace

@@ -25,30 +25,38 @@ class ShearPath final : public LoadingPath {
   explicit ShearPath(const ShearProtocol& p) : p_(p) {
     protocol_shear_rate(p_, 0.0);  // validates the name
     if (!(p_.end_time > 0)) throw InputError("Loading/End time must be positive");
-    if ((p_.kind == "reversal" || p_.kind == "cessation") &&
-        !(p_.switch_time > 0 && p_.switch_time < p_.end_time))
+    switches_ = p_.kind == "reversal" || p_.kind == "cessation";
+    oscillatory_ = p_.kind == "oscillatory";
+    after_ = p_.kind == "reversal" ? -p_.shear_rate : p_.kind == "cessation" ? 0.0 : p_.shear_rate;
+    if (switches_ && !(p_.switch_time > 0 && p_.switch_time < p_.end_time))
       throw InputError("Loading/Switch time must lie inside (0, End time) for " + p_.kind);
   }
-  Mat3 L(double t) const override { return simple_shear(protocol_shear_rate(p_, t)); }
+  // Same values as protocol_shear_rate, without comparing names on every call.
+  double rate(double t) const {
+    if (oscillatory_) return p_.amplitude * std::sin(2 * M_PI * p_.frequency * t);
+    return switches_ && t >= p_.switch_time ? after_ : p_.shear_rate;
+  }
+  Mat3 L(double t) const override { return simple_shear(rate(t)); }
   Mat3 L_before(double t) const override {
-    if (switches() && t == p_.switch_time) return simple_shear(p_.shear_rate);
+    if (switches_ && t == p_.switch_time) return simple_shear(p_.shear_rate);
     return L(t);
   }
   Mat3 Ldot(double t) const override {
-    if (p_.kind != "oscillatory") return Mat3::Zero();
+    if (!oscillatory_) return Mat3::Zero();
     const double w = 2 * M_PI * p_.frequency;
     return simple_shear(p_.amplitude * w * std::cos(w * t));
   }
   std::vector<double> jumps() const override {
-    if (switches()) return {p_.switch_time};
+    if (switches_) return {p_.switch_time};
     return {};
   }
-  bool constant_on(double, double) const override { return p_.kind != "oscillatory"; }
+  bool constant_on(double, double) const override { return !oscillatory_; }
   double end_time() const override { return p_.end_time; }
 
  private:
-  bool switches() const { return p_.kind == "reversal" || p_.kind == "cessation"; }
   ShearProtocol p_;
+  bool switches_ = false, oscillatory_ = false;
+  double after_ = 0;
 };
 
 class TabulatedPath final : public LoadingPath {

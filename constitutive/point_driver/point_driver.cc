@@ -23,6 +23,7 @@ PointRun run_point(const Model& model, const LoadingPath& path, InitialState ini
     y = model.steady_state(L_prev, phi0);
   }
   auto integrator = create_integrator(settings, model, path);
+  run.samples.reserve(std::size_t(path.end_time() / output_interval) + 8);
   auto sample = [&](double t, const Mat3& L) { run.samples.push_back({t, L, model.stress(y, L), y}); };
 
   sample(0.0, L_prev);
@@ -55,9 +56,12 @@ PointRun run_point(const Model& model, const LoadingPath& path, InitialState ini
   for (const auto& [te, flags] : merged) {
     if (te <= t || te > end + tiny) continue;
     integrator->advance(model, y, t, te, path);
-    std::ostringstream where;
-    where << "at t = " << te << " (model " << model.name() << ", method " << integrator->name() << ")";
-    check_finite(y, where.str());
+    if (!y.allFinite()) {
+      std::ostringstream where;
+      where << "at t = " << te << " (model " << model.name() << ", method " << integrator->name()
+            << "; samples up to t = " << run.samples.back().t << " are kept)";
+      check_finite(y, where.str());
+    }
     t = te;
     if (flags & kJump) {
       const Mat3 Lb = path.L_before(te), La = path.L(te);

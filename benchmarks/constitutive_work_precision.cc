@@ -1,0 +1,121 @@
+// Work-precision of the constitutive integrators: for start-up, reversal and oscillatory
+// shear, each method's maximum stress error against a tight reference versus its run time,
+// and the run-time ratio against CVODE at equal error (log-log interpolation at 1e-8).
+//   build/constitutive_work_precision [--quick]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "common/io.h"
+#include "constitutive/parameters.h"
+#include "constitutive/point_driver/point_driver.h"
+#include "constitutive/zhang_rauenzahn.h"
+
+using namespace grainflow;
+using namespace grainflow::constitutive;
+
+namespace {
+
+struct Point {
+  double error, seconds;
+};
+
+ParameterValues jeffreys_material() {
+  ParameterValues v("Material");
+  for (const auto& e : material_section().entries) v.set(e.name, e.default_value);
+  v.set("Coefficient law", "constant");
+  v.set("c1", "0.3");
+  v.set("c2", "2");
+  v.set("c3", "-0.5");
+  v.set("c4", "0.4");
+  v.set("tau_p", "2");
+  v.set("tau_f", "3");
+  return v;
+}
+
+double max_error(const PointRun& a, const PointRun& ref) {
+  double e = 0, s = 0;
+  for (std::size_t i = 0; i < std::min(a.samples.size(), ref.samples.size()); ++i) {
+    e = std::max(e, (a.samples[i].sigma - ref.samples[i].sigma).norm());
+    s = std::max(s, ref.samples[i].sigma.norm());
+  }
+  return e / s;
+}
+
+Point measure(const Model& m, const LoadingPath& path, const IntegrationSettings& s, const PointRun& ref) {
+  // Repeat until 0.2 s have passed so short runs are timed reliably.
+  int reps = 0;
+  PointRun run;
+  const double t0 = wall_seconds();
+  do {
+    run = run_point(m, path, InitialState::rest, 0.6, s, 0.1);
+    ++reps;
+  } while (wall_seconds() - t0 < 0.2);
+  return {max_error(run, ref), (wall_seconds() - t0) / reps};
+}
+
+// Run time at error `target` by log-log interpolation along a method's curve (NaN if the
+// curve does not bracket the target).
+double time_at(std::vector<Point> c, double target) {
+  std::sort(c.begin(), c.end(), [](const Point& a, const Point& b) { return a.error > b.error; });
+  for (std::size_t i = 0; i + 1 < c.size(); ++i)
+    if (c[i].error >= target && c[i + 1].error <= target) {
+      const double u = std::log(target / c[i].error) / std::log(c[i + 1].error / c[i].error);
+      return std::exp(std::log(c[i].seconds) + u * std::log(c[i + 1].seconds / c[i].seconds));
+    }
+  // Below the target everywhere: the cheapest point that meets it.
+  double best = NAN;
+  for (const auto& p : c)
+    if (p.error <= target) best = std::isnan(best) ? p.seconds : std::min(best, p.seconds);
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const auto model = create_model(jeffreys_material());
+  const double target = 1e-8;
+  std::printf("# work-precision, co-rotational Jeffreys (c1=0.3 c2=2 c3=-0.5 c4=0.4 tau_p=2 tau_f=3), t in [0, 8]\n");
+  std::printf("# error = max_t |sigma - sigma_ref| / max_t |sigma_ref|, output every 0.1\n");
+  for (const char* kind : {"startup", "reversal", "oscillatory"}) {
+    ShearProtocol p{kind, 1.5, 3.0, 8.0};
+    p.amplitude = 2.0;
+    p.frequency = 0.5;
+    const auto path = make_shear_path(p);
+    IntegrationSettings rs;
+    rs.method = "cvode";
+    rs.tolerance = 1e-14;
+    const PointRun ref = run_point(*model, *path, InitialState::rest, 0.6, rs, 0.1);
+    std::printf("\n## %s\n%-10s %-12s %-12s %-12s\n", kind, "method", "setting", "error", "seconds");
+    std::vector<std::pair<std::string, std::vector<Point>>> curves;
+    for (const char* m : {"exact", "implicit", "cvode"}) {
+      std::vector<Point> curve;
+      std::vector<double> settings;
+      if (std::string(m) == "cvode") settings = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
+      else if (std::string(m) == "implicit") settings = {1e-1, 1e-2, 1e-3, 1e-4};
+      else settings = {0.2, 0.1, 0.05, 0.02, 0.01};
+      if (quick) settings.resize(2);
+      for (double v : settings) {
+        IntegrationSettings s;
+        s.method = m;
+        s.time_step = std::string(m) == "cvode" ? 1e-2 : v;
+        s.tolerance = std::string(m) == "cvode" ? v : 1e-8;
+        const Point pt = measure(*model, *path, s, ref);
+        curve.push_back(pt);
+        std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", m, v, pt.error, pt.seconds);
+      }
+      curves.push_back({m, curve});
+    }
+    const double t_cvode = time_at(curves[2].second, target);
+    for (const auto& [m, c] : curves) {
+      const double t = time_at(c, target);
+      std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.1f\n", m.c_str(), target, t, m.c_str(),
+                  t_cvode / t);
+    }
+  }
+  return 0;
+}
