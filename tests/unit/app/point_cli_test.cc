@@ -5,11 +5,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 namespace {
 
 int run(const std::string& args, std::string* out = nullptr) {
-  const std::string log = ::testing::TempDir() + "/grainflow_cli.log";
+  // One log per test process: ctest runs tests in parallel.
+  const std::string log = ::testing::TempDir() + "/grainflow_cli_" + std::to_string(getpid()) + ".log";
   const int rc = std::system((std::string(GRAINFLOW_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   if (out) {
     std::ifstream in(log);
@@ -21,7 +23,7 @@ int run(const std::string& args, std::string* out = nullptr) {
 }
 
 TEST(PointCommand, ReversalExampleWritesCsvAndSummary) {
-  const std::string dir = ::testing::TempDir() + "/point_reversal";
+  const std::string dir = ::testing::TempDir() + "/point_reversal_summary";
   ASSERT_EQ(run("point " GRAINFLOW_SOURCE_DIR "/examples/point/reversal.prm -o " + dir), 0);
   std::ifstream csv(dir + "/point.csv");
   std::string header;
