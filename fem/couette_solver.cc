@@ -23,6 +23,14 @@ using constitutive::Mat3;
 using constitutive::NumericalError;
 using constitutive::simple_shear;
 
+namespace {
+// After a jump of the wall speed (or a cut step) steps grow by this factor up to Time step:
+// the solution just after a jump varies on the time since the jump (a viscous layer growing
+// like sqrt(t - t_jump)), so steps proportional to that time keep the error of the layer
+// small; 1.25 is well inside the BDF2 ratio limit.
+constexpr double kStepGrowth = 1.25;
+}  // namespace
+
 std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {
   std::vector<double> s(cells);
   const double q = cells > 1 ? std::pow(grading, 1.0 / (cells - 1)) : 1.0;
@@ -187,55 +195,36 @@ void CouetteSolver::apply_jump(double t) {
 }
 
 // Residual of the step at the current iterate u_ (all rows; the wall rows are the reactions):
-//   R_i = integral [rho (a0 u + history) phi_i + s gamma_dot(phi_i) - f phi_i] w dx,
-// and, if asked, its Jacobian with the consistent tangent d s / d gamma_dot.
-double CouetteSolver::assemble_system(double t1, double h, const BdfCoefficients& bdf, bool want_matrix,
-                                      double& scale) {
+//   R_i = integral [rho (a0 u + history) phi_i + s gamma_dot(phi_i) - f phi_i] w dx.
+// Returns the largest interior residual; `scale` is the largest sum of the magnitudes of the
+// terms of an interior row (the relative tolerance refers to it).
+double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale) {
   const double rho = settings_.material.density;
   const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
   residual_ = 0;
-  if (want_matrix) system_matrix_ = 0;
   std::vector<double> magnitude(residual_.size(), 0.0);
-  dealii::FullMatrix<double> cell_matrix(nd, nd);
-  std::vector<dealii::types::global_dof_index> local(nd);
-  std::vector<double> gi(nd);
   for (std::size_t c = 0; c < qp_.cells(); ++c) {
-    cell_matrix = 0;
-    for (unsigned int i = 0; i < nd; ++i) local[i] = qp_.dofs[c * nd + i];
+    const unsigned* local = &qp_.dofs[c * nd];
     for (unsigned int q = 0; q < nq; ++q) {
       const std::size_t p = c * nq + q;
       double u, g, hist, dummy;
       point_values(qp_, u_, p, u, g);
       point_values(qp_, history_, p, hist, dummy);
-      constitutive::StressUpdateResult r;
-      try {
-        r = constitutive::update_stress(model_, qp_.y[p], simple_shear(qp_.g[p]), simple_shear(g), h, want_matrix);
-      } catch (const NumericalError& e) {
-        std::ostringstream m;
-        m << e.what() << " (stress update at x = " << qp_.x[p] << ")";
-        throw NumericalError(m.str());
-      }
-      ++stats_.stress_updates;
-      qp_.y_trial[p] = r.y;
       qp_.g_trial[p] = g;
-      qp_.sigma_trial[p] = r.sigma;
-      const double s = r.sigma(0, 1), dsdg = r.tangent(3, 1);
+      update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p]);
+      const double s = qp_.sigma_trial[p](0, 1);
       const double ut = bdf.a0 * u + hist;
       const double f = mms_.body_force ? mms_.body_force(qp_.x[p], t1) : 0.0;
       const double wj = qp_.wJxW[p], k = qp_.k[p];
       const double* phi = &qp_.phi[p * nd];
       const double* dphi = &qp_.dphi[p * nd];
-      for (unsigned int i = 0; i < nd; ++i) gi[i] = dphi[i] - k * phi[i];
       for (unsigned int i = 0; i < nd; ++i) {
-        const double inertia = rho * ut * phi[i] * wj, internal = s * gi[i] * wj, body = f * phi[i] * wj;
+        const double inertia = rho * ut * phi[i] * wj, internal = s * (dphi[i] - k * phi[i]) * wj,
+                     body = f * phi[i] * wj;
         residual_[local[i]] += inertia + internal - body;
         magnitude[local[i]] += std::abs(inertia) + std::abs(internal) + std::abs(body);
-        if (want_matrix)
-          for (unsigned int j = 0; j < nd; ++j)
-            cell_matrix(i, j) += (rho * bdf.a0 * phi[i] * phi[j] + dsdg * gi[i] * gi[j]) * wj;
       }
     }
-    if (want_matrix) system_matrix_.add(local, cell_matrix);
   }
   double norm = 0;
   scale = 0;
@@ -245,6 +234,54 @@ double CouetteSolver::assemble_system(double t1, double h, const BdfCoefficients
     scale = std::max(scale, magnitude[i]);
   }
   return norm;
+}
+
+// The stress update at point p to shear rate g over h (NumericalError names the point).
+void CouetteSolver::update_point(std::size_t p, double g, double h, constitutive::State& y, Mat3& sigma) {
+  try {
+    auto r = constitutive::update_stress(model_, qp_.y[p], simple_shear(qp_.g[p]), simple_shear(g), h, false);
+    y = std::move(r.y);
+    sigma = r.sigma;
+  } catch (const NumericalError& e) {
+    std::ostringstream m;
+    m << e.what() << " (stress update at x = " << qp_.x[p] << ")";
+    throw NumericalError(m.str());
+  }
+  ++stats_.stress_updates;
+}
+
+// Jacobian of the residual: rho a0 M + integral (d s / d gamma_dot) gamma_dot(phi_i) gamma_dot(phi_j) w dx.
+// Only d sigma_xy / d L_xy of the consistent tangent enters; it is taken as a one-sided
+// difference of the stress update in gamma_dot (one extra update per point, instead of the
+// nine columns of the full tangent), accurate to ~1e-7 relative: Newton stays fast.
+void CouetteSolver::assemble_matrix(double h, const BdfCoefficients& bdf) {
+  const double rho = settings_.material.density;
+  const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
+  system_matrix_ = 0;
+  dealii::FullMatrix<double> cell_matrix(nd, nd);
+  std::vector<dealii::types::global_dof_index> local(nd);
+  std::vector<double> gi(nd);
+  constitutive::State y;
+  Mat3 sigma;
+  for (std::size_t c = 0; c < qp_.cells(); ++c) {
+    cell_matrix = 0;
+    for (unsigned int i = 0; i < nd; ++i) local[i] = qp_.dofs[c * nd + i];
+    for (unsigned int q = 0; q < nq; ++q) {
+      const std::size_t p = c * nq + q;
+      const double g = qp_.g_trial[p];
+      const double dg = 1e-7 * std::max({std::abs(g), std::abs(qp_.g[p]), gamma_scale_});
+      update_point(p, g + dg, h, y, sigma);
+      const double dsdg = (sigma(0, 1) - qp_.sigma_trial[p](0, 1)) / dg;
+      const double wj = qp_.wJxW[p], k = qp_.k[p];
+      const double* phi = &qp_.phi[p * nd];
+      const double* dphi = &qp_.dphi[p * nd];
+      for (unsigned int i = 0; i < nd; ++i) gi[i] = dphi[i] - k * phi[i];
+      for (unsigned int i = 0; i < nd; ++i)
+        for (unsigned int j = 0; j < nd; ++j)
+          cell_matrix(i, j) += (rho * bdf.a0 * phi[i] * phi[j] + dsdg * gi[i] * gi[j]) * wj;
+    }
+    system_matrix_.add(local, cell_matrix);
+  }
 }
 
 void CouetteSolver::solve() {
@@ -276,18 +313,19 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
   for (int it = 0; it < 25; ++it) {
     double scale = 0, norm = 0;
     try {
-      norm = assemble_system(t1, h, bdf, true, scale);
+      norm = assemble_residual(t1, h, bdf, scale);
+      if (!std::isfinite(norm)) {
+        failure_ = "non-finite residual";
+        return false;
+      }
+      if (small_update || norm <= 1e-10 * scale) {
+        stats_.newton_iterations += it;
+        return true;
+      }
+      assemble_matrix(h, bdf);
     } catch (const NumericalError& e) {
       failure_ = e.what();
       return false;
-    }
-    if (!std::isfinite(norm)) {
-      failure_ = "non-finite residual";
-      return false;
-    }
-    if (small_update || norm <= 1e-10 * scale) {
-      stats_.newton_iterations += it;
-      return true;
     }
     solve();
     u_ += du_;
@@ -396,6 +434,8 @@ CouetteResult CouetteSolver::run() {
   setup_mesh();
   setup_system();
   set_initial_state();
+  gamma_scale_ = std::max(std::abs(settings_.boundary.wall_speed) / (settings_.geometry.upper() - settings_.geometry.lower()),
+                          1e-10);
 
   const auto& b = settings_.boundary;
   const auto& out = settings_.output;
@@ -462,7 +502,7 @@ CouetteResult CouetteSolver::run() {
       }
       accept(t + h, h);
       t = std::abs(bp - (t + h)) <= eps ? bp : t + h;
-      h_goal = std::min(dt, 2 * h);
+      h_goal = std::min(dt, kStepGrowth * h);
       last_ = wall_sample(t);
       result.wall.push_back(last_);
       if (output_ && (out.interval == 0 || is_in(frames, t))) {

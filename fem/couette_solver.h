@@ -62,8 +62,11 @@ class CouetteSolver {
   void apply_jump(double t);
   /// Newton on one coupled step from t over h; false if it did not converge.
   bool step(double t, double h, bool bdf2);
-  /// Residual, tangent and trial stresses at u_ for the step (h, bdf, history term).
-  double assemble_system(double t1, double h, const BdfCoefficients& bdf, bool want_matrix, double& scale);
+  /// Residual and trial stresses at u_ for the step (h, bdf, history term); returns its norm.
+  double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale);
+  /// Newton matrix at the trial state of the last assemble_residual.
+  void assemble_matrix(double h, const BdfCoefficients& bdf);
+  void update_point(std::size_t p, double g, double h, constitutive::State& y, constitutive::Mat3& sigma);
   void solve();
   void accept(double t, double h);
   void initial_reactions();
@@ -80,6 +83,7 @@ class CouetteSolver {
   unsigned int lower_dof_ = 0, upper_dof_ = 0;
   QuadratureHistory qp_;
   double h_prev_ = 0;
+  double gamma_scale_ = 1e-300;  // typical shear rate (difference step of the tangent)
   bool have_history_ = false;
   double wall_work_ = 0, stress_work_ = 0, impulse_ = 0;
   WallSample last_;
