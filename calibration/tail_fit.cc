@@ -62,7 +62,7 @@ Fit1 fit_tail(const Tail& t) {
   double u_lo = std::log(width / 20), u_hi = std::log(100 * span);
   // Coarse grid, then golden section around the best node (the profile is unimodal in
   // practice; the grid guards against flat regions).
-  const int G = 120;
+  const int G = 40;
   int best = 0;
   double best_l = -INFINITY;
   for (int k = 0; k <= G; ++k) {
@@ -121,7 +121,11 @@ TailFit fit_exponential_tail(const std::vector<double>& lo, const std::vector<do
   std::vector<std::size_t> starts;
   std::vector<Fit1> fits;
   TailFit out;
-  for (std::size_t k = 0; k < last; ++k) {
+  // Candidate starts: every bin, thinned to about 60 candidates for long histograms.
+  std::size_t n_adm = 0;
+  for (std::size_t k = 0; k < last && admissible(tail_from(k)); ++k) ++n_adm;
+  const std::size_t stride = settings.tail_start >= 0 ? 1 : std::max<std::size_t>(1, (n_adm + 59) / 60);
+  for (std::size_t k = 0; k < last; k += stride) {
     if (settings.tail_start >= 0 && hi[k] <= settings.tail_start) continue;
     const Tail t = tail_from(k);
     if (!admissible(t)) break;

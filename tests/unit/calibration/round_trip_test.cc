@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "calibration/calibrate.h"
@@ -40,8 +41,16 @@ struct Truth {
   }
 };
 
+// GRAINFLOW_TEST_SEED shifts the noise seeds (to check the coverage of the stated
+// uncertainties over many realisations; the suite runs with the default).
+unsigned long seed_offset() {
+  const char* e = std::getenv("GRAINFLOW_TEST_SEED");
+  return e ? std::strtoul(e, nullptr, 10) : 0;
+}
+
 std::vector<std::string> write_runs(const std::string& dir, const Truth& truth, double kinetic_fraction,
                                     const std::string& law, unsigned long seed) {
+  seed += 1000 * seed_offset();
   const auto model = point_model(truth.point, truth.rest);
   SyntheticRun s;
   s.phi = truth.phi;

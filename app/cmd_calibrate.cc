@@ -1,0 +1,101 @@
+// grainflow calibrate: DEM runs -> parameters of the continuum model with uncertainties,
+// judged on the held-out reversal (calibration/, docs/calibration.md).
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "app/command.h"
+#include "app/scene.h"
+#include "calibration/calibrate.h"
+#include "calibration/sweep.h"
+#include "common/io.h"
+
+namespace grainflow::app {
+namespace {
+
+using namespace calibration;
+
+std::string resolve(const std::string& path, const std::string& scene_file) {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || scene_file.empty()) return path;
+  return (std::filesystem::path(scene_file).parent_path() / path).lexically_normal().string();
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+int run_calibrate_command(const std::vector<std::string>& args) {
+  const CommandLine cl = parse_command_line(args, {"quiet"});
+  Scene scene({sweep_section(), fit_section()});
+  const std::string usage = "grainflow calibrate SCENE.prm [-s Section/Key=value]... [-o DIR] [--quiet]";
+  if (cl.help || cl.print_parameters) {
+    std::cout << (cl.help ? command_help(usage,
+                                         "Calibrates the continuum model on DEM runs: either the runs of subsection "
+                                         "Sweep (embedded DEM, from `DEM scene`) or existing run directories "
+                                         "(`Runs = ...`). Writes DIR/parameters.json (read by the `table` coefficient "
+                                         "law), DIR/validation.csv, DIR/report.md and PNG plots in DIR/plots.",
+                                         scene)
+                          : scene.reference());
+    return 0;
+  }
+  if (!cl.positional.empty()) throw InputError("unexpected argument '" + cl.positional[0] + "'");
+  scene.load(cl.scene_file, cl.overrides);
+  const ParameterValues sweep = scene.section("Sweep"), fit = scene.section("Fit");
+  const FitSettings settings = fit_settings(fit, sweep);
+  const std::string dir = cl.output_dir.empty() ? "out/calibrate" : cl.output_dir;
+  make_directories(dir);
+  write_file_atomic(dir + "/parameters.prm", scene.used_parameters());
+
+  std::vector<std::string> run_dirs;
+  std::map<std::string, std::string> provenance = {{"command", "grainflow calibrate"},
+                                                   {"scene", cl.scene_file},
+                                                   {"date", utc_now()}};
+  const auto listed = sweep.texts("Runs");
+  if (!listed.empty()) {
+    for (const auto& r : listed) run_dirs.push_back(resolve(r, cl.scene_file));
+    provenance["runs"] = sweep.text("Runs");
+  } else {
+    const std::string dem_scene = resolve(sweep.text("DEM scene"), cl.scene_file);
+    if (dem_scene.empty()) throw InputError("Sweep: give either Runs = dir1, dir2, ... or a DEM scene to run");
+#ifdef GRAINFLOW_CALIBRATION_HAS_DEM
+    Scene dem_prm(dem::declare_scene_sections());
+    dem_prm.load(dem_scene, {});
+    const dem::SceneConfig base = dem::parse_scene([&](const std::string& s) { return dem_prm.section(s); });
+    run_dirs = run_sweep(base, sweep_plan(sweep), dir, !cl.flags.count("quiet"));
+    provenance["DEM scene"] = dem_scene;
+#else
+    throw InputError("this build has no embedded DEM (dem/api.h): use Sweep/Runs = ...");
+#endif
+  }
+  const std::vector<DemRun> runs = read_runs(run_dirs, settings);
+  const CalibrationResult result = calibrate_runs(runs, settings);
+  write_calibration(result, dir, provenance, fit.boolean("Plots"));
+
+  if (!cl.flags.count("quiet")) {
+    const ParametersFile& p = result.primary();
+    std::cout << "calibrated " << p.points.size() << " state(s) from " << runs.size() << " run(s) (" << settings.mode
+              << ", " << settings.stress_name << " stress):\n";
+    for (const auto& q : p.points)
+      std::cout << "  phi " << q.phi << ", gamma_dot " << q.gamma_dot << ": tau_p " << q.tau_p.value << " +- "
+                << q.tau_p.sigma << ", tau_f " << (q.tau_f.kind == "lower_bound" ? "> " : "") << q.tau_f.value << ", c1 "
+                << q.c[0].value << " +- " << q.c[0].sigma << ", c2 " << q.c[1].value << " +- " << q.c[1].sigma
+                << ", c3 " << q.c[2].value << " +- " << q.c[2].sigma << ", c4 " << q.c[3].value << " +- "
+                << q.c[3].sigma << "\n";
+    for (const auto& v : result.validations)
+      if (v.kind == "reversal")
+        std::cout << "  reversal (held out), " << v.mode << " parameters: NRMS sxy " << v.nrms_sxy << ", syy "
+                  << v.nrms_syy << ", pressure " << v.nrms_pressure << "\n";
+    std::cout << "wrote " << dir << "/parameters.json, validation.csv, report.md\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+GRAINFLOW_COMMAND("calibrate", "model parameters with uncertainties from DEM runs, validated on the reversal",
+                  run_calibrate_command)
+
+}  // namespace grainflow::app

@@ -1,0 +1,243 @@
+#include "calibration/structure_fit.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "calibration/csv_table.h"
+#include "constitutive/parameters.h"
+#include "constitutive/point_driver/point_driver.h"
+#include "constitutive/structure/structured_zr.h"
+
+namespace grainflow::calibration {
+
+using namespace constitutive;
+
+namespace {
+
+std::string real_text(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<std::string>& structure_fit_parameter_names() {
+  static const std::vector<std::string> names = {"fabric_rate",      "fabric_amplitude", "network_build",
+                                                 "network_break",    "network_exponent", "network_rest",
+                                                 "Z_ss"};
+  return names;
+}
+
+std::unique_ptr<Model> structured_model(const ParameterValues& material) {
+  ParameterValues m = material;
+  // Keys the caller did not give take their declared defaults.
+  for (const auto& e : material_section().entries)
+    if (!m.has(e.name)) m.set(e.name, e.default_value);
+  m.set("Model", "structured_zr");
+  return create_model(m);
+}
+
+StructureSeries structure_series(const Model& model, const StructureRun& run, const StructureIntegration& integration) {
+  const ProtocolSpec& p = run.protocol;
+  ShearProtocol sp;
+  sp.kind = p.kind == "steady" ? "startup" : p.kind;
+  sp.shear_rate = p.shear_rate;
+  sp.end_time = p.end_time - p.t0;
+  sp.switch_time = std::isfinite(p.switch_time) ? p.switch_time - p.t0 : sp.end_time;
+  const auto path = make_shear_path(sp);
+  double dt = sp.end_time;
+  for (std::size_t i = 1; i < run.t.size(); ++i)
+    if (run.t[i] > run.t[i - 1]) dt = std::min(dt, run.t[i] - run.t[i - 1]);
+  IntegrationSettings settings;
+  settings.method = integration.method;
+  settings.time_step = std::min(integration.time_step, dt);
+  settings.tolerance = integration.tolerance;
+  const PointRun pr = run_point(model, *path, InitialState::rest, run.phi, settings, dt);
+  const auto& s = pr.samples;
+  // The samples on both sides of the switch share t: split there (as model_series does).
+  std::size_t cut = s.size();
+  for (std::size_t i = 1; i + 1 < s.size(); ++i)
+    if (s[i].t == s[i + 1].t && s[i].t > 0) {
+      cut = i + 1;
+      break;
+    }
+  const std::size_t first = (s.size() > 1 && s[1].t == 0) ? 1 : 0;
+  const int n_state = model.state_size();
+  auto interpolate = [&](std::size_t a, std::size_t b, double tt, Vec6& sigma, State& y) {
+    if (tt <= s[a].t) {
+      sigma = to_voigt(s[a].sigma), y = s[a].y;
+      return;
+    }
+    if (tt >= s[b - 1].t) {
+      sigma = to_voigt(s[b - 1].sigma), y = s[b - 1].y;
+      return;
+    }
+    std::size_t lo = a, hi = b - 1;
+    while (hi - lo > 1) {
+      const std::size_t mid = (lo + hi) / 2;
+      (s[mid].t <= tt ? lo : hi) = mid;
+    }
+    const double w = (tt - s[lo].t) / (s[hi].t - s[lo].t);
+    sigma = (1 - w) * to_voigt(s[lo].sigma) + w * to_voigt(s[hi].sigma);
+    y = (1 - w) * s[lo].y + w * s[hi].y;
+  };
+  StructureSeries out;
+  out.stress.resize(run.t.size());
+  out.zeta.resize(run.t.size());
+  out.fabric.resize(run.t.size());
+  State y(n_state);
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    const double tt = run.t[i] - p.t0;
+    if (i >= run.switch_index && cut < s.size())
+      interpolate(cut, s.size(), tt, out.stress[i], y);
+    else
+      interpolate(first, std::min(cut, s.size()), tt, out.stress[i], y);
+    out.zeta[i] = y[StructuredZR::kZeta];
+    out.fabric[i] = y.segment<6>(StructuredZR::kFabric);
+  }
+  return out;
+}
+
+namespace {
+
+struct Bounds {
+  double lower, upper, typical;
+};
+
+Bounds bounds_of(const std::string& name) {
+  if (name == "fabric_rate") return {0.05, 500, 10};
+  if (name == "fabric_amplitude") return {1e-4, 10, 0.1};
+  if (name == "network_build") return {1e-3, 100, 1};
+  if (name == "network_break") return {0, 1000, 10};
+  if (name == "network_exponent") return {0, 8, 1};
+  if (name == "network_rest") return {0, 2, 1};
+  if (name == "Z_ss") return {0.1, 12, 5};
+  throw InputError("structure fit: unknown parameter '" + name + "'; known: fabric_rate, fabric_amplitude, "
+                   "network_build, network_break, network_exponent, network_rest, Z_ss");
+}
+
+// Residuals of one run, appended to r: stress xx yy zz xy, Z, fabric xx yy xy (where given).
+void append_residuals(const StructureRun& run, const StructureSeries& m, double Z_ss, const StructureFitSettings& s,
+                      std::vector<double>& r, double* ss, double* zs, double* fs) {
+  double a2 = 0, b2 = 0, c2 = 0;
+  long na = 0, nb = 0, nc = 0;
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    for (int k : {0, 1, 2, 3}) {
+      const double v = (m.stress[i][k] - run.stress[i][k]) / s.stress_noise;
+      r.push_back(v), a2 += v * v, ++na;
+    }
+    if (!run.Z.empty()) {
+      const double v = (Z_ss * m.zeta[i] - run.Z[i]) / s.Z_noise;
+      r.push_back(v), b2 += v * v, ++nb;
+    }
+    if (!run.fabric.empty())
+      for (int k : {0, 1, 3}) {
+        const double v = (m.fabric[i][k] - run.fabric[i][k]) / s.fabric_noise;
+        r.push_back(v), c2 += v * v, ++nc;
+      }
+  }
+  *ss = na ? std::sqrt(a2 / na) : NAN;
+  *zs = nb ? std::sqrt(b2 / nb) : NAN;
+  *fs = nc ? std::sqrt(c2 / nc) : NAN;
+}
+
+}  // namespace
+
+StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const StructureFitSettings& settings) {
+  if (runs.empty()) throw InputError("structure fit: no runs");
+  if (!(settings.stress_noise > 0 && settings.Z_noise > 0 && settings.fabric_noise > 0))
+    throw InputError("structure fit: noise levels must be positive");
+  for (const auto& run : runs)
+    if (run.stress.size() != run.t.size() || (!run.Z.empty() && run.Z.size() != run.t.size()) ||
+        (!run.fabric.empty() && run.fabric.size() != run.t.size()))
+      throw InputError("structure fit: run '" + run.label + "' has series of different lengths");
+
+  ParameterValues base = settings.material;
+  for (const auto& e : material_section().entries)
+    if (!base.has(e.name)) base.set(e.name, e.default_value);
+  base.set("Model", "structured_zr");
+
+  const int n = int(settings.free.size());
+  LeastSquaresProblem q;
+  q.lower.resize(n), q.upper.resize(n), q.typical.resize(n);
+  Eigen::VectorXd p0(n);
+  for (int j = 0; j < n; ++j) {
+    const Bounds b = bounds_of(settings.free[j]);
+    q.lower[j] = b.lower, q.upper[j] = b.upper, q.typical[j] = b.typical;
+    p0[j] = settings.free[j] == "Z_ss" ? settings.Z_ss : base.real(settings.free[j]);
+    p0[j] = std::min(std::max(p0[j], b.lower), b.upper);
+  }
+  auto apply = [&](const Eigen::VectorXd& p, ParameterValues& m, double& Z_ss) {
+    m = base;
+    Z_ss = settings.Z_ss;
+    for (int j = 0; j < n; ++j) {
+      if (settings.free[j] == "Z_ss")
+        Z_ss = p[j];
+      else
+        m.set(settings.free[j], real_text(p[j]));
+    }
+  };
+  std::vector<double> srms(runs.size()), zrms(runs.size()), frms(runs.size());
+  q.residuals = [&](const Eigen::VectorXd& p) {
+    ParameterValues m;
+    double Z_ss;
+    apply(p, m, Z_ss);
+    const auto model = create_model(m);
+    std::vector<double> r;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      StructureSeries series;
+      try {
+        series = structure_series(*model, runs[k], settings.integration);
+      } catch (const NumericalError&) {
+        // A trial point where the model fails is a bad point, not an error of the fit.
+        series.stress.assign(runs[k].t.size(), Vec6::Constant(1e6 * settings.stress_noise));
+        series.zeta.assign(runs[k].t.size(), 1e6);
+        series.fabric.assign(runs[k].t.size(), Vec6::Constant(1e6));
+      }
+      append_residuals(runs[k], series, Z_ss, settings, r, &srms[k], &zrms[k], &frms[k]);
+    }
+    return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
+  };
+
+  StructureFitResult out;
+  out.least_squares = solve_least_squares(q, p0, settings.options);
+  out.names = settings.free;
+  out.value = out.least_squares.p;
+  out.sigma = out.least_squares.sigma;
+  apply(out.value, out.material, out.Z_ss);
+  q.residuals(out.value);  // fills the per-run RMS at the solution
+  out.stress_rms = srms, out.Z_rms = zrms, out.fabric_rms = frms;
+  return out;
+}
+
+StructureRun structure_run_of(const DemRun& run, StressPart part) {
+  StructureRun r;
+  r.label = run.label();
+  r.protocol = protocol_of(run);
+  r.phi = run.summary.volume_fraction;
+  r.t = run.stress.t;
+  r.switch_index = run.protocol.switch_index;
+  for (std::size_t i = 0; i < run.stress.size(); ++i) r.stress.push_back(run.stress.stress(i, part));
+  r.Z = run.stress.Z;
+  const CsvTable table = CsvTable::read(run.dir + "/stress.csv");
+  if (table.has("Axx") && table.has("Ayy") && table.has("Axy")) {
+    const auto& xx = table.column("Axx");
+    const auto& yy = table.column("Ayy");
+    const auto& xy = table.column("Axy");
+    const bool has_zz = table.has("Azz");
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+      const double zz = has_zz ? table.column("Azz")[i] : 0.0;
+      const double tr = (xx[i] + yy[i] + zz) / 3.0;
+      Vec6 a;
+      a << xx[i] - tr, yy[i] - tr, zz - tr, xy[i], table.has("Axz") ? table.column("Axz")[i] : 0.0,
+          table.has("Ayz") ? table.column("Ayz")[i] : 0.0;
+      r.fabric.push_back(a);
+    }
+    if (r.fabric.size() != r.t.size()) r.fabric.clear();
+  }
+  return r;
+}
+
+}  // namespace grainflow::calibration

@@ -1,0 +1,88 @@
+// Calibration of the structured_zr law (constitutive/structure/structured_zr.h): its
+// structure parameters are fitted by bounded least squares to DEM series of stress,
+// coordination number Z and fabric deviator together, on start-up (from an unjammed
+// packing), steady shear and cessation, with the coefficient law (c1..c4, tau_p, tau_f)
+// held at its ZR calibration. Because Z and the fabric are in the objective, zeta = Z/Z_ss
+// and the fabric deviator a are calibrated against what the DEM measures, not free knobs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calibration/dem_run.h"
+#include "calibration/least_squares.h"
+#include "calibration/model_series.h"
+#include "constitutive/model.h"
+
+namespace grainflow::calibration {
+
+/// One run in the objective: what the DEM measured at times t (fabric, Z may be empty).
+struct StructureRun {
+  std::string label;
+  ProtocolSpec protocol;  // steady = start-up from rest at t0, reversal, cessation
+  double phi = 0.6;
+  std::vector<double> t;
+  std::size_t switch_index = 0;  // first sample after the switch (t.size() if none)
+  std::vector<Vec6> stress;      // Cauchy stress, tension positive (Voigt)
+  std::vector<double> Z;         // coordination number
+  std::vector<Vec6> fabric;      // fabric deviator A - tr(A)/3 I (Voigt)
+};
+
+/// The model along a run's protocol at the run's times: stress, zeta and fabric.
+struct StructureSeries {
+  std::vector<Vec6> stress;
+  std::vector<double> zeta;
+  std::vector<Vec6> fabric;
+};
+
+/// How the point driver integrates the model inside the fit (deterministic fixed steps by
+/// default, so that the finite-difference Jacobian of the fit is smooth).
+struct StructureIntegration {
+  std::string method = "implicit";
+  double time_step = 0.02;
+  double tolerance = 1e-9;
+};
+
+StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,
+                                 const StructureIntegration& integration = {});
+
+/// Names of the parameters the fit can free: the six structured_zr keys (fabric_rate,
+/// fabric_amplitude, network_build, network_break, network_exponent, network_rest) and Z_ss.
+const std::vector<std::string>& structure_fit_parameter_names();
+
+struct StructureFitSettings {
+  /// Subsection Material with the coefficient law and starting values of the structure keys
+  /// (Model is forced to structured_zr).
+  ParameterValues material{"Material"};
+  double Z_ss = 6.0;                  // starting value of the steady coordination number
+  std::vector<std::string> free = {"fabric_rate", "fabric_amplitude", "network_build", "network_break", "Z_ss"};
+  /// Noise levels (one standard deviation) of each measured quantity: residuals are divided
+  /// by them, so the covariance of the fit is in the units of the parameters.
+  double stress_noise = 1.0;
+  double Z_noise = 1.0;
+  double fabric_noise = 1.0;
+  StructureIntegration integration;
+  LeastSquaresOptions options;
+};
+
+struct StructureFitResult {
+  std::vector<std::string> names;  // = settings.free
+  Eigen::VectorXd value, sigma;    // estimates and one-sigma uncertainties
+  ParameterValues material{"Material"};  // the fitted Material section (Model = structured_zr)
+  double Z_ss = NAN;
+  LeastSquaresResult least_squares;
+  /// Per run: RMS of the weighted residuals of stress, Z and fabric (about 1 when the model
+  /// fits to the stated noise).
+  std::vector<double> stress_rms, Z_rms, fabric_rms;
+};
+
+/// The structured_zr model of `material` (Model forced to structured_zr).
+std::unique_ptr<constitutive::Model> structured_model(const ParameterValues& material);
+
+StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const StructureFitSettings& settings);
+
+/// A DEM run as a StructureRun: stress (contact or total) from stress.csv, Z, and the fabric
+/// deviator from the columns Axx, Ayy, Azz, Axy (Axz, Ayz when present, else 0) if written.
+StructureRun structure_run_of(const DemRun& run, StressPart part);
+
+}  // namespace grainflow::calibration

@@ -1,0 +1,143 @@
+#include "calibration/sweep.h"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "common/io.h"
+
+namespace grainflow::calibration {
+
+SweepPlan sweep_plan(const ParameterValues& s) {
+  SweepPlan p;
+  p.volume_fractions = s.reals("Volume fractions");
+  p.shear_rates = s.reals("Shear rates");
+  p.protocols = s.texts("Protocols");
+  p.seeds = int(s.integer("Seeds"));
+  p.jobs = int(s.integer("Jobs"));
+  p.switch_time = s.real("Switch time");
+  p.end_time = s.real("End time");
+  for (const auto& k : p.protocols)
+    if (k != "steady" && k != "cessation" && k != "reversal" && k != "startup")
+      throw InputError("Sweep/Protocols: '" + k + "' is not steady, startup, cessation or reversal");
+  if (p.shear_rates.empty()) throw InputError("Sweep/Shear rates: empty (give at least one rate, or Runs = ...)");
+  if (p.protocols.empty()) throw InputError("Sweep/Protocols: empty");
+  return p;
+}
+
+#ifdef GRAINFLOW_CALIBRATION_HAS_DEM
+
+namespace {
+
+std::string key_of(const dem::SceneConfig& c) {
+  std::ostringstream k;
+  k << std::setprecision(17) << "N " << c.particles.number << " a " << c.particles.radius << " m " << c.particles.mass
+    << " poly " << c.particles.polydispersity << " phi " << c.particles.volume_fraction << "\nlaw " << c.contact.law
+    << " kn " << c.contact.normal_stiffness << " e " << c.contact.restitution << " kt " << c.contact.tangential_ratio
+    << " mu " << c.contact.friction << "\nprotocol " << c.shear.protocol << " rate " << c.shear.shear_rate << " switch "
+    << c.shear.switch_time << " end " << c.shear.end_time << "\ndt " << c.run.time_step << " seed " << c.run.seed
+    << " sample " << c.run.sample_interval << " window " << c.run.average_start << " " << c.run.average_end << "\n";
+  return k.str();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan& plan, const std::string& dir,
+                                   bool progress) {
+  struct Job {
+    dem::SceneConfig scene;
+    std::string dir, key;
+  };
+  std::vector<Job> jobs;
+  const std::vector<double> phis = plan.volume_fractions.empty() ? std::vector<double>{base.particles.volume_fraction}
+                                                                 : plan.volume_fractions;
+  for (double phi : phis)
+    for (double g : plan.shear_rates)
+      for (const auto& proto : plan.protocols)
+        for (int s = 0; s < plan.seeds; ++s) {
+          Job j;
+          j.scene = base;
+          j.scene.particles.volume_fraction = phi;
+          j.scene.shear.protocol = proto == "startup" ? "steady" : proto;
+          j.scene.shear.shear_rate = g;
+          if (plan.switch_time > 0) j.scene.shear.switch_time = plan.switch_time;
+          if (plan.end_time > 0) j.scene.shear.end_time = plan.end_time;
+          j.scene.run.seed = base.run.seed + s;
+          j.scene.run.threads = 1;
+          // The steady window of a switching run is before the switch.
+          if (proto != "steady" && proto != "startup") {
+            j.scene.run.average_start = 0.5 * j.scene.shear.switch_time;
+            j.scene.run.average_end = j.scene.shear.switch_time;
+          }
+          dem::validate(j.scene);
+          std::ostringstream name;
+          name << "phi" << phi << "_g" << g << "_" << j.scene.shear.protocol << "_s" << j.scene.run.seed;
+          j.dir = dir + "/runs/" + name.str();
+          j.key = key_of(j.scene);
+          jobs.push_back(j);
+        }
+  std::vector<std::string> dirs;
+  for (const auto& j : jobs) dirs.push_back(j.dir);
+  std::vector<const Job*> todo;
+  for (const auto& j : jobs) {
+    const bool done = std::filesystem::exists(j.dir + "/summary.json") && read_text(j.dir + "/run.key") == j.key;
+    if (done) {
+      if (progress) std::cerr << "sweep: reusing " << j.dir << "\n";
+    } else {
+      todo.push_back(&j);
+    }
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::string error;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next++;
+      if (i >= todo.size()) return;
+      const Job& j = *todo[i];
+      try {
+        make_directories(j.dir);
+        std::filesystem::remove(j.dir + "/summary.json");
+        write_file_atomic(j.dir + "/run.key", j.key);
+        dem::RunOptions o;
+        o.resume = true;
+        o.progress = false;
+        o.quiet = true;
+        const double t0 = wall_seconds();
+        dem::run(j.scene, j.dir, o);
+        if (progress) {
+          std::lock_guard<std::mutex> lock(mu);
+          std::cerr << "sweep: " << j.dir << " done in " << std::fixed << std::setprecision(1) << wall_seconds() - t0
+                    << " s (" << i + 1 << "/" << todo.size() << ")\n";
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (error.empty()) error = j.dir + ": " + e.what();
+        next = todo.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int n = std::max(1, std::min<int>(plan.jobs, int(todo.size())));
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!error.empty()) throw InputError("DEM sweep failed: " + error);
+  return dirs;
+}
+
+#endif
+
+}  // namespace grainflow::calibration
