@@ -14,6 +14,12 @@ SectionSpec material_section() {
                        CoefficientLawRegistry::instance().names("|"), "how tau_p, tau_f, c1..c4 depend on phi, gamma_eq"});
   s.entries.push_back({"Volume fraction", "0.6", K::Double, 0, 0.74048, "", "initial solid volume fraction phi [-]"});
   for (const auto& p : CoefficientLawRegistry::instance().all_parameters()) s.entries.push_back(p);
+  // Models' own keys (e.g. structured_zr), skipping keys a coefficient law already declares.
+  for (const auto& p : ModelRegistry::instance().all_parameters()) {
+    bool seen = false;
+    for (const auto& q : s.entries) seen = seen || q.name == p.name;
+    if (!seen) s.entries.push_back(p);
+  }
   return s;
 }
 

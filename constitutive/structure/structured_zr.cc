@@ -1,0 +1,195 @@
+#include "constitutive/structure/structured_zr.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "constitutive/jaumann.h"
+#include "constitutive/zhang_rauenzahn.h"
+
+namespace grainflow::constitutive {
+
+namespace {
+
+Mat3 deviator(const Mat3& A) { return A - A.trace() / 3.0 * Mat3::Identity(); }
+
+/// d(a:B)/d(a in Voigt) for symmetric B: off-diagonal components count twice.
+Eigen::Matrix<double, 1, 6> contraction_gradient(const Mat3& B) {
+  Eigen::Matrix<double, 1, 6> g;
+  g << B(0, 0), B(1, 1), B(2, 2), 2 * B(0, 1), 2 * B(0, 2), 2 * B(1, 2);
+  return g;
+}
+
+double positive_power(double z, double n) { return std::pow(std::max(z, 0.0), n); }
+double positive_power_derivative(double z, double n) {
+  if (n == 0) return 0;
+  return z > 0 ? n * std::pow(z, n - 1) : (n == 1 ? 1.0 : 0.0);
+}
+
+}  // namespace
+
+StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureParameters& p)
+    : law_(std::move(law)), p_(p) {
+  if (!(p_.beta > 0)) throw InputError("Material/fabric_rate must be positive");
+  if (!(p_.a_s > 0)) throw InputError("Material/fabric_amplitude must be positive");
+  if (!(p_.k_build > 0)) throw InputError("Material/network_build must be positive");
+  if (!(p_.k_break >= 0)) throw InputError("Material/network_break must be non-negative");
+  if (!(p_.n_zeta >= 0)) throw InputError("Material/network_exponent must be non-negative");
+  if (!(p_.zeta_rest >= 0)) throw InputError("Material/network_rest must be non-negative");
+  // Steady fabric in simple shear u_x = g y (see docs/structure.md): with a = [[q1, q],[q, -q1]]
+  // in the shear plane, 0 = g q - beta g q1 and 0 = -g q1 - beta g (q + a_s/2), so
+  // q = -a_s beta^2 / (2 (1 + beta^2)) and a:D' = q g: m = -q.
+  m_ = p_.a_s * p_.beta * p_.beta / (2.0 * (1.0 + p_.beta * p_.beta));
+}
+
+std::vector<std::string> StructuredZR::state_names() const {
+  return {"sp_xx", "sp_yy", "sp_zz", "sp_xy", "sp_xz", "sp_yz", "phi",
+          "zeta",  "a_xx",  "a_yy",  "a_zz",  "a_xy",  "a_xz",  "a_yz"};
+}
+
+State StructuredZR::rest_state(double phi) const {
+  State y = State::Zero(state_size());
+  y[kPhi] = phi;
+  y[kZeta] = p_.zeta_rest;
+  return y;
+}
+
+double StructuredZR::misfit(const State& y, const Mat3& L) const {
+  const Kinematics k(L);
+  const Mat3 a = from_voigt(y.segment<6>(kFabric));
+  return k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / m_;
+}
+
+Mat3 StructuredZR::production(double phi, const Kinematics& k, const Coefficients& c) const {
+  (void)phi;
+  return c.c1 * Mat3::Identity() + (c.c2 - c.c4 * c.inv_tau()) * k.D + c.c3 * k.D * k.D;
+}
+
+Mat3 StructuredZR::c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const {
+  // The split sigma = sp + c4 D keeps sigma continuous in time only with -(dc4/dt) D in the
+  // sp equation (as in the ZR law); it belongs to the viscous part, not to the network.
+  double c4dot = 0;
+  if (k.gamma_eq > 0 && Ldot.squaredNorm() > 0) {
+    const Mat3 Ddot = 0.5 * (Ldot + Ldot.transpose());
+    c4dot += law_->d_dgamma(phi, k.gamma_eq).c4 * 2.0 * (k.D.array() * Ddot.array()).sum() / k.gamma_eq;
+  }
+  if (law_->depends_on_phi()) c4dot += law_->d_dphi(phi, k.gamma_eq).c4 * (-phi * k.D.trace());
+  return -c4dot * k.D;
+}
+
+Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
+  const Kinematics k(L);
+  return from_voigt(y.head<6>()) + law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+}
+
+void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
+  const Kinematics k(L);
+  const double phi = y[kPhi], zeta = y[kZeta], g = k.gamma_eq;
+  const Coefficients c = law_->evaluate(phi, g);
+  const Mat3 S = from_voigt(y.head<6>());
+  const Mat3 a = from_voigt(y.segment<6>(kFabric));
+  const Mat3 Dd = deviator(k.D);
+  const double e = g + (a.array() * Dd.array()).sum() / m_;
+  ydot.resize(state_size());
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
+                            positive_power(zeta, p_.n_zeta) * production(phi, k, c) + c4_rate_term(phi, k, Ldot));
+  ydot[kPhi] = -phi * k.D.trace();
+  ydot[kZeta] = p_.k_build * g * (1.0 - zeta) - p_.k_break * zeta * e;
+  ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
+}
+
+void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
+  if (law_->depends_on_phi()) {
+    Model::rate_jacobian(y, L, Ldot, J);
+    return;
+  }
+  const Kinematics k(L);
+  const double phi = y[kPhi], zeta = y[kZeta], g = k.gamma_eq;
+  const Coefficients c = law_->evaluate(phi, g);
+  const Mat3 a = from_voigt(y.segment<6>(kFabric));
+  const Mat3 Dd = deviator(k.D);
+  const double e = g + (a.array() * Dd.array()).sum() / m_;
+  const Eigen::Matrix<double, 1, 6> de_da = contraction_gradient(Dd) / m_;
+  const Vec6 S = y.head<6>();
+  J = Eigen::MatrixXd::Zero(state_size(), state_size());
+  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + p_.k_break * e);
+  J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c));
+  J.block<6, 6>(0, kFabric) = -p_.k_break * S * de_da;
+  J(kPhi, kPhi) = -k.D.trace();
+  J(kZeta, kZeta) = -p_.k_build * g - p_.k_break * e;
+  J.block<1, 6>(kZeta, kFabric) = -p_.k_break * zeta * de_da;
+  J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
+}
+
+Mat3 StructuredZR::steady_fabric(const Mat3& L) const {
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return Mat3::Zero();
+  const Eigen::Matrix<double, 6, 6> A = corotational_relaxation_operator(k.W, p_.beta * k.gamma_eq);
+  return from_voigt(A.fullPivLu().solve(to_voigt(p_.beta * p_.a_s * deviator(k.D))));
+}
+
+State StructuredZR::steady_state(const Mat3& L, double phi) const {
+  const Kinematics k(L);
+  const Coefficients c = law_->evaluate(phi, k.gamma_eq);
+  State y = rest_state(phi);
+  double zeta = p_.zeta_rest, e = 0;
+  if (k.gamma_eq > 0) {
+    const Mat3 a = steady_fabric(L);
+    y.segment<6>(kFabric) = to_voigt(a);
+    e = misfit(y, L);
+    zeta = p_.k_build * k.gamma_eq / (p_.k_build * k.gamma_eq + p_.k_break * e);
+  }
+  y[kZeta] = zeta;
+  const double r = c.inv_tau() + p_.k_break * e;
+  if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
+  const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
+  y.head<6>() = A6.fullPivLu().solve(-to_voigt(positive_power(zeta, p_.n_zeta) * production(phi, k, c)));
+  return y;
+}
+
+void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {
+  // sigma jumps by c4(before) (D+ - D-) as in the ZR law; zeta and a are continuous.
+  const Kinematics kb(L_before), ka(L_after);
+  const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
+  const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
+  if (c4b != c4a) y.head<6>() += (c4b - c4a) * to_voigt(ka.D);
+}
+
+StructureParameters structure_parameters(const ParameterValues& v) {
+  StructureParameters p;
+  p.beta = v.real("fabric_rate");
+  p.a_s = v.real("fabric_amplitude");
+  p.k_build = v.real("network_build");
+  p.k_break = v.real("network_break");
+  p.n_zeta = v.real("network_exponent");
+  p.zeta_rest = v.real("network_rest");
+  return p;
+}
+
+namespace {
+std::vector<ParameterSpec> structure_parameter_specs() {
+  using K = PatternKind;
+  return {
+      {"fabric_rate", "20", K::Double, 0, 1e300, "",
+       "structured_zr: beta, relaxation of the fabric deviator per unit strain [-]"},
+      {"fabric_amplitude", "0.1", K::Double, 0, 1e300, "",
+       "structured_zr: a_s, steady fabric deviator ~ -a_s dev(D)/gamma_eq [-]"},
+      {"network_build", "2", K::Double, 0, 1e300, "",
+       "structured_zr: k_b, creation of contacts per unit strain, dzeta/dt = k_b g (1 - zeta) - ... [-]"},
+      {"network_break", "5", K::Double, 0, 1e300, "",
+       "structured_zr: k_d, destruction of contacts and of their stress per unit strain and misfit [-]"},
+      {"network_exponent", "1", K::Double, 0, 8, "",
+       "structured_zr: n, stress production scales as zeta^n [-]"},
+      {"network_rest", "1", K::Double, 0, 1e300, "",
+       "structured_zr: zeta of the rest state = Z(0)/Z_ss of the start-up packing [-]"},
+  };
+}
+}  // namespace
+
+GRAINFLOW_REGISTER(Model, "structured_zr",
+                   "ZR law with network density and fabric as internal state (docs/structure.md)",
+                   structure_parameter_specs(), [](const ParameterValues& v) {
+                     return std::unique_ptr<Model>(
+                         new StructuredZR(create_coefficient_law(v), structure_parameters(v)));
+                   })
+
+}  // namespace grainflow::constitutive

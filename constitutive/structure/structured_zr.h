@@ -1,0 +1,80 @@
+// `structured_zr`: the Zhang-Rauenzahn law (MODEL.md section 2) with the contact network as
+// internal state (issue #7; derivation and limits in docs/structure.md).
+//
+// State: y[0..5] structural stress sigma_p, y[6] phi, y[7] network density zeta = Z / Z_ss
+// (Z_ss the coordination number of steady simple shear), y[8..13] fabric deviator
+// a = A - tr(A)/3 I (Voigt xx yy zz xy xz yz; traceless is preserved by the evolution).
+//
+// With D' = dev D, g = gamma_eq = sqrt(2 D:D), r = 1/tau(phi, g), c_i = c_i(phi, g):
+//
+//   fabric   D_J a/Dt     = -beta (g a + a_s D')                      (Jaumann, relaxes to -a_s D'/g)
+//   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
+//   network  dzeta/dt     = k_b g (1 - zeta) - k_d zeta e
+//   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - (dc4/dt) D
+//            sigma        = sp + c4 D,       dphi/dt = -phi tr D
+//
+// e = g (1 - s) with s = -a:D'/(m g) the alignment of the fabric with the compression axes,
+// normalised so that s = 1 in steady simple shear at any rate (there a:D' = -m g exactly).
+// Steady simple shear therefore has zeta = 1, e = 0 and gives the ZR stress. After a
+// reversal s = -1: e = 2g destroys contacts (rate 2 k_d g) and the stress they carry, until
+// the fabric has turned (strain ~ 1/beta); the network rebuilds over a strain ~ 1/k_b.
+// At rest (D = 0) a, zeta and e are frozen and the stress follows the law at gamma_min.
+// Every term is built from D, W and the state only, so the law is objective.
+#pragma once
+
+#include <memory>
+
+#include "constitutive/coefficient_law.h"
+#include "constitutive/model.h"
+
+namespace grainflow::constitutive {
+
+struct StructureParameters {
+  double beta = 20.0;      // fabric rate per unit strain [-]
+  double a_s = 0.1;        // fabric amplitude: steady a ~ -a_s D'/g [-]
+  double k_build = 2.0;    // network creation per unit strain [-]
+  double k_break = 5.0;    // network destruction per unit strain and unit misfit [-]
+  double n_zeta = 1.0;     // production scales as zeta^n [-]
+  double zeta_rest = 1.0;  // network density of the rest state (start-up packing) [-]
+};
+
+class StructuredZR final : public Model {
+ public:
+  static constexpr int kZeta = 7;
+  static constexpr int kFabric = 8;
+
+  StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureParameters& p);
+
+  std::string name() const override { return "structured_zr"; }
+  int state_size() const override { return 14; }
+  std::vector<std::string> state_names() const override;
+  State rest_state(double phi) const override;
+  State steady_state(const Mat3& L, double phi) const override;
+  Mat3 stress(const State& y, const Mat3& L) const override;
+  void rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const override;
+  void rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const override;
+  void jump(State& y, const Mat3& L_before, const Mat3& L_after) const override;
+
+  const CoefficientLaw& law() const { return *law_; }
+  const StructureParameters& parameters() const { return p_; }
+  /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
+  double alignment_scale() const { return m_; }
+  /// The misfit e = g + a:D'/m at state y under L (0 in steady simple shear and at rest).
+  double misfit(const State& y, const Mat3& L) const;
+  /// The steady fabric under L (zero at rest).
+  Mat3 steady_fabric(const Mat3& L) const;
+
+ private:
+  /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
+  Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
+  Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
+  std::unique_ptr<CoefficientLaw> law_;
+  StructureParameters p_;
+  double m_;
+};
+
+/// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,
+/// network_build, network_break, network_exponent, network_rest).
+StructureParameters structure_parameters(const ParameterValues& material);
+
+}  // namespace grainflow::constitutive
