@@ -27,8 +27,8 @@ namespace {
 // After a jump of the wall speed (or a cut step) steps grow by this factor up to Time step:
 // the solution just after a jump varies on the time since the jump (a viscous layer growing
 // like sqrt(t - t_jump)), so steps proportional to that time keep the error of the layer
-// small; 1.25 is well inside the BDF2 ratio limit.
-constexpr double kStepGrowth = 1.25;
+// small; 2 is inside the BDF2 ratio limit 1 + sqrt(2).
+constexpr double kStepGrowth = 2.0;
 }  // namespace
 
 std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {

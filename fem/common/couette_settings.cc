@@ -48,7 +48,7 @@ std::vector<SectionSpec> couette_sections() {
         "`Adaptive cycles` Kelly cycles on the steady profile (resolves a shear band)"},
        {"Grading", "10", K::Double, 1, 1e6, "", "graded mesh: largest / smallest cell [-]"},
        {"Adaptive cycles", "3", K::Integer, 0, 20, "", "adaptive mesh: refinement cycles (30 % of cells each)"},
-       {"Switch substeps", "10", K::Integer, 0, 40, "",
+       {"Switch substeps", "20", K::Integer, 0, 40, "",
         "after a jump of the wall speed the first step is Time step / 2^n, then steps double"}}};
   SectionSpec output{
       "Output",

@@ -47,7 +47,7 @@ struct DiscretizationSettings {
   Refinement refinement = Refinement::uniform;
   double grading = 10.0;      // graded: largest / smallest cell
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
-  int switch_substeps = 10;   // first step after a jump is time_step / 2^switch_substeps
+  int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
 };
 
 struct OutputSettings {
