@@ -338,7 +338,14 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
       m << "- mean NRMS of sigma_xy on the reversal, " << mode << " parameters: " << f(mean, 3) << "\n";
       if (mean < best) best = mean, best_mode = mode;
     }
-    if (by_mode.size() > 1) m << "- the **" << best_mode << "** parameters predict the reversal better.\n";
+    if (by_mode.size() > 1) {
+      double worst = 0;
+      for (const auto& [mode, acc] : by_mode) worst = std::max(worst, acc.first / acc.second);
+      if (worst - best < 0.01 * best)
+        m << "- the two modes predict the reversal equally well (NRMS within 1 %).\n";
+      else
+        m << "- the **" << best_mode << "** parameters predict the reversal better.\n";
+    }
     for (const auto& v : r.validations) {
       if (v.kind != "reversal") continue;
       m << "- " << v.mode << ", gamma_dot = " << f(v.gamma_dot) << ": DEM sigma_xy drops by "

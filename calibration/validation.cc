@@ -7,6 +7,20 @@
 
 namespace grainflow::calibration {
 
+/// Centered running mean of x over `width` samples, not mixing samples across index k0.
+std::vector<double> running_mean(const std::vector<double>& x, std::size_t k0, int width) {
+  std::vector<double> out(x.size());
+  const long h = width / 2, n = long(x.size());
+  for (long i = 0; i < n; ++i) {
+    const long lo = i < long(k0) ? 0 : long(k0), hi = i < long(k0) ? long(k0) : n;
+    double s = 0;
+    int c = 0;
+    for (long j = std::max(lo, i - h); j < std::min(hi, i + h + 1); ++j) s += x[j], ++c;
+    out[i] = s / c;
+  }
+  return out;
+}
+
 ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector<double>& sxy,
                                  const std::vector<double>& p, std::size_t k0, double ts, double g,
                                  const std::string& kind) {
@@ -37,10 +51,12 @@ ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector
     for (std::size_t i = n - tail; i < n; ++i) e += sxy[i] / tail;
     m.residual_fraction = e / m.steady_sxy;
   }
+  // Lowest pressure after the switch, of a 5-sample running mean (noise would bias a raw minimum).
+  const std::vector<double> ps = running_mean(p, k0, 5);
   std::size_t imin = k0;
   for (std::size_t i = k0; i < n; ++i)
-    if (p[i] < p[imin]) imin = i;
-  m.pressure_min_fraction = p[imin] / m.steady_pressure;
+    if (ps[i] < ps[imin]) imin = i;
+  m.pressure_min_fraction = ps[imin] / m.steady_pressure;
   m.pressure_min_strain = std::abs(g) * (t[imin] - ts);
   return m;
 }
@@ -90,10 +106,11 @@ Validation validate(const DemRun& run, const constitutive::Model& model, StressP
     for (std::size_t i = 0; i < k0; ++i)
       if (s.t[i] >= ts - 0.05 * (ts - s.t.front())) z += s.Z[i], ++c;
     v.Z_steady = c ? z / c : s.Z[k0 - 1];
+    const std::vector<double> zs = running_mean(s.Z, k0, 5);
     std::size_t imin = k0;
     for (std::size_t i = k0; i < n; ++i)
-      if (s.Z[i] < s.Z[imin]) imin = i;
-    v.Z_min_fraction = s.Z[imin] / v.Z_steady;
+      if (zs[i] < zs[imin]) imin = i;
+    v.Z_min_fraction = zs[imin] / v.Z_steady;
     v.Z_min_strain = std::abs(g) * (s.t[imin] - ts);
   }
   return v;

@@ -19,13 +19,15 @@ struct ProtocolMetrics {
   double jump_fraction = NAN;    // jump / steady
   double zero_crossing_strain = NAN;  // reversal: |g| (t0 - t_s) at the first sign change
   double residual_fraction = NAN;     // cessation: mean of the last 10 % / steady
-  double pressure_min_fraction = NAN; // min pressure after the switch / steady pressure
+  double pressure_min_fraction = NAN; // min (5-sample running mean) pressure after the switch / steady
   double pressure_min_strain = NAN;   // |g| (t - t_s) where the pressure is lowest
 };
 
 ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector<double>& sxy,
                                  const std::vector<double>& pressure, std::size_t k0, double t_switch, double g,
                                  const std::string& kind);
+
+std::vector<double> running_mean(const std::vector<double>& x, std::size_t k0, int width);
 
 struct Validation {
   std::string run, mode, kind;   // run dir, which parameters (steady | transient), protocol
