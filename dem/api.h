@@ -55,6 +55,7 @@ struct RunConfig {
   double average_start = -1.0;       // steady window [start, end]; < 0 = auto (docs/dem.md)
   double average_end = -1.0;
   double skin = 0.3;  // Verlet skin in units of the mean diameter
+  double initial_fluctuation = -1.0;  // rms of the random velocity part; < 0 = auto (0.1 |gamma_dot| d)
   int threads = 1;
 };
 
@@ -112,8 +113,8 @@ struct CollisionResult {
   double contact_time = 0.0;        // duration of geometric overlap (interpolated)
   double tau_f = 0.0;               // R/K (serial); inf for parallel
   double theory_contact_time = 0.0; // from the closed form of the law
-  double normal_impulse = 0.0;      // on sphere 1, along the normal
-  double tangential_impulse = 0.0;  // on sphere 1, along the initial tangential direction
+  double normal_impulse = 0.0;      // on sphere 1, along the current line of centres
+  double tangential_impulse = 0.0;  // on sphere 1, tangential part along the initial tangential direction
   double tangential_velocity_after = 0.0;  // relative tangential contact-point speed
   double max_overlap = 0.0;
   double time_step = 0.0;

@@ -1,0 +1,120 @@
+// grainflow dem: the DEM engine (dem/api.h). `grainflow dem SCENE.prm [-s ...] [-o DIR]`
+// runs a sheared periodic box; `grainflow dem collide [-s ...]` runs a binary collision
+// through the same contact code and prints JSON.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/command.h"
+#include "app/scene.h"
+#include "dem/api.h"
+
+namespace grainflow::app {
+namespace {
+
+nlohmann::json number(double v) {
+  if (std::isfinite(v)) return v;
+  return std::isnan(v) ? nlohmann::json("nan") : nlohmann::json(v > 0 ? "inf" : "-inf");
+}
+
+std::vector<SectionSpec> collide_sections() {
+  auto s = dem::declare_scene_sections();
+  std::vector<SectionSpec> out;
+  for (auto& sec : s)
+    if (sec.path == "Particles" || sec.path == "Contact") out.push_back(sec);
+  out.push_back({"Collision",
+                 {{"Normal velocity", "1", PatternKind::Double, 1e-300, 1e300, "", "approach speed of the two spheres"},
+                  {"Tangential velocity", "0", PatternKind::Double, -1e300, 1e300, "",
+                   "relative tangential speed of the contact points before the collision"},
+                  {"Steps per contact", "2000", PatternKind::Double, 10, 1e9, "", "time step = theoretical t_c / this"}}});
+  return out;
+}
+
+int run_collide(const std::vector<std::string>& args) {
+  const CommandLine cl = parse_command_line(args);
+  Scene scene(collide_sections());
+  const std::string usage = "grainflow dem collide [SCENE.prm] [-s Section/Key=value]...";
+  if (cl.help || cl.print_parameters) {
+    std::cout << (cl.help ? command_help(usage,
+                                         "Head-on (or oblique) binary collision of two equal spheres through the DEM "
+                                         "contact code; prints JSON with restitution, contact_time and tau_f.",
+                                         scene)
+                          : scene.reference());
+    return 0;
+  }
+  scene.load(cl.scene_file, cl.overrides);
+  dem::SceneConfig defaults;
+  const auto pv = scene.section("Particles");
+  const auto cv = scene.section("Contact");
+  const auto col = scene.section("Collision");
+  dem::ParticlesConfig p;
+  p.radius = pv.real("Radius");
+  p.mass = pv.real("Mass");
+  dem::ContactConfig c;
+  c.law = cv.text("Law");
+  c.normal_stiffness = cv.real("Normal stiffness");
+  c.restitution = cv.real("Restitution");
+  c.tangential_ratio = cv.real("Tangential stiffness ratio");
+  c.friction = cv.real("Friction");
+  dem::CollisionSetup setup;
+  setup.normal_velocity = col.real("Normal velocity");
+  setup.tangential_velocity = col.real("Tangential velocity");
+  setup.steps_per_contact = col.real("Steps per contact");
+  const auto r = dem::collide(p, c, setup);
+  nlohmann::json j;
+  j["law"] = c.law;
+  j["restitution"] = r.restitution;
+  j["contact_time"] = r.contact_time;
+  j["tau_f"] = number(r.tau_f);
+  j["tau_f_over_contact_time"] = number(r.tau_f / r.contact_time);
+  j["theory_contact_time"] = r.theory_contact_time;
+  j["normal_impulse"] = r.normal_impulse;
+  j["tangential_impulse"] = r.tangential_impulse;
+  j["tangential_velocity_after"] = r.tangential_velocity_after;
+  j["max_overlap"] = r.max_overlap;
+  j["time_step"] = r.time_step;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+int run_dem(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "collide") return run_collide(std::vector<std::string>(args.begin() + 1, args.end()));
+  const CommandLine cl = parse_command_line(args, {"resume", "no-progress"});
+  Scene scene(dem::declare_scene_sections());
+  const std::string usage = "grainflow dem SCENE.prm [-s Section/Key=value]... [-o DIR] [--resume] [--no-progress]\n"
+                            "       grainflow dem collide [-s Section/Key=value]...";
+  if (cl.help || cl.print_parameters) {
+    std::cout << (cl.help ? command_help(usage,
+                                         "Sheared spheres in a Lees-Edwards periodic box (docs/dem.md). Writes "
+                                         "DIR/stress.csv, DIR/ages.csv and DIR/summary.json; --resume continues from "
+                                         "DIR/checkpoint.bin.",
+                                         scene)
+                          : scene.reference());
+    return 0;
+  }
+  if (!cl.positional.empty()) throw InputError("unexpected argument '" + cl.positional[0] + "'");
+  scene.load(cl.scene_file, cl.overrides);
+  dem::SceneConfig config = dem::parse_scene([&](const std::string& s) { return scene.section(s); });
+  // A relative history file is looked up next to the scene file if not found from here.
+  auto& hf = config.shear.history_file;
+  if (!hf.empty() && !std::filesystem::path(hf).is_absolute() && !std::filesystem::exists(hf) && !cl.scene_file.empty()) {
+    const auto alt = std::filesystem::path(cl.scene_file).parent_path() / hf;
+    if (std::filesystem::exists(alt)) hf = alt.string();
+  }
+  const std::string dir = cl.output_dir.empty() ? "out/dem" : cl.output_dir;
+  dem::RunOptions opt;
+  opt.resume = cl.flags.count("resume") > 0;
+  opt.progress = cl.flags.count("no-progress") == 0;
+  const auto res = dem::run(config, dir, opt);
+  std::cout << "grainflow dem: " << res.steps << " steps of " << res.particles << " particles, dt = " << res.time_step
+            << ", " << res.us_per_particle_step << " us per particle-step; wrote " << dir
+            << "/{stress.csv,ages.csv,summary.json}\n";
+  return 0;
+}
+
+}  // namespace
+
+GRAINFLOW_COMMAND("dem", "DEM: sheared spheres under Lees-Edwards (and `dem collide`)", run_dem)
+
+}  // namespace grainflow::app

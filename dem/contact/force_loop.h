@@ -1,0 +1,109 @@
+// The pair loop shared by every contact law, templated on the law's normal and tangential
+// parts and on what is measured, so each combination compiles to a tight loop.
+//
+// Conventions (MODEL.md section 3): d = r_ij = x_i - x_j (Lees-Edwards minimum image),
+// n = d/|d|, overlap delta = a_i + a_j - |d|, f_ij = force on i by j. Relative velocity of
+// the contact points: v_i - v_j - (a_i w_i + a_j w_j) x n (j's image velocity included).
+#pragma once
+
+#include <cmath>
+
+#include "dem/contact/law.h"
+#include "dem/contact/normal.h"
+#include "dem/contact/tangential.h"
+#include "dem/measure/ages.h"
+
+namespace grainflow::dem::contact {
+
+template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
+void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
+  Particles& p = *c.particles;
+  const LeesEdwardsBox& box = *c.box;
+  const auto& I = c.pairs->first;
+  const auto& J = c.pairs->second;
+  auto& active = c.store->active;
+  auto& hist = c.store->history;
+  const double t = c.time, dt = c.dt;
+  Vec3* __restrict f = p.f.data();
+  Vec3* __restrict tq = p.torque.data();
+  const Vec3* __restrict x = p.x.data();
+  const Vec3* __restrict v = p.v.data();
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict mass = p.mass.data();
+  PairSums& s = c.sums;
+  EnergyTally e;
+  const std::size_t npairs = I.size();
+  for (std::size_t k = 0; k < npairs; ++k) {
+    const std::uint32_t i = I[k], j = J[k];
+    Vec3 d = x[i] - x[j];
+    const double dvx = box.minimum_image(d);
+    const double r2 = d.squaredNorm();
+    const double sum_r = rad[i] + rad[j];
+    if (r2 >= sum_r * sum_r) {
+      if (active[k]) {
+        active[k] = 0;
+        if (c.lifetimes) c.lifetimes->add(t - hist[k].t_created);
+      }
+      continue;
+    }
+    const double r = std::sqrt(r2);
+    const Vec3 n = d / r;
+    const double delta = sum_r - r;
+    ContactHistory& h = hist[k];
+    const bool fresh = !active[k];
+    if (fresh) {
+      active[k] = 1;
+      h = ContactHistory{};
+      h.t_created = t;
+    }
+    Vec3 vij = v[i] - v[j];
+    vij.x() -= dvx;
+    const double vn = vij.dot(n);
+    const double m_red = mass[i] * mass[j] / (mass[i] + mass[j]);
+    const double fn = normal.template force<kEnergy>(h, fresh, delta, -vn, m_red, dt, e);
+    Vec3 F = fn * n;
+    if constexpr (Tangential::kActive) {
+      const Vec3 vc = vij - (rad[i] * p.w[i] + rad[j] * p.w[j]).cross(n);
+      const Vec3 vt = vc - vc.dot(n) * n;
+      const Vec3 ft = tangential.template force<kEnergy>(h, fresh, n, vt, fn, dt, e);
+      F += ft;
+      const Vec3 nxf = n.cross(ft);
+      tq[i] -= rad[i] * nxf;
+      tq[j] -= rad[j] * nxf;
+    }
+    f[i] += F;
+    f[j] -= F;
+    if constexpr (kEnergy) s.virial_yx += d.y() * F.x();
+    if constexpr (kMeasure) {
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) s.virial[3 * a + b] += d[a] * F[b];
+      s.fabric[0] += n.x() * n.x();
+      s.fabric[1] += n.y() * n.y();
+      s.fabric[2] += n.z() * n.z();
+      s.fabric[3] += n.x() * n.y();
+      s.fabric[4] += n.x() * n.z();
+      s.fabric[5] += n.y() * n.z();
+      ++s.contacts;
+      if (c.touching) c.touching->push_back(std::uint32_t(k));
+      if (c.live_ages) c.live_ages->add(t - h.t_created, fn);
+    }
+  }
+  if constexpr (kEnergy) {
+    s.stored_energy += e.stored;
+    s.dissipated_energy += e.dissipated;
+  }
+}
+
+/// Dispatches the measurement flags to the four instantiations.
+template <class Normal, class Tangential>
+void run_pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
+  if (c.measure) {
+    if (c.energy) pair_loop<Normal, Tangential, true, true>(normal, tangential, c);
+    else pair_loop<Normal, Tangential, true, false>(normal, tangential, c);
+  } else {
+    if (c.energy) pair_loop<Normal, Tangential, false, true>(normal, tangential, c);
+    else pair_loop<Normal, Tangential, false, false>(normal, tangential, c);
+  }
+}
+
+}  // namespace grainflow::dem::contact

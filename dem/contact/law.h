@@ -1,0 +1,83 @@
+// A contact law as the engine sees it: chosen by name (`Contact/Law`) from a registry,
+// set up once per scene, then asked to evaluate all pair forces. The virtual call is per
+// force evaluation; inside, the law runs the templated pair loop (force_loop.h) composed
+// from its normal and tangential parts, so the inner loop has no virtual calls.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "common/registry.h"
+#include "dem/contact_store.h"
+#include "dem/lees_edwards_box.h"
+#include "dem/neighbour.h"
+#include "dem/particles.h"
+
+namespace grainflow::dem {
+
+class AgeStatistics;
+
+namespace contact {
+
+/// What one force evaluation accumulates besides the forces.
+struct PairSums {
+  double virial[9] = {0};  // sum r_ij (x) f_ij over contacts, row-major
+  double fabric[6] = {0};  // sum n (x) n: xx yy zz xy xz yz
+  long contacts = 0;
+  double stored_energy = 0.0;      // energy mode
+  double dissipated_energy = 0.0;  // energy mode: during this step
+  double virial_yx = 0.0;          // energy mode: sum r_y f_x (shear power)
+  void clear() { *this = PairSums{}; }
+};
+
+struct ForceContext {
+  Particles* particles = nullptr;
+  const LeesEdwardsBox* box = nullptr;
+  const NeighbourList* pairs = nullptr;
+  ContactStore* store = nullptr;
+  double time = 0.0;  // time of the positions
+  double dt = 0.0;
+  bool measure = false;  // fill virial/fabric/contacts, live ages, touching
+  bool energy = false;   // fill the energy terms
+  AgeStatistics* live_ages = nullptr;   // with measure: record live contacts' ages and forces
+  AgeStatistics* lifetimes = nullptr;   // record lifetimes of contacts that end
+  std::vector<std::uint32_t>* touching = nullptr;  // with measure: pair indices in contact
+  PairSums sums;
+};
+
+/// Dimensions every law needs at set-up.
+struct LawSetup {
+  double reference_reduced_mass = 0.5;  // m_red of two reference spheres
+  double time_step = 0.0;
+};
+
+class ContactLaw {
+ public:
+  static const char* kind() { return "contact law"; }
+  virtual ~ContactLaw() = default;
+  virtual std::string name() const = 0;
+  /// Time step and reference pair (sets dashpot constants that depend on dt).
+  virtual void setup(const LawSetup& s) = 0;
+  /// Binary-collision contact time of a pair with reduced mass m_red (closed form).
+  virtual double contact_time(double m_red) const = 0;
+  /// Force relaxation time of a contact: R/K (serial), inf (parallel).
+  virtual double tau_f() const = 0;
+  /// Whether contacts carry tangential force (rotations are integrated only then).
+  virtual bool tangential() const = 0;
+  /// Named parameters for summary.json.
+  virtual std::map<std::string, double> parameters() const = 0;
+  /// Adds all pair forces (and torques) to particles->f / ->torque.
+  virtual void compute(ForceContext& c) const = 0;
+};
+
+using LawRegistry = Registry<ContactLaw>;
+
+/// The law named in the Contact section values (keys of declare_scene_sections()).
+std::unique_ptr<ContactLaw> make_law(const ParameterValues& contact);
+
+}  // namespace contact
+}  // namespace grainflow::dem

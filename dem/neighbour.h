@@ -1,0 +1,41 @@
+// Verlet list with a skin, built from a cell list in O(N), Lees-Edwards aware: a pair
+// (i < j) is listed if the minimum-image distance is below r_list = max diameter + skin.
+// The list stays valid while no pair can have closed the skin: the criterion uses the
+// particle displacements relative to the streaming profile plus the affine approach
+// |strain since build| * r_list of pairs at most r_list apart (docs/dem.md).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/lees_edwards_box.h"
+#include "dem/particles.h"
+
+namespace grainflow::dem {
+
+class NeighbourList {
+ public:
+  void build(const Particles& p, const LeesEdwardsBox& box, double r_list);
+  /// True if the list may have become incomplete: `max_peculiar_displacement` is the largest
+  /// displacement relative to the streaming profile since the build, `strain` = int |gamma_dot| dt.
+  bool needs_rebuild(double max_peculiar_displacement, double strain) const {
+    return 2 * max_peculiar_displacement + strain * (r_list_ + skin_) > skin_;
+  }
+
+  std::size_t size() const { return first.size(); }
+  double list_radius() const { return r_list_; }
+  double skin() const { return skin_; }
+  void set_skin(double s) { skin_ = s; }
+  void set_list_radius(double r) { r_list_ = r; }
+
+  std::vector<std::uint32_t> first, second;  // i < j
+  std::vector<std::uint64_t> keys;           // i * n + j, ascending
+  long builds = 0;
+
+ private:
+  double r_list_ = 0.0, skin_ = 0.0;
+  std::vector<int> cell_head_, cell_next_;
+  std::vector<int> stamp_;
+};
+
+}  // namespace grainflow::dem

@@ -1,0 +1,209 @@
+// dem::run: drives a Simulation to the end time, writes checkpoints (DIR/checkpoint.bin)
+// and the outputs (DIR/stress.csv, DIR/ages.csv, DIR/summary.json; docs/dem.md), all
+// through temporary files and renames.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/io.h"
+#include "dem/api.h"
+#include "dem/measure/block_average.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
+
+namespace grainflow::dem {
+
+namespace {
+
+using nlohmann::json;
+
+json finite_or_string(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return "nan";
+  return v > 0 ? "inf" : "-inf";
+}
+
+void write_stress(const Simulation& sim, const std::string& dir) {
+  CsvWriter csv(dir + "/stress.csv", sim.columns(), 15);
+  for (const auto& r : sim.rows()) csv.row(r);
+  csv.close();
+}
+
+void write_ages(const Simulation& sim, const std::string& dir) {
+  const auto& live = sim.live_ages();
+  const auto& ended = sim.lifetimes();
+  CsvWriter csv(dir + "/ages.csv",
+                {"age_lo", "age_hi", "live", "ended", "live_density", "ended_density", "mean_normal_force"}, 15);
+  const auto& e = live.edges();
+  const double nl = live.total(), ne = ended.total();
+  for (std::size_t b = 0; b < e.size(); ++b) {
+    const double lo = e[b], hi = b + 1 < e.size() ? e[b + 1] : INFINITY;
+    const double w = hi - lo;
+    const double cl = live.counts()[b], ce = ended.counts()[b];
+    csv.row({lo, hi, cl, ce, nl > 0 && std::isfinite(w) ? cl / (nl * w) : 0.0, ne > 0 && std::isfinite(w) ? ce / (ne * w) : 0.0,
+             cl > 0 ? live.force_sums()[b] / cl : 0.0});
+  }
+  csv.close();
+}
+
+void write_checkpoint(const Simulation& sim, const std::string& dir) {
+  const std::string path = dir + "/checkpoint.bin", tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError("cannot write " + tmp);
+    sim.save(out);
+    if (!out) throw InputError("error while writing " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string make_summary(const Simulation& sim, const RunResult& perf) {
+  const auto& sc = sim.scene();
+  const auto& cols = sim.columns();
+  json j;
+  j["schema"] = "grainflow.dem.summary";
+  j["version"] = 1;
+  j["shear_rate"] = sc.shear.protocol == "oscillatory" ? sc.shear.amplitude : sc.shear.shear_rate;
+  j["volume_fraction"] = sc.particles.volume_fraction;
+  j["seed"] = sc.run.seed;
+  json prot = {{"kind", sc.shear.protocol}, {"end_time", sc.shear.end_time}};
+  if (sim.protocol().switch_time() >= 0) prot["switch_time"] = sim.protocol().switch_time();
+  if (sc.shear.protocol == "oscillatory") prot["amplitude"] = sc.shear.amplitude, prot["frequency"] = sc.shear.frequency;
+  if (sc.shear.protocol == "file") prot["history_file"] = sc.shear.history_file;
+  j["protocol"] = prot;
+  json params = json::object();
+  for (const auto& [k, v] : sim.law().parameters()) params[k] = finite_or_string(v);
+  j["contact_law"] = {{"name", sim.law().name()}, {"parameters", params}};
+  const double a = sc.particles.radius, m = sc.particles.mass, d = 2 * a;
+  const double rho = m / (4.0 / 3.0 * M_PI * a * a * a);
+  j["particles"] = {{"number", sc.particles.number}, {"radius", a}, {"mass", m}, {"polydispersity", sc.particles.polydispersity},
+                    {"density", rho}};
+  j["box"] = {sim.box().L.x(), sim.box().L.y(), sim.box().L.z()};
+  j["time_step"] = sim.dt();
+  j["contact_time"] = sim.contact_time();
+  j["tau_f"] = finite_or_string(sim.law().tau_f());
+  j["statistics"] = sc.run.statistics;
+
+  // Steady averages over the window, block averaging.
+  const double t0 = sim.average_start(), t1 = sim.average_end();
+  std::vector<std::vector<double>> series(cols.size());
+  for (const auto& r : sim.rows())
+    if (r[0] >= t0 - 1e-12 && r[0] <= t1 + 1e-12)
+      for (std::size_t c = 0; c < cols.size(); ++c) series[c].push_back(r[c]);
+  json mean = json::object(), se = json::object();
+  std::map<std::string, double> mv;
+  int blocks = 0;
+  for (std::size_t c = 1; c < cols.size(); ++c) {
+    const auto b = block_average(series[c]);
+    mean[cols[c]] = finite_or_string(b.mean);
+    se[cols[c]] = finite_or_string(b.stderr_);
+    mv[cols[c]] = b.mean;
+    blocks = b.blocks;
+  }
+  // Total stress = contact + kinetic.
+  const char* comp[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (const char* cpt : comp) {
+    std::vector<double> tot(series[0].size());
+    const auto is = std::find(cols.begin(), cols.end(), std::string("s") + cpt) - cols.begin();
+    const auto ik = std::find(cols.begin(), cols.end(), std::string("k") + cpt) - cols.begin();
+    for (std::size_t r = 0; r < tot.size(); ++r) tot[r] = series[is][r] + series[ik][r];
+    const auto b = block_average(tot);
+    mean[std::string("t") + cpt] = finite_or_string(b.mean);
+    se[std::string("t") + cpt] = finite_or_string(b.stderr_);
+    mv[std::string("t") + cpt] = b.mean;
+  }
+  j["steady"] = {{"window", {t0, t1}}, {"samples", series[0].size()}, {"blocks", blocks}, {"mean", mean}, {"stderr", se},
+                 {"note", "t* = contact + kinetic (total) stress"}};
+
+  // Dimensionless groups (MODEL.md section 3), from the steady total stress.
+  const double g = std::abs(j["shear_rate"].get<double>());
+  const double K = sc.contact.normal_stiffness;
+  const double p = -(mv["txx"] + mv["tyy"] + mv["tzz"]) / 3;
+  json dim;
+  dim["B"] = g * std::sqrt(m / K);
+  dim["K_star"] = finite_or_string(K / (rho * d * d * d * g * g));
+  dim["sigma_star_xy"] = finite_or_string(mv["txy"] / (rho * d * d * g * g));
+  dim["sigma_star_p"] = finite_or_string(p / (rho * d * d * g * g));
+  dim["sigma_prime_xy"] = mv["txy"] * d / K;
+  dim["sigma_prime_p"] = p * d / K;
+  dim["inertial_number"] = finite_or_string(p > 0 ? g * d * std::sqrt(rho / p) : NAN);
+  dim["mu_effective"] = finite_or_string(mv["txy"] / (-mv["tyy"]));
+  dim["tau_f_gamma_dot"] = finite_or_string(sim.law().tau_f() * g);
+  j["dimensionless"] = dim;
+
+  if (!sim.live_ages().edges().empty()) {
+    const double start = std::max(10 * sim.contact_time(), g > 0 ? 0.2 / g : 0.0);
+    const auto tail = estimate_tail(sim.live_ages(), start);
+    j["tau_p_estimate"] = {{"tau_p", finite_or_string(tail.tau)}, {"sigma", finite_or_string(tail.sigma)},
+                           {"tail_start", start}, {"bins", tail.bins},
+                           {"kappa", finite_or_string(tail.tau * g)},
+                           {"source", "live-contact ages in the steady window; first estimate only (the calibration fits the tail)"}};
+    j["contacts_ended_in_window"] = sim.lifetimes().total();
+  }
+  j["performance"] = {{"steps", perf.steps}, {"particles", perf.particles}, {"wall_seconds", perf.wall_seconds},
+                      {"us_per_particle_step", perf.us_per_particle_step},
+                      {"neighbour_builds", sim.neighbours().builds}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOptions& options) {
+  make_directories(out_dir);
+  Simulation sim(scene);
+  const std::string ck = out_dir + "/checkpoint.bin";
+  bool resumed = false;
+  if (options.resume && std::filesystem::exists(ck)) {
+    std::ifstream in(ck, std::ios::binary);
+    sim.load(in);
+    resumed = true;
+  } else {
+    sim.initialise();
+  }
+  RunResult res;
+  res.particles = long(sim.particles().size());
+  res.time_step = sim.dt();
+  const long n_total = sim.total_steps();
+  const long ck_every = scene.run.checkpoint_interval > 0
+                            ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
+                            : 0;
+  Progress progress("dem " + scene.shear.protocol + (resumed ? " (resumed)" : ""), double(n_total), options.progress);
+  const long first = sim.step_count();
+  const double w0 = wall_seconds();
+  long done = 0;
+  try {
+    while (sim.step_count() < n_total) {
+      sim.step();
+      ++done;
+      if (options.stop_after_steps >= 0 && done >= options.stop_after_steps) {
+        res.steps = done;
+        res.wall_seconds = wall_seconds() - w0;
+        return res;  // as if killed: no final outputs
+      }
+      if (ck_every > 0 && sim.step_count() % ck_every == 0 && sim.step_count() < n_total) {
+        write_stress(sim, out_dir);
+        write_checkpoint(sim, out_dir);
+      }
+      if ((done & 255) == 0) progress.update(double(sim.step_count()));
+    }
+  } catch (const SimulationError&) {
+    write_stress(sim, out_dir);  // keep what was measured up to the failure
+    throw;
+  }
+  progress.finish();
+  res.steps = sim.step_count() - first;
+  res.wall_seconds = wall_seconds() - w0;
+  res.us_per_particle_step = res.steps > 0 ? 1e6 * res.wall_seconds / (double(res.steps) * double(res.particles)) : 0.0;
+  res.completed = true;
+  write_stress(sim, out_dir);
+  if (!sim.live_ages().edges().empty()) write_ages(sim, out_dir);
+  res.summary_json = make_summary(sim, res);
+  write_file_atomic(out_dir + "/summary.json", res.summary_json);
+  return res;
+}
+
+}  // namespace grainflow::dem

@@ -1,0 +1,228 @@
+#include "dem/scene.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "dem/contact/law.h"
+#include "dem/protocols.h"
+
+namespace grainflow::dem {
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+const std::vector<std::string>& known_statistics() {
+  static const std::vector<std::string> k = {"stress", "pressure", "fabric", "groups", "ages", "energy"};
+  return k;
+}
+
+bool wants(const RunConfig& r, const std::string& statistic) {
+  for (const auto& s : r.statistics)
+    if (s == statistic) return true;
+  return false;
+}
+
+std::vector<SectionSpec> declare_scene_sections() {
+  using K = PatternKind;
+  std::vector<SectionSpec> s;
+  s.push_back({"Particles",
+               {{"Number", "864", K::Integer, 2, 1e8, "", "number of spheres (FCC start: 4 n^3 fills the lattice exactly)"},
+                {"Radius", "1", K::Double, 1e-12, 1e300, "", "mean radius a (length unit)"},
+                {"Mass", "1", K::Double, 1e-300, 1e300, "", "mass of a sphere of radius Radius (masses scale with volume)"},
+                {"Polydispersity", "0", K::Double, 0, 0.5, "",
+                 "half-width of the uniform diameter distribution, relative: d in d (1 +- p)"},
+                {"Volume fraction", "0.6", K::Double, 1e-6, 1, "", "solid volume fraction phi of the periodic box"}}});
+  s.push_back({"Contact",
+               {{"Law", "parallel", K::Selection, 0, 0, contact::LawRegistry::instance().names("|"),
+                 "parallel: dry (spring + dashpot, Coulomb tangential spring); serial: lubricated Maxwell element"},
+                {"Normal stiffness", "40000", K::Double, 1e-300, 1e300, "", "K_n (force/length)"},
+                {"Restitution", "0.8", K::Double, 0, 1, "",
+                 "binary-collision restitution e of two reference spheres; sets the dashpot (parallel) or tau_f = R/K (serial)"},
+                {"Tangential stiffness ratio", "0.285714285714", K::Double, 0, 1e6, "", "K_t / K_n (parallel)"},
+                {"Friction", "0.3", K::Double, 0, 1e6, "", "Coulomb friction coefficient mu (parallel; 0: no rotations)"}}});
+  s.push_back({"Shear",
+               {{"Protocol", "steady", K::Selection, 0, 0, ProtocolRegistry::instance().names("|"),
+                 "gamma_dot(t): steady | reversal | cessation (at Switch time) | oscillatory | file"},
+                {"Shear rate", "0.1", K::Double, -1e300, 1e300, "", "gamma_dot (1/time) of u_x = gamma_dot y"},
+                {"Switch time", "100", K::Double, 0, 1e300, "", "time of the reversal or cessation"},
+                {"End time", "200", K::Double, 0, 1e300, "", "simulated time"},
+                {"Amplitude", "0.1", K::Double, -1e300, 1e300, "", "oscillatory: gamma_dot amplitude (1/time)"},
+                {"Frequency", "0.05", K::Double, 0, 1e300, "", "oscillatory: frequency (1/time)"},
+                {"History file", "", K::Text, 0, 0, "", "file: table of t, gamma_dot (linear interpolation)"}}});
+  s.push_back({"Run",
+               {{"Time step", "auto", K::Text, 0, 0, "", "auto (= t_c/50 of the smallest pair) or a number <= t_c/10"},
+                {"Seed", "1", K::Integer, 0, 2147483647, "", "random seed of the initial state"},
+                {"Sample interval", "0.1", K::Double, 1e-300, 1e300, "", "time between rows of stress.csv"},
+                {"Statistics", "stress, pressure, ages", K::TextList, 0, 0, "",
+                 "what to measure: stress (always), pressure, fabric, groups, ages, energy"},
+                {"Checkpoint interval", "0", K::Double, 0, 1e300, "", "simulated time between checkpoints (0: none)"},
+                {"Average start", "auto", K::Text, 0, 0, "",
+                 "start of the steady window for the averages in summary.json (auto: see docs/dem.md)"},
+                {"Average end", "auto", K::Text, 0, 0, "", "end of the steady window (auto)"},
+                {"Initial fluctuation", "auto", K::Text, 0, 0, "",
+                 "rms of the random part of the initial velocities per component (auto: 0.1 |gamma_dot| d)"},
+                {"Skin", "0.3", K::Double, 0.01, 10, "", "Verlet-list skin in mean diameters"},
+                {"Threads", "1", K::Integer, 1, 256, "", "threads for the force loop"}}});
+  return s;
+}
+
+namespace {
+double auto_or_real(const ParameterValues& v, const std::string& key, double auto_value) {
+  const std::string t = trim(v.text(key));
+  if (t == "auto") return auto_value;
+  return v.real(key);
+}
+}  // namespace
+
+SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>& section) {
+  SceneConfig c;
+  const auto p = section("Particles");
+  c.particles.number = p.integer("Number");
+  c.particles.radius = p.real("Radius");
+  c.particles.mass = p.real("Mass");
+  c.particles.polydispersity = p.real("Polydispersity");
+  c.particles.volume_fraction = p.real("Volume fraction");
+  const auto k = section("Contact");
+  c.contact.law = trim(k.text("Law"));
+  c.contact.normal_stiffness = k.real("Normal stiffness");
+  c.contact.restitution = k.real("Restitution");
+  c.contact.tangential_ratio = k.real("Tangential stiffness ratio");
+  c.contact.friction = k.real("Friction");
+  const auto s = section("Shear");
+  c.shear.protocol = trim(s.text("Protocol"));
+  c.shear.shear_rate = s.real("Shear rate");
+  c.shear.switch_time = s.real("Switch time");
+  c.shear.end_time = s.real("End time");
+  c.shear.amplitude = s.real("Amplitude");
+  c.shear.frequency = s.real("Frequency");
+  c.shear.history_file = trim(s.text("History file"));
+  const auto r = section("Run");
+  c.run.time_step = auto_or_real(r, "Time step", 0.0);
+  if (trim(r.text("Time step")) != "auto" && !(c.run.time_step > 0))
+    throw InputError("Run/Time step = " + r.text("Time step") + " must be auto or positive");
+  c.run.seed = (unsigned long)r.integer("Seed");
+  c.run.sample_interval = r.real("Sample interval");
+  c.run.statistics.clear();
+  for (const auto& name : r.texts("Statistics"))
+    if (!name.empty()) c.run.statistics.push_back(name);
+  c.run.checkpoint_interval = r.real("Checkpoint interval");
+  c.run.average_start = auto_or_real(r, "Average start", -1.0);
+  c.run.average_end = auto_or_real(r, "Average end", -1.0);
+  c.run.skin = r.real("Skin");
+  c.run.initial_fluctuation = auto_or_real(r, "Initial fluctuation", -1.0);
+  c.run.threads = int(r.integer("Threads"));
+  validate(c);
+  return c;
+}
+
+ParameterValues contact_values(const ContactConfig& c) {
+  ParameterValues v("Contact");
+  v.set("Law", c.law);
+  v.set("Normal stiffness", num(c.normal_stiffness));
+  v.set("Restitution", num(c.restitution));
+  v.set("Tangential stiffness ratio", num(c.tangential_ratio));
+  v.set("Friction", num(c.friction));
+  return v;
+}
+
+ParameterValues shear_values(const ShearConfig& s) {
+  ParameterValues v("Shear");
+  v.set("Protocol", s.protocol);
+  v.set("Shear rate", num(s.shear_rate));
+  v.set("Switch time", num(s.switch_time));
+  v.set("End time", num(s.end_time));
+  v.set("Amplitude", num(s.amplitude));
+  v.set("Frequency", num(s.frequency));
+  v.set("History file", s.history_file);
+  return v;
+}
+
+double min_diameter(const ParticlesConfig& p) { return 2 * p.radius * (1 - p.polydispersity); }
+double max_diameter(const ParticlesConfig& p) { return 2 * p.radius * (1 + p.polydispersity); }
+double mass_of(const ParticlesConfig& p, double a) { return p.mass * std::pow(a / p.radius, 3); }
+
+double shortest_contact_time(const SceneConfig& s) {
+  auto law = contact::make_law(contact_values(s.contact));
+  contact::LawSetup setup;
+  setup.reference_reduced_mass = 0.5 * s.particles.mass;
+  law->setup(setup);
+  const double m_small = mass_of(s.particles, 0.5 * min_diameter(s.particles));
+  return law->contact_time(0.5 * m_small);
+}
+
+double time_step(const SceneConfig& s) {
+  return s.run.time_step > 0 ? s.run.time_step : shortest_contact_time(s) / 50;
+}
+
+void validate(const SceneConfig& s) {
+  const auto& p = s.particles;
+  if (p.number < 2) throw InputError("Particles/Number = " + std::to_string(p.number) + " must be at least 2");
+  if (!(p.radius > 0) || !(p.mass > 0)) throw InputError("Particles/Radius and Particles/Mass must be positive");
+  if (!(p.polydispersity >= 0 && p.polydispersity < 1))
+    throw InputError("Particles/Polydispersity = " + fmt(p.polydispersity) + " must be in [0, 1)");
+  const double phi = p.volume_fraction;
+  if (!(phi > 0)) throw InputError("Particles/Volume fraction = " + fmt(phi) + " must be positive");
+  if (phi > kFccPacking)
+    throw InputError("Particles/Volume fraction = " + fmt(phi) + " is above the densest packing of spheres (FCC, " +
+                     fmt(kFccPacking) + "): it cannot be packed");
+  // The start lattice holds spheres of the largest diameter without overlap only up to
+  // phi_FCC * <d^3> / d_max^3; beyond that a looser lattice is compressed, which cannot go
+  // past random close packing.
+  const double q = p.polydispersity;
+  const double mean_d3 = (std::pow(1 + q, 4) - std::pow(1 - q, 4)) / (8 * q > 0 ? 8 * q : 1);  // <(d/d0)^3>
+  const double d3 = q > 0 ? mean_d3 : 1.0;
+  const double phi_lattice = kFccPacking * d3 / std::pow(1 + q, 3);
+  if (q > 0 && phi > phi_lattice && phi > kRandomClosePacking)
+    throw InputError("Particles/Polydispersity = " + fmt(q) + " at Particles/Volume fraction = " + fmt(phi) +
+                     ": the largest spheres (diameter " + fmt(max_diameter(p)) +
+                     ") overlap on the FCC start lattice (it holds this spread only up to phi = " + fmt(phi_lattice) +
+                     ") and compression beyond random close packing (" + fmt(kRandomClosePacking) +
+                     ") is not possible; lower the spread or the volume fraction");
+  // Contact law (unknown names are reported by the registry naming the law).
+  const auto& c = s.contact;
+  if (!(c.normal_stiffness > 0)) throw InputError("Contact/Normal stiffness must be positive");
+  if (!(c.restitution > 0 && c.restitution <= 1))
+    throw InputError("Contact/Restitution = " + fmt(c.restitution) + " must be in (0, 1]");
+  if (c.law != "parallel" && c.law != "serial" && !contact::LawRegistry::instance().entries().count(c.law))
+    throw InputError("Contact/Law = '" + c.law + "' is not one of " + contact::LawRegistry::instance().names("|"));
+  // Shear.
+  if (!ProtocolRegistry::instance().entries().count(s.shear.protocol))
+    throw InputError("Shear/Protocol = '" + s.shear.protocol + "' is not one of " + ProtocolRegistry::instance().names("|"));
+  if (!(s.shear.end_time > 0)) throw InputError("Shear/End time must be positive");
+  if (s.shear.protocol == "file" && s.shear.history_file.empty())
+    throw InputError("Shear/History file must name a file for Protocol = file");
+  // Run.
+  for (const auto& st : s.run.statistics) {
+    bool ok = false;
+    for (const auto& k : known_statistics()) ok = ok || k == st;
+    if (!ok) {
+      std::string list;
+      for (const auto& k : known_statistics()) list += (list.empty() ? "" : ", ") + k;
+      throw InputError("Run/Statistics: unknown statistic '" + st + "' (known: " + list + ")");
+    }
+  }
+  const double tc = shortest_contact_time(s);
+  if (s.run.time_step > 0 && s.run.time_step > tc / 10)
+    throw InputError("Run/Time step = " + fmt(s.run.time_step) + " cannot resolve a contact: the shortest binary contact time is t_c = " +
+                     fmt(tc) + " and the step must be at most t_c/10 = " + fmt(tc / 10) + " (auto uses t_c/50)");
+  const double dt = time_step(s);
+  if (!(s.run.sample_interval >= dt))
+    throw InputError("Run/Sample interval = " + fmt(s.run.sample_interval) + " is shorter than the time step " + fmt(dt));
+  if (s.run.checkpoint_interval < 0) throw InputError("Run/Checkpoint interval must be >= 0");
+  if (!(s.run.skin > 0)) throw InputError("Run/Skin must be positive");
+  if (s.run.threads < 1) throw InputError("Run/Threads must be at least 1");
+}
+
+}  // namespace grainflow::dem

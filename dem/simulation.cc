@@ -1,0 +1,400 @@
+#include "dem/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include "dem/checkpoint.h"
+#include "dem/initial_state.h"
+#include "dem/measure/groups.h"
+#include "dem/scene.h"
+
+namespace grainflow::dem {
+
+Simulation::Simulation(const SceneConfig& scene) : scene_(scene) {
+  validate(scene_);
+  law_ = contact::make_law(contact_values(scene_.contact));
+  protocol_ = make_protocol(shear_values(scene_.shear));
+  dt_ = time_step(scene_);
+  contact::LawSetup setup;
+  setup.reference_reduced_mass = 0.5 * scene_.particles.mass;
+  setup.time_step = dt_;
+  law_->setup(setup);
+  t_c_ = law_->contact_time(setup.reference_reduced_mass);
+  rotations_ = law_->tangential();
+  const auto& r = scene_.run;
+  want_pressure_ = wants(r, "pressure");
+  want_fabric_ = wants(r, "fabric");
+  want_groups_ = wants(r, "groups");
+  want_ages_ = wants(r, "ages");
+  want_energy_ = wants(r, "energy");
+  total_steps_ = long(std::llround(scene_.shear.end_time / dt_));
+  sample_every_ = std::max(1L, long(std::llround(r.sample_interval / dt_)));
+  // Steady window: before the switch for reversal/cessation, else the second half.
+  const double ts = protocol_->switch_time();
+  const double t_end = ts > 0 && ts < scene_.shear.end_time ? ts : scene_.shear.end_time;
+  avg_end_ = r.average_end >= 0 ? r.average_end : t_end;
+  avg_start_ = r.average_start >= 0 ? r.average_start : 0.5 * t_end;
+  if (!(avg_end_ > avg_start_))
+    throw InputError("Run/Average start and Run/Average end: the steady window [" + std::to_string(avg_start_) + ", " +
+                     std::to_string(avg_end_) + "] is empty");
+  if (want_ages_) {
+    const auto edges = AgeStatistics::default_edges(t_c_, std::max(avg_end_, 10 * t_c_));
+    live_ages_ = AgeStatistics(edges);
+    lifetimes_ = AgeStatistics(edges);
+  }
+  columns_ = {"t", "gamma_dot", "sxx", "syy", "szz", "sxy", "sxz", "syz", "kxx", "kyy", "kzz",
+              "kxy", "kxz", "kyz", "Z", "strain", "sxy_skew"};
+  if (want_pressure_) columns_.insert(columns_.end(), {"p", "p_contact", "p_kinetic"});
+  if (want_fabric_) columns_.insert(columns_.end(), {"Axx", "Ayy", "Azz", "Axy", "Axz", "Ayz", "A_dev", "A_angle"});
+  if (want_groups_) columns_.insert(columns_.end(), {"group_mean", "group_max"});
+  if (want_energy_) columns_.insert(columns_.end(), {"E_kin", "E_el", "W_shear", "D_diss", "E_residual"});
+  ctx_.particles = &p_;
+  ctx_.box = &box_;
+  ctx_.pairs = &nl_;
+  ctx_.store = &store_;
+  ctx_.dt = dt_;
+}
+
+Simulation::~Simulation() = default;
+
+std::string Simulation::fingerprint() const {
+  std::ostringstream s;
+  s.precision(17);
+  const auto& c = scene_;
+  s << c.particles.number << ' ' << c.particles.radius << ' ' << c.particles.mass << ' ' << c.particles.polydispersity << ' '
+    << c.particles.volume_fraction << '|' << c.contact.law << ' ' << c.contact.normal_stiffness << ' ' << c.contact.restitution
+    << ' ' << c.contact.tangential_ratio << ' ' << c.contact.friction << '|' << c.shear.protocol << ' ' << c.shear.shear_rate
+    << ' ' << c.shear.switch_time << ' ' << c.shear.end_time << ' ' << c.shear.amplitude << ' ' << c.shear.frequency << ' '
+    << c.shear.history_file << '|' << dt_ << ' ' << c.run.seed << ' ' << c.run.sample_interval << ' ' << c.run.skin << ' '
+    << avg_start_ << ' ' << avg_end_ << ' ' << c.run.initial_fluctuation;
+  for (const auto& st : c.run.statistics) s << ' ' << st;
+  return s.str();
+}
+
+void Simulation::set_shear_rate(double g) {
+  // Homogeneous change of the imposed profile: every particle's x-velocity changes by
+  // (g_new - g_old)(y - L_y/2); fluctuations and spins are kept.
+  const double dg = g - box_.gamma_dot;
+  const double y0 = 0.5 * box_.L.y();
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.v[i].x() += dg * (p_.x[i].y() - y0);
+  box_.gamma_dot = g;
+  if (want_energy_) {
+    double kxy = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
+    power_prev_ = -g * (ctx_.sums.virial_yx + kxy);
+  }
+}
+
+void Simulation::rebuild_neighbours() {
+  std::vector<std::uint64_t> old_keys;
+  old_keys.swap(nl_.keys);
+  double dmax = 0.0, dsum = 0.0;
+  for (double a : p_.radius) {
+    dmax = std::max(dmax, 2 * a);
+    dsum += 2 * a;
+  }
+  const double skin = scene_.run.skin * dsum / double(p_.size());
+  nl_.set_skin(skin);
+  nl_.build(p_, box_, dmax + skin);
+  store_.remap(old_keys, nl_.keys);
+  for (auto& d : p_.peculiar_displacement) d.setZero();
+  strain_since_build_ = 0.0;
+}
+
+void Simulation::evaluate_forces(bool measure) {
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) p_.f[i].setZero();
+  if (rotations_)
+    for (std::size_t i = 0; i < n; ++i) p_.torque[i].setZero();
+  const double t = time();
+  const bool window = in_window(t);
+  ctx_.time = t;
+  ctx_.measure = measure;
+  ctx_.energy = want_energy_;
+  ctx_.live_ages = measure && want_ages_ && window ? &live_ages_ : nullptr;
+  ctx_.lifetimes = want_ages_ && window ? &lifetimes_ : nullptr;
+  touching_.clear();
+  ctx_.touching = measure && want_groups_ ? &touching_ : nullptr;
+  ctx_.sums.clear();
+  law_->compute(ctx_);
+}
+
+void Simulation::check_finite() const {
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && p_.w[i].allFinite();
+    if (!ok) {
+      std::ostringstream m;
+      m.precision(6);
+      m << "non-finite state at time step " << step_ << " (t = " << time() << "), particle " << i << " (x = "
+        << p_.x[i].transpose() << ", v = " << p_.v[i].transpose() << "); the time step " << dt_
+        << " may be too large for the contact law, or the input holds NaN";
+      throw SimulationError(m.str());
+    }
+  }
+  throw SimulationError("non-finite state at time step " + std::to_string(step_));
+}
+
+void Simulation::step() {
+  const double g = protocol_->shear_rate(time());
+  if (g != box_.gamma_dot) set_shear_rate(g);
+  const std::size_t n = p_.size();
+  const double h = 0.5 * dt_, dt = dt_;
+  box_.advance(dt);
+  const double y0 = 0.5 * box_.L.y();
+  double max_d2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3& v = p_.v[i];
+    Vec3& x = p_.x[i];
+    v += (h * p_.inv_mass[i]) * p_.f[i];
+    Vec3 c = v;
+    c.x() -= g * (x.y() - y0);
+    Vec3& d = p_.peculiar_displacement[i];
+    d += dt * c;
+    max_d2 = std::max(max_d2, d.squaredNorm());
+    x += dt * v;
+    box_.wrap(x, v);
+  }
+  if (rotations_)
+    for (std::size_t i = 0; i < n; ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+  strain_since_build_ += std::abs(g) * dt;
+  strain_ += g * dt;
+  if (nl_.needs_rebuild(std::sqrt(max_d2), strain_since_build_)) rebuild_neighbours();
+  ++step_;
+  const bool sample = step_ % sample_every_ == 0;
+  evaluate_forces(sample);
+  double check = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    check += p_.v[i].x();
+  }
+  if (rotations_)
+    for (std::size_t i = 0; i < n; ++i) {
+      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+      check += p_.w[i].x();
+    }
+  if (!std::isfinite(check)) check_finite();
+  if (want_energy_) {
+    double kxy = 0;
+    for (std::size_t i = 0; i < n; ++i) kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
+    const double power = -g * (ctx_.sums.virial_yx + kxy);
+    work_ += 0.5 * (power_prev_ + power) * dt;
+    power_prev_ = power;
+    dissipated_ += ctx_.sums.dissipated_energy;
+    stored_ = ctx_.sums.stored_energy;
+  }
+  if (sample) record_row();
+}
+
+void Simulation::compress(double target_box) {
+  // Affine compression of the loose start lattice to the target box with the scene's
+  // contact law and no shear, then a short relaxation; time and contact ages restart at 0.
+  const double g0 = box_.gamma_dot;
+  set_shear_rate(0.0);
+  const long steps = 4000;
+  const double s = std::pow(target_box / box_.L.x(), 1.0 / steps);
+  rebuild_neighbours();
+  evaluate_forces(false);
+  for (long k = 0; k < steps + 1000; ++k) {
+    const double scale = k < steps ? s : 1.0;
+    const double h = 0.5 * dt_;
+    double max_d2 = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+      p_.peculiar_displacement[i] += dt_ * p_.v[i];
+      max_d2 = std::max(max_d2, p_.peculiar_displacement[i].squaredNorm());
+      p_.x[i] = scale * (p_.x[i] + dt_ * p_.v[i]);
+      box_.wrap(p_.x[i], p_.v[i]);
+    }
+    if (rotations_)
+      for (std::size_t i = 0; i < p_.size(); ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+    box_.L *= scale;
+    if (k == steps) box_.L = Vec3(target_box, target_box, target_box);
+    strain_since_build_ += 1 - scale;
+    if (nl_.needs_rebuild(std::sqrt(max_d2), strain_since_build_)) rebuild_neighbours();
+    evaluate_forces(false);
+    for (std::size_t i = 0; i < p_.size(); ++i) p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    if (rotations_)
+      for (std::size_t i = 0; i < p_.size(); ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+    // Keep the packing cold so that it settles instead of heating under compression.
+    if (k % 50 == 0)
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        p_.v[i] *= 0.5;
+        p_.w[i] *= 0.5;
+      }
+  }
+  for (auto& hst : store_.history) hst.t_created = 0.0;
+  Random rng(scene_.run.seed * 7919ULL + 17);
+  box_.gamma_dot = g0;
+  set_velocities(p_, box_, initial_fluctuation(scene_), rng);
+}
+
+void Simulation::initialise() {
+  const double g0 = protocol_->shear_rate(0.0);
+  const InitialState st = make_initial_state(scene_, g0, p_, box_);
+  step_ = 0;
+  if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
+  rebuild_neighbours();
+  evaluate_forces(true);
+  if (want_energy_) {
+    double kxy = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
+    power_prev_ = -box_.gamma_dot * (ctx_.sums.virial_yx + kxy);
+    stored_ = ctx_.sums.stored_energy;
+    energy0_ = peculiar_kinetic_energy() + stored_;
+  }
+  record_row();
+}
+
+Vec3 Simulation::momentum() const {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < p_.size(); ++i) m += p_.mass[i] * p_.v[i];
+  return m;
+}
+
+Vec3 Simulation::peculiar_momentum() const {
+  Vec3 m = momentum();
+  for (std::size_t i = 0; i < p_.size(); ++i) m.x() -= p_.mass[i] * box_.streaming(p_.x[i].y());
+  return m;
+}
+
+double Simulation::peculiar_kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    Vec3 c = p_.v[i];
+    c.x() -= box_.streaming(p_.x[i].y());
+    e += 0.5 * p_.mass[i] * c.squaredNorm();
+    if (rotations_) e += 0.5 / p_.inv_inertia[i] * p_.w[i].squaredNorm();
+  }
+  return e;
+}
+
+void Simulation::record_row() {
+  const double V = box_.volume();
+  const auto& S = ctx_.sums;
+  double k[6] = {0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    Vec3 c = p_.v[i];
+    c.x() -= box_.streaming(p_.x[i].y());
+    const double m = p_.mass[i];
+    k[0] += m * c.x() * c.x();
+    k[1] += m * c.y() * c.y();
+    k[2] += m * c.z() * c.z();
+    k[3] += m * c.x() * c.y();
+    k[4] += m * c.x() * c.z();
+    k[5] += m * c.y() * c.z();
+  }
+  for (double& v : k) v *= -1.0 / V;
+  const double* w = S.virial;
+  auto sym = [&](int a, int b) { return -0.5 * (w[3 * a + b] + w[3 * b + a]) / V; };
+  std::vector<double> row = {time(), box_.gamma_dot, -w[0] / V, -w[4] / V, -w[8] / V, sym(0, 1), sym(0, 2), sym(1, 2),
+                             k[0], k[1], k[2], k[3], k[4], k[5], 2.0 * double(S.contacts) / double(p_.size()), strain_,
+                             -0.5 * (w[1] - w[3]) / V};
+  if (want_pressure_) {
+    const double pc = (w[0] + w[4] + w[8]) / (3 * V), pk = -(k[0] + k[1] + k[2]) / 3;
+    row.insert(row.end(), {pc + pk, pc, pk});
+  }
+  if (want_fabric_) {
+    double A[6] = {0, 0, 0, 0, 0, 0};
+    if (S.contacts > 0)
+      for (int a = 0; a < 6; ++a) A[a] = S.fabric[a] / double(S.contacts);
+    const double tr = (A[0] + A[1] + A[2]) / 3;
+    const double dev = std::sqrt((A[0] - tr) * (A[0] - tr) + (A[1] - tr) * (A[1] - tr) + (A[2] - tr) * (A[2] - tr) +
+                                 2 * (A[3] * A[3] + A[4] * A[4] + A[5] * A[5]));
+    const double angle = 0.5 * std::atan2(2 * A[3], A[0] - A[1]) * 180.0 / M_PI;
+    row.insert(row.end(), {A[0], A[1], A[2], A[3], A[4], A[5], dev, angle});
+  }
+  if (want_groups_) {
+    const auto g = contact_groups(p_.size(), nl_.first, nl_.second, touching_);
+    row.insert(row.end(), {double(p_.size()) / double(g.groups), double(g.largest) / double(p_.size())});
+  }
+  if (want_energy_) {
+    const double ek = peculiar_kinetic_energy();
+    row.insert(row.end(), {ek, stored_, work_, dissipated_, ek + stored_ - energy0_ + dissipated_ - work_});
+  }
+  rows_.push_back(std::move(row));
+}
+
+void Simulation::save(std::ostream& out) const {
+  out.write("GFDEMCK1", 8);
+  write_string(out, fingerprint());
+  write_pod(out, step_);
+  write_vector(out, p_.x);
+  write_vector(out, p_.v);
+  write_vector(out, p_.w);
+  write_vector(out, p_.f);
+  write_vector(out, p_.torque);
+  write_vector(out, p_.peculiar_displacement);
+  write_vector(out, p_.radius);
+  write_vector(out, p_.mass);
+  write_pod(out, box_.L);
+  write_pod(out, box_.offset);
+  write_pod(out, box_.gamma_dot);
+  write_vector(out, nl_.first);
+  write_vector(out, nl_.second);
+  write_vector(out, nl_.keys);
+  write_pod(out, nl_.builds);
+  write_pod(out, nl_.list_radius());
+  write_pod(out, nl_.skin());
+  store_.write(out);
+  write_pod(out, strain_since_build_);
+  write_pod(out, strain_);
+  live_ages_.write(out);
+  lifetimes_.write(out);
+  for (double v : {work_, dissipated_, energy0_, power_prev_, stored_, ctx_.sums.virial_yx}) write_pod(out, v);
+  const std::uint64_t nrows = rows_.size();
+  write_pod(out, nrows);
+  for (const auto& r : rows_) write_vector(out, r);
+}
+
+void Simulation::load(std::istream& in) {
+  char magic[8];
+  in.read(magic, 8);
+  if (!in || std::memcmp(magic, "GFDEMCK1", 8) != 0) throw InputError("not a grainflow DEM checkpoint");
+  if (read_string(in) != fingerprint())
+    throw InputError("the checkpoint was written by a different scene; remove it or run without --resume");
+  read_pod(in, step_);
+  read_vector(in, p_.x);
+  read_vector(in, p_.v);
+  read_vector(in, p_.w);
+  read_vector(in, p_.f);
+  read_vector(in, p_.torque);
+  read_vector(in, p_.peculiar_displacement);
+  std::vector<double> radius, mass;
+  read_vector(in, radius);
+  read_vector(in, mass);
+  const std::size_t n = radius.size();
+  auto x = p_.x, v = p_.v, w = p_.w, f = p_.f, t = p_.torque, d = p_.peculiar_displacement;
+  p_.resize(n);
+  p_.x = x, p_.v = v, p_.w = w, p_.f = f, p_.torque = t, p_.peculiar_displacement = d;
+  for (std::size_t i = 0; i < n; ++i) p_.set_sphere(i, radius[i], mass[i]);
+  read_pod(in, box_.L);
+  read_pod(in, box_.offset);
+  read_pod(in, box_.gamma_dot);
+  read_vector(in, nl_.first);
+  read_vector(in, nl_.second);
+  read_vector(in, nl_.keys);
+  read_pod(in, nl_.builds);
+  double r_list = 0, skin = 0;
+  read_pod(in, r_list);
+  read_pod(in, skin);
+  nl_.set_list_radius(r_list);
+  nl_.set_skin(skin);
+  store_.read(in);
+  read_pod(in, strain_since_build_);
+  read_pod(in, strain_);
+  live_ages_.read(in);
+  lifetimes_.read(in);
+  for (double* v : {&work_, &dissipated_, &energy0_, &power_prev_, &stored_, &ctx_.sums.virial_yx}) read_pod(in, *v);
+  std::uint64_t nrows = 0;
+  read_pod(in, nrows);
+  rows_.assign(nrows, {});
+  for (auto& r : rows_) read_vector(in, r);
+}
+
+}  // namespace grainflow::dem

@@ -1,0 +1,107 @@
+// One DEM simulation: the state, the velocity-Verlet step under Lees-Edwards shear, and the
+// measurements of a sample row. run.cc drives it (outputs, checkpoints, progress).
+#pragma once
+
+#include <iosfwd>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/api.h"
+#include "dem/contact/law.h"
+#include "dem/contact_store.h"
+#include "dem/lees_edwards_box.h"
+#include "dem/measure/ages.h"
+#include "dem/neighbour.h"
+#include "dem/particles.h"
+#include "dem/protocols.h"
+
+namespace grainflow::dem {
+
+/// The state became non-finite; the message names the step, time and particle.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const SceneConfig& scene);
+  ~Simulation();
+
+  /// Builds the initial state (and compresses polydisperse packings), evaluates the first
+  /// forces and records the row at t = 0.
+  void initialise();
+  /// One time step. Records a row when the step ends on a sample time.
+  void step();
+
+  long step_count() const { return step_; }
+  long total_steps() const { return total_steps_; }
+  double time() const { return double(step_) * dt_; }
+  double dt() const { return dt_; }
+  double contact_time() const { return t_c_; }
+
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  const contact::ContactLaw& law() const { return *law_; }
+  const NeighbourList& neighbours() const { return nl_; }
+  const ContactStore& contacts() const { return store_; }
+  const Protocol& protocol() const { return *protocol_; }
+  const SceneConfig& scene() const { return scene_; }
+
+  /// Column names and recorded rows of stress.csv.
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  const AgeStatistics& live_ages() const { return live_ages_; }
+  const AgeStatistics& lifetimes() const { return lifetimes_; }
+  double average_start() const { return avg_start_; }
+  double average_end() const { return avg_end_; }
+  double accumulated_strain() const { return strain_; }
+
+  /// Total and peculiar (relative to the streaming profile) linear momentum; energies.
+  Vec3 momentum() const;
+  Vec3 peculiar_momentum() const;
+  double peculiar_kinetic_energy() const;  // translational + rotational
+
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+  /// A fingerprint of the scene (a checkpoint only resumes the scene that wrote it).
+  std::string fingerprint() const;
+
+ private:
+  void evaluate_forces(bool measure);
+  void rebuild_neighbours();
+  void record_row();
+  void set_shear_rate(double g);
+  void compress(double target_box);
+  void check_finite() const;
+  bool in_window(double t) const { return t >= avg_start_ - 1e-12 && t <= avg_end_ + 1e-12; }
+
+  SceneConfig scene_;
+  std::unique_ptr<contact::ContactLaw> law_;
+  std::unique_ptr<Protocol> protocol_;
+  bool rotations_ = false;
+  bool want_pressure_ = false, want_fabric_ = false, want_groups_ = false, want_ages_ = false, want_energy_ = false;
+  double dt_ = 0.0, t_c_ = 0.0;
+  long step_ = 0, total_steps_ = 0, sample_every_ = 1;
+  double avg_start_ = 0.0, avg_end_ = 0.0;
+
+  Particles p_;
+  LeesEdwardsBox box_;
+  NeighbourList nl_;
+  ContactStore store_;
+  double strain_since_build_ = 0.0, strain_ = 0.0, max_disp_ = 0.0;
+
+  contact::ForceContext ctx_;
+  std::vector<std::uint32_t> touching_;
+  AgeStatistics live_ages_, lifetimes_;
+  // Energy budget (energy statistic): cumulative shear work and dissipation, energy at t=0.
+  double work_ = 0.0, dissipated_ = 0.0, energy0_ = 0.0, power_prev_ = 0.0, stored_ = 0.0;
+
+  std::vector<std::string> columns_;
+  std::vector<std::vector<double>> rows_;
+};
+
+}  // namespace grainflow::dem
