@@ -47,55 +47,46 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   sp.end_time = p.end_time - p.t0;
   sp.switch_time = std::isfinite(p.switch_time) ? p.switch_time - p.t0 : sp.end_time;
   const auto path = make_shear_path(sp);
-  double dt = sp.end_time;
-  for (std::size_t i = 1; i < run.t.size(); ++i)
-    if (run.t[i] > run.t[i - 1]) dt = std::min(dt, run.t[i] - run.t[i - 1]);
   IntegrationSettings settings;
   settings.method = integration.method;
-  settings.time_step = std::min(integration.time_step, dt);
+  settings.time_step = integration.time_step;
   settings.tolerance = integration.tolerance;
-  const PointRun pr = run_point(model, *path, InitialState::rest, run.phi, settings, dt);
-  const auto& s = pr.samples;
-  // The samples on both sides of the switch share t: split there (as model_series does).
-  std::size_t cut = s.size();
-  for (std::size_t i = 1; i + 1 < s.size(); ++i)
-    if (s[i].t == s[i + 1].t && s[i].t > 0) {
-      cut = i + 1;
-      break;
-    }
-  const std::size_t first = (s.size() > 1 && s[1].t == 0) ? 1 : 0;
-  const int n_state = model.state_size();
-  auto interpolate = [&](std::size_t a, std::size_t b, double tt, Vec6& sigma, State& y) {
-    if (tt <= s[a].t) {
-      sigma = to_voigt(s[a].sigma), y = s[a].y;
-      return;
-    }
-    if (tt >= s[b - 1].t) {
-      sigma = to_voigt(s[b - 1].sigma), y = s[b - 1].y;
-      return;
-    }
-    std::size_t lo = a, hi = b - 1;
-    while (hi - lo > 1) {
-      const std::size_t mid = (lo + hi) / 2;
-      (s[mid].t <= tt ? lo : hi) = mid;
-    }
-    const double w = (tt - s[lo].t) / (s[hi].t - s[lo].t);
-    sigma = (1 - w) * to_voigt(s[lo].sigma) + w * to_voigt(s[hi].sigma);
-    y = (1 - w) * s[lo].y + w * s[hi].y;
-  };
+  auto integrator = create_integrator(settings, model, *path);
+  const bool structured = model.state_size() >= StructuredZR::kFabric + 6;
+
+  State y = model.rest_state(run.phi);
+  // Start-up: from rest (the jump rule with c4 at rest) or from the streaming state, whose
+  // grains already move with the shear profile (the DEM start): sigma_p = 0, no jump.
+  if (!integration.streaming_start) model.jump(y, Mat3::Zero(), path->L(0.0));
   StructureSeries out;
   out.stress.resize(run.t.size());
   out.zeta.resize(run.t.size());
   out.fabric.resize(run.t.size());
-  State y(n_state);
+  const double ts = sp.switch_time;
+  const bool has_switch = sp.kind != "startup" && std::isfinite(p.switch_time);
+  bool switched = false;
+  double t = 0;
   for (std::size_t i = 0; i < run.t.size(); ++i) {
-    const double tt = run.t[i] - p.t0;
-    if (i >= run.switch_index && cut < s.size())
-      interpolate(cut, s.size(), tt, out.stress[i], y);
-    else
-      interpolate(first, std::min(cut, s.size()), tt, out.stress[i], y);
-    out.zeta[i] = y[StructuredZR::kZeta];
-    out.fabric[i] = y.segment<6>(StructuredZR::kFabric);
+    const double ti = std::max(0.0, run.t[i] - p.t0);
+    const bool after = i >= run.switch_index;
+    // Advance to the switch first if this sample is after it.
+    if (has_switch && after && !switched) {
+      if (ts > t) integrator->advance(model, y, t, ts, *path);
+      t = std::max(t, ts);
+      model.jump(y, path->L_before(ts), path->L(ts));
+      integrator->reset();
+      switched = true;
+    }
+    const double target = (has_switch && !after) ? std::min(ti, ts) : ti;
+    if (target > t) {
+      integrator->advance(model, y, t, target, *path);
+      t = target;
+    }
+    if (!y.allFinite()) check_finite(y, "in the structure series of run '" + run.label + "'");
+    const Mat3 L = (has_switch && !after && t >= ts) ? path->L_before(ts) : path->L(t);
+    out.stress[i] = to_voigt(model.stress(y, L));
+    out.zeta[i] = structured ? y[StructuredZR::kZeta] : 1.0;
+    out.fabric[i] = structured ? Vec6(y.segment<6>(StructuredZR::kFabric)) : Vec6::Zero();
   }
   return out;
 }

@@ -28,7 +28,9 @@ struct StructureRun {
   std::vector<Vec6> fabric;      // fabric deviator A - tr(A)/3 I (Voigt)
 };
 
-/// The model along a run's protocol at the run's times: stress, zeta and fabric.
+/// The model along a run's protocol at the run's times: stress, zeta and fabric (zeta = 1,
+/// fabric 0 for a model without them, e.g. the ZR law). Samples before switch_index are
+/// left limits at the switch, samples from switch_index on are after the jump.
 struct StructureSeries {
   std::vector<Vec6> stress;
   std::vector<double> zeta;
@@ -41,6 +43,10 @@ struct StructureIntegration {
   std::string method = "implicit";
   double time_step = 0.02;
   double tolerance = 1e-9;
+  /// Start-up from the streaming state (grains moving with the shear profile, as the DEM
+  /// starts: sigma_p = 0, no jump at t = 0) or from rest (the jump rule with c4 at rest,
+  /// which with a dense law c4 ~ 1/max(g, gamma_min) is a spike of c4(gamma_min) D).
+  bool streaming_start = true;
 };
 
 StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,

@@ -1,0 +1,120 @@
+// Work-precision of the integrators on the structured_zr law (non-linear: no `exact`):
+// implicit (SDIRK2 + Newton with the analytic Jacobian) and CVODE BDF on start-up from an
+// unjammed rest state, reversal from steady shear and oscillatory shear; maximum relative
+// stress error against CVODE at rtol 1e-13 versus run time, and the run-time ratio at equal
+// error (log-log interpolation at 1e-6).
+//   build/structure_work_precision [--quick]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "common/io.h"
+#include "constitutive/parameters.h"
+#include "constitutive/point_driver/point_driver.h"
+
+using namespace grainflow;
+using namespace grainflow::constitutive;
+
+namespace {
+
+struct Point {
+  double error, seconds;
+};
+
+// The synthetic material of tests/unit/constitutive/structure_helpers.h, c4 constant so that
+// the oscillatory path has no singular dc4/dt at the zero crossings of the rate.
+ParameterValues structured_material() {
+  ParameterValues v("Material");
+  for (const auto& e : material_section().entries) v.set(e.name, e.default_value);
+  const std::pair<const char*, const char*> kv[] = {
+      {"Model", "structured_zr"}, {"Coefficient law", "dense"}, {"kappa", "0.5"}, {"gamma_min", "1e-6"},
+      {"tau_f", "inf"}, {"c1", "-2"}, {"n1", "1"}, {"c2", "1"}, {"c3", "-1"}, {"n3", "-1"}, {"c4", "0.02"},
+      {"fabric_rate", "20"}, {"fabric_amplitude", "0.2"}, {"network_build", "2"}, {"network_break", "20"},
+      {"network_rest", "0.6"}};
+  for (const auto& [k, val] : kv) v.set(k, val);
+  return v;
+}
+
+double max_error(const PointRun& a, const PointRun& ref) {
+  double e = 0, s = 0;
+  for (std::size_t i = 0; i < std::min(a.samples.size(), ref.samples.size()); ++i) {
+    e = std::max(e, (a.samples[i].sigma - ref.samples[i].sigma).norm());
+    s = std::max(s, ref.samples[i].sigma.norm());
+  }
+  return e / s;
+}
+
+Point measure(const Model& m, const LoadingPath& path, InitialState init, const IntegrationSettings& s,
+              const PointRun& ref) {
+  int reps = 0;
+  PointRun run;
+  const double t0 = wall_seconds();
+  do {
+    run = run_point(m, path, init, 0.6, s, 0.1);
+    ++reps;
+  } while (wall_seconds() - t0 < 0.2);
+  return {max_error(run, ref), (wall_seconds() - t0) / reps};
+}
+
+double time_at(std::vector<Point> c, double target) {
+  std::sort(c.begin(), c.end(), [](const Point& a, const Point& b) { return a.error > b.error; });
+  for (std::size_t i = 0; i + 1 < c.size(); ++i)
+    if (c[i].error >= target && c[i + 1].error <= target) {
+      const double u = std::log(target / c[i].error) / std::log(c[i + 1].error / c[i].error);
+      return std::exp(std::log(c[i].seconds) + u * std::log(c[i + 1].seconds / c[i].seconds));
+    }
+  double best = NAN;
+  for (const auto& p : c)
+    if (p.error <= target) best = std::isnan(best) ? p.seconds : std::min(best, p.seconds);
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const auto model = create_model(structured_material());
+  const double target = 1e-6;
+  std::printf("# work-precision, structured_zr (dense law, beta=20 a_s=0.2 k_b=2 k_d=20), g = 1.5, t in [0, 8]\n");
+  std::printf("# error = max_t |sigma - sigma_ref| / max_t |sigma_ref|, output every 0.1\n");
+  for (const char* kind : {"startup", "reversal", "oscillatory"}) {
+    ShearProtocol p{kind, 1.5, 3.0, 8.0};
+    p.amplitude = 2.0;
+    p.frequency = 0.5;
+    const auto path = make_shear_path(p);
+    const InitialState init = std::string(kind) == "reversal" ? InitialState::steady : InitialState::rest;
+    IntegrationSettings rs;
+    rs.method = "cvode";
+    rs.tolerance = 1e-13;
+    const PointRun ref = run_point(*model, *path, init, 0.6, rs, 0.1);
+    std::printf("\n## %s\n%-10s %-12s %-12s %-12s\n", kind, "method", "setting", "error", "seconds");
+    std::vector<std::pair<std::string, std::vector<Point>>> curves;
+    for (const char* m : {"implicit", "cvode"}) {
+      std::vector<Point> curve;
+      std::vector<double> settings;
+      if (std::string(m) == "cvode") settings = {1e-4, 1e-6, 1e-8, 1e-10};
+      else settings = {4e-2, 1e-2, 3e-3, 1e-3, 3e-4};
+      if (quick) settings.resize(2);
+      for (double v : settings) {
+        IntegrationSettings s;
+        s.method = m;
+        s.time_step = std::string(m) == "cvode" ? 1e-2 : v;
+        s.tolerance = std::string(m) == "cvode" ? v : 1e-8;
+        const Point pt = measure(*model, *path, init, s, ref);
+        curve.push_back(pt);
+        std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", m, v, pt.error, pt.seconds);
+      }
+      curves.push_back({m, curve});
+    }
+    const double t_cvode = time_at(curves[1].second, target);
+    for (const auto& [m, c] : curves) {
+      const double t = time_at(c, target);
+      std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.2f\n", m.c_str(), target, t, m.c_str(),
+                  t_cvode / t);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,108 @@
+// Round trip of the structured_zr calibration: start-up (from an unjammed rest state,
+// zeta = 0.6) and cessation series of stress, Z and fabric made by the law from known
+// structure parameters, plus Gaussian noise of known level; the fit must give them back
+// within their reported uncertainty, with weighted residuals at the noise level.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "calibration/structure_fit.h"
+
+namespace grainflow::calibration {
+namespace {
+
+ParameterValues truth_material() {
+  ParameterValues m("Material");
+  // Dense law with rate-independent steady stress (times are strains at g = 1).
+  const std::map<std::string, std::string> kv = {
+      {"Coefficient law", "dense"}, {"kappa", "0.5"}, {"gamma_min", "1e-6"}, {"tau_f", "inf"},
+      {"c1", "-2"}, {"n1", "1"}, {"c2", "1"}, {"n2", "0"}, {"c3", "-1"}, {"n3", "-1"}, {"c4", "0.05"},
+      {"n4", "-1"}, {"fabric_rate", "15"}, {"fabric_amplitude", "0.2"}, {"network_build", "1.5"},
+      {"network_break", "12"}, {"network_exponent", "1"}, {"network_rest", "0.6"}};
+  for (const auto& [k, v] : kv) m.set(k, v);
+  return m;
+}
+
+StructureRun synthetic(const constitutive::Model& model, const std::string& kind, double switch_time, double end,
+                       double Z_ss, double noise_s, double noise_z, double noise_a, unsigned seed) {
+  StructureRun r;
+  r.label = kind;
+  r.protocol.kind = kind;
+  r.protocol.shear_rate = 1.0;
+  r.protocol.switch_time = switch_time;
+  r.protocol.t0 = 0;
+  r.protocol.end_time = end;
+  r.phi = 0.6;
+  for (int k = 0; k <= int(end / 0.05 + 0.5); ++k) r.t.push_back(k * 0.05);
+  r.switch_index = r.t.size();
+  for (std::size_t i = 0; i < r.t.size(); ++i)
+    if (r.t[i] >= switch_time - 1e-12) {
+      r.switch_index = i;
+      break;
+    }
+  const StructureSeries s = structure_series(model, r);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    Vec6 sig = s.stress[i], a = s.fabric[i];
+    for (int k = 0; k < 6; ++k) sig[k] += noise_s * n01(rng), a[k] += noise_a * n01(rng);
+    r.stress.push_back(sig);
+    r.fabric.push_back(a);
+    r.Z.push_back(Z_ss * s.zeta[i] + noise_z * n01(rng));
+  }
+  return r;
+}
+
+TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
+  const ParameterValues truth = truth_material();
+  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
+  const auto model = structured_model(truth);
+  // Start-up to strain 6 (steady after ~3/k_b) and a cessation at strain 4.
+  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 11),
+                                          synthetic(*model, "cessation", 4.0, 5.0, Z_ss, ns, nz, na, 12)};
+  StructureFitSettings settings;
+  settings.material = truth;
+  // Start 30-50 % away from the truth.
+  settings.material.set("fabric_rate", "9");
+  settings.material.set("fabric_amplitude", "0.3");
+  settings.material.set("network_build", "1");
+  settings.material.set("network_break", "6");
+  settings.Z_ss = 6.5;
+  settings.stress_noise = ns;
+  settings.Z_noise = nz;
+  settings.fabric_noise = na;
+  const StructureFitResult fit = fit_structure(runs, settings);
+  ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
+  const std::map<std::string, double> expected = {{"fabric_rate", 15},   {"fabric_amplitude", 0.2}, {"network_build", 1.5},
+                                                  {"network_break", 12}, {"Z_ss", Z_ss}};
+  for (std::size_t j = 0; j < fit.names.size(); ++j) {
+    const double v = fit.value[j], s = fit.sigma[j], e = expected.at(fit.names[j]);
+    std::printf("%-17s %.5g +- %.2g (true %.5g, %.1f sigma)\n", fit.names[j].c_str(), v, s, e, (v - e) / s);
+    // Gaussian noise, correct model: the error is N(0, sigma); 4 sigma fails once in 1.6e4.
+    EXPECT_LT(std::abs(v - e), 4 * s) << fit.names[j];
+    // The data determine every parameter to better than 10 % (not a free knob).
+    EXPECT_LT(s, 0.1 * e) << fit.names[j];
+    EXPECT_GT(s, 0.0) << fit.names[j];
+  }
+  // Weighted residuals are unit Gaussian: the RMS of ~1000 of them is 1 +- 0.03 (5 sigma 0.85-1.15).
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_NEAR(fit.stress_rms[k], 1.0, 0.15) << runs[k].label;
+    EXPECT_NEAR(fit.Z_rms[k], 1.0, 0.15) << runs[k].label;
+    EXPECT_NEAR(fit.fabric_rms[k], 1.0, 0.15) << runs[k].label;
+  }
+}
+
+TEST(StructureFit, RejectsRunsWithSeriesOfDifferentLengths) {
+  StructureRun r;
+  r.label = "bad";
+  r.t = {0, 1, 2};
+  r.stress.assign(3, Vec6::Zero());
+  r.Z = {1, 2};
+  StructureFitSettings settings;
+  settings.material = truth_material();
+  EXPECT_THROW(fit_structure({r}, settings), InputError);
+}
+
+}  // namespace
+}  // namespace grainflow::calibration
