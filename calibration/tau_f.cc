@@ -45,6 +45,14 @@ DecayFit fit_cessation_decay(const DemRun& run, StressPart part, double skip) {
   d.s_end = 0;
   const std::size_t tail = std::max<std::size_t>(1, n / 10);
   for (std::size_t i = n - tail; i < n; ++i) d.s_end += y[i] / tail;
+  double early = 0;
+  const std::size_t ne = std::min<std::size_t>(5, n);
+  for (std::size_t i = 0; i < ne; ++i) early += y[i] / ne;
+  if (std::abs(early) < 0.1 * std::abs(d.s_switch)) {
+    // Nothing left to decay: the stress went in the fast drop (fluid-like rest).
+    d.relaxed_in_drop = true;
+    return d;
+  }
   // Straight line y = a + b t: relative decay rate k = -b/a and its standard error.
   double mt = 0, my = 0;
   for (std::size_t i = 0; i < n; ++i) mt += t[i] / n, my += y[i] / n;
@@ -112,6 +120,12 @@ TauFResult extract_tau_f(const RunSummary& summary, const std::vector<const DemR
       else
         note << "; no resolved decay after cessation (T > " << r.decay.lower_bound << ")";
     }
+  } else if (r.have_decay && r.decay.relaxed_in_drop) {
+    r.estimate = {INFINITY, NAN, "assumed"};
+    r.model_value = INFINITY;
+    note << (summary.contact_law.empty() ? "contact law not stated" : summary.contact_law + " contacts")
+         << ": sigma_xy fell below 10 % of its steady value within the fast drop after cessation (residual "
+         << r.decay.s_end / r.decay.s_switch << "): the contacts opened, no force relaxation can be seen; the model uses tau_f = inf";
   } else if (r.have_decay && r.decay.decays) {
     r.estimate = {r.decay.T, r.decay.sigma_T, "estimate"};
     r.model_value = r.decay.T;

@@ -23,6 +23,7 @@ double serial_tau_f(const RunSummary& summary, const std::string& where);
 
 struct DecayFit {
   bool decays = false;        // an exponential decay was resolved
+  bool relaxed_in_drop = false;  // |sigma_xy| after the fast drop < 10 % of the steady value
   double T = NAN, sigma_T = NAN;
   double lower_bound = NAN;   // when !decays: T > lower_bound (95 %)
   double s_switch = NAN;      // sigma_xy just before the switch (mean of the last samples)

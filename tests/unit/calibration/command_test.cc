@@ -2,6 +2,7 @@
 // sweep run in-process.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -98,6 +99,45 @@ TEST(CalibrateCommand, MissingRunDirectoryIsAnInputError) {
   std::string out;
   EXPECT_EQ(run(std::string(GRAINFLOW_BINARY) + " calibrate " + dir + "/c.prm -o " + dir + "/out", out), 2) << out;
   EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+}
+
+TEST(CalibrateCommand, ShortRealDemSweepEndToEnd) {
+  // 108 dry spheres at phi = 0.6, gamma_dot = 1: three DEM runs of 6 time units (about a
+  // second each), calibrated in both modes and validated on the reversal. The window is
+  // given (strain 1 on) and the drift test relaxed: 108 grains are noisy, and this test is
+  // about the pipeline, not the physics (the examples are).
+  const std::string dir = temp_dir("dem");
+  std::ofstream(dir + "/dem.prm") << "subsection Particles\n  set Number = 108\n  set Volume fraction = 0.6\nend\n"
+                                     "subsection Shear\n  set Shear rate = 1\n  set Switch time = 4\n  set End time = 6\nend\n"
+                                     "subsection Run\n  set Sample interval = 0.02\nend\n";
+  std::ofstream(dir + "/cal.prm") << "subsection Sweep\n  set DEM scene = dem.prm\n  set Shear rates = 1\n"
+                                     "  set Protocols = steady, cessation, reversal\n  set Jobs = 2\nend\n"
+                                     "subsection Fit\n  set Mode = both\n  set Plots = false\n"
+                                     "  set Steady start strain = 1\n  set Drift tolerance = 100\nend\n";
+  std::string out;
+  const std::string cmd = std::string(GRAINFLOW_BINARY) + " calibrate " + dir + "/cal.prm -o " + dir + "/out";
+  ASSERT_EQ(run(cmd, out), 0) << out;
+  const ParametersFile p = read_parameters_file(dir + "/out/parameters.json");
+  ASSERT_EQ(p.points.size(), 1u);
+  const auto& q = p.points[0];
+  EXPECT_DOUBLE_EQ(q.phi, 0.6);
+  EXPECT_DOUBLE_EQ(q.gamma_dot, 1.0);
+  // tau_p: a finite tail with a real uncertainty, at most a few strain units at this rate.
+  EXPECT_GT(q.tau_p.value, 0.0);
+  EXPECT_LT(q.tau_p.value, 5.0);
+  EXPECT_GT(q.tau_p.sigma, 0.0);
+  EXPECT_LT(q.tau_p.sigma, 0.5 * q.tau_p.value);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(std::isfinite(q.c[i].value) && std::isfinite(q.c[i].sigma)) << i;
+  // The model with these c reproduces the DEM steady stress exactly (steady inversion).
+  const std::string csv = read(dir + "/out/validation.csv");
+  EXPECT_NE(csv.find(",reversal,steady,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",reversal,transient,1,"), std::string::npos) << csv;
+  // A restart reuses the three finished runs and gives the same numbers.
+  ASSERT_EQ(run(cmd, out), 0) << out;
+  EXPECT_NE(out.find("reusing"), std::string::npos) << out;
+  const ParametersFile again = read_parameters_file(dir + "/out/parameters.json");
+  EXPECT_DOUBLE_EQ(again.points[0].c[1].value, q.c[1].value);
+  EXPECT_DOUBLE_EQ(again.points[0].tau_p.value, q.tau_p.value);
 }
 
 }  // namespace
