@@ -1,0 +1,230 @@
+#include "app/demo_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "calibration/csv_table.h"
+#include "calibration/parameters_file.h"
+#include "calibration/report.h"
+#include "common/io.h"
+#include "common/parameters.h"
+
+namespace grainflow::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double v, int prec = 4) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(prec) << v;
+  return s.str();
+}
+
+std::string pm(const calibration::Estimate& e) {
+  if (e.kind == "lower_bound") return "> " + num(e.value);
+  if (std::isnan(e.sigma) || e.sigma == 0) return num(e.value) + (e.kind == "exact" ? " (exact)" : "");
+  return num(e.value) + " +- " + num(e.sigma, 2);
+}
+
+// validation.csv has text columns (protocol, mode, run): read it as strings.
+std::vector<std::map<std::string, std::string>> read_text_csv(const std::string& path) {
+  std::vector<std::map<std::string, std::string>> rows;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return rows;
+  const auto header = split_list(line);
+  while (std::getline(in, line)) {
+    if (trim(line).empty()) continue;
+    const auto cells = split_list(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double cell(const std::map<std::string, std::string>& row, const std::string& key) {
+  const auto it = row.find(key);
+  if (it == row.end() || it->second == "nan" || it->second.empty()) return NAN;
+  try {
+    return parse_real(it->second, key);
+  } catch (const InputError&) {
+    return NAN;
+  }
+}
+
+std::vector<std::string> pngs_under(const std::string& dir, const std::string& rel) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir + "/" + rel, ec))
+    if (e.path().extension() == ".png") out.push_back(rel + "/" + e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Velocity profiles of a Couette run (one data block per profile time) for gnuplot.
+bool write_profile_data(const std::string& profiles_csv, const std::string& out_dat, std::vector<double>& times,
+                        const std::string& xname) {
+  if (!fs::exists(profiles_csv)) return false;
+  const auto t = calibration::CsvTable::read(profiles_csv);
+  const auto& tt = t.column("t");
+  const auto& x = t.column(xname);
+  const auto& u = t.column("u");
+  const auto& gd = t.column("gamma_dot");
+  const auto& sxy = t.column("sxy");
+  std::ostringstream out;
+  out << std::setprecision(10);
+  double last = NAN;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (tt[i] != last) {
+      if (!std::isnan(last)) out << "\n\n";
+      out << "# t = " << tt[i] << "\n";
+      times.push_back(tt[i]);
+      last = tt[i];
+    }
+    out << x[i] << ' ' << u[i] << ' ' << gd[i] << ' ' << sxy[i] << '\n';
+  }
+  write_file_atomic(out_dat, out.str());
+  return true;
+}
+
+}  // namespace
+
+DemoReport write_demo_report(const DemoInputs& in) {
+  DemoReport rep;
+  const std::string dir = in.dir;
+  const auto params = calibration::read_parameters_file(dir + "/calibration/parameters.json");
+  const calibration::CalibrationPoint* point = nullptr;
+  for (const auto& p : params.points)
+    if (!point || std::abs(p.gamma_dot - in.shear_rate) < std::abs(point->gamma_dot - in.shear_rate)) point = &p;
+
+  std::ostringstream md, term;
+  md << "# grainflow demo: " << in.title << "\n\n";
+  md << "Scene: " << in.scene_file << ". DEM shear rate " << num(in.shear_rate) << ", switch at t = "
+     << num(in.switch_time) << ", end at t = " << num(in.end_time) << ", phi = " << num(in.phi)
+     << ". Whole chain in " << num(in.run_seconds, 3) << " s.\n\n";
+  if (!in.reductions.empty()) md << "**Reduced against the paper:** " << in.reductions << ".\n\n";
+  md << "The chain: `grainflow calibrate` ran the DEM (steady, cessation and reversal runs from the same "
+        "initial state and seed, so the branches share the steady history) and calibrated the Zhang-Rauenzahn "
+        "model on the steady and cessation runs; the **reversal was held out**. `grainflow point` and "
+        "`grainflow flow` then ran the calibrated model (coefficient law `table` reading "
+        "`calibration/parameters.json`). Every step's scene is in `scenes/`.\n\n";
+
+  // Parameters.
+  md << "## Calibrated parameters (" << params.fit_mode << " fit, " << params.stress << " stress)\n\n";
+  term << "\n== grainflow demo: " << in.title << " ==\n";
+  if (point) {
+    md << "| quantity | value |\n|---|---|\n";
+    const std::vector<std::pair<std::string, const calibration::Estimate*>> rows = {
+        {"tau_p", &point->tau_p}, {"tau_f", &point->tau_f}, {"c1", &point->c[0]},
+        {"c2", &point->c[1]},     {"c3", &point->c[2]},     {"c4", &point->c[3]}};
+    term << "state phi = " << num(point->phi) << ", gamma_dot = " << num(point->gamma_dot) << "\n";
+    for (const auto& [name, e] : rows) {
+      md << "| " << name << " | " << pm(*e) << " |\n";
+      term << "  " << std::left << std::setw(7) << name << pm(*e) << "\n";
+    }
+    md << "| tau_f used by the model | " << num(point->tau_f_model) << " |\n\n";
+    if (!point->tau_f_model_note.empty()) md << point->tau_f_model_note << "\n\n";
+  }
+
+  // Held-out comparison.
+  const auto val = read_text_csv(dir + "/calibration/validation.csv");
+  md << "## Model against DEM\n\n"
+        "NRMS = RMS(model - DEM) / RMS(DEM) over the branch after the switch. Jump: change of sigma_xy at the "
+        "switch as a fraction of its steady value. Residual: sigma_xy at the end of the cessation branch over its "
+        "steady value.\n\n";
+  md << "| protocol | fit mode | held out | NRMS sxy | NRMS syy | NRMS p | jump DEM | jump model | zero-crossing "
+        "strain DEM | model | residual DEM | model |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  term << "\nprotocol   mode       held-out  NRMS(sxy)  NRMS(p)   jump DEM/model    zero-cross DEM/model  "
+          "residual DEM/model\n";
+  for (const auto& r : val) {
+    const std::string proto = r.count("protocol") ? r.at("protocol") : "?";
+    const std::string mode = r.count("mode") ? r.at("mode") : "?";
+    const bool held = r.count("held_out") && r.at("held_out") == "1";
+    md << "| " << proto << " | " << mode << " | " << (held ? "yes" : "no") << " | " << num(cell(r, "nrms_sxy"), 3)
+       << " | " << num(cell(r, "nrms_syy"), 3) << " | " << num(cell(r, "nrms_pressure"), 3) << " | "
+       << num(cell(r, "dem_jump_fraction"), 3) << " | " << num(cell(r, "model_jump_fraction"), 3) << " | "
+       << num(cell(r, "dem_zero_crossing_strain"), 3) << " | " << num(cell(r, "model_zero_crossing_strain"), 3)
+       << " | " << num(cell(r, "dem_residual_fraction"), 3) << " | " << num(cell(r, "model_residual_fraction"), 3)
+       << " |\n";
+    term << std::left << std::setw(11) << proto << std::setw(11) << mode << std::setw(10) << (held ? "yes" : "no")
+         << std::setw(11) << num(cell(r, "nrms_sxy"), 3) << std::setw(10) << num(cell(r, "nrms_pressure"), 3)
+         << std::setw(18) << (num(cell(r, "dem_jump_fraction"), 3) + "/" + num(cell(r, "model_jump_fraction"), 3))
+         << std::setw(22)
+         << (num(cell(r, "dem_zero_crossing_strain"), 3) + "/" + num(cell(r, "model_zero_crossing_strain"), 3))
+         << (num(cell(r, "dem_residual_fraction"), 3) + "/" + num(cell(r, "model_residual_fraction"), 3)) << "\n";
+  }
+  md << "\nThe calibration's own report, with every number and its uncertainty: "
+        "[calibration/report.md](calibration/report.md).\n\n";
+  md << "## Plots\n\n";
+  for (const auto& png : pngs_under(dir, "calibration/plots")) md << "![" << png << "](" << png << ")\n\n";
+
+  // Continuum flows.
+  make_directories(dir + "/plots");
+  std::string note;
+  std::vector<std::string> own;
+  std::vector<double> times;
+  if (write_profile_data(dir + "/flow_planar_reversal/profiles.csv", dir + "/plots/planar_profiles.dat", times, "y")) {
+    std::ostringstream gp;
+    gp << "set output 'planar_reversal_profiles.png'\nset datafile separator whitespace\nset multiplot layout 1,2 "
+          "title 'Planar Couette through a reversal (calibrated model)'\n"
+          "set xlabel 'u / U'\nset ylabel 'y / H'\nset key bottom right\n";
+    double H = 1, U = 1;
+    {
+      const auto t = calibration::CsvTable::read(dir + "/flow_planar_reversal/profiles.csv");
+      for (double y : t.column("y")) H = std::max(H, y);
+      for (double u : t.column("u")) U = std::max(U, std::abs(u));
+    }
+    gp << "plot ";
+    for (std::size_t i = 0; i < times.size(); ++i)
+      gp << (i ? ", " : "") << "'planar_profiles.dat' index " << i << " using ($2/" << U << "):($1/" << H
+         << ") with lines lw 2 title 'strain after switch " << num(in.shear_rate * (times[i] - in.switch_time), 2)
+         << "'";
+    gp << "\nset xlabel 'sigma_xy'\nplot ";
+    for (std::size_t i = 0; i < times.size(); ++i)
+      gp << (i ? ", " : "") << "'planar_profiles.dat' index " << i << " using 4:($1/" << H
+         << ") with lines lw 2 notitle";
+    gp << "\nunset multiplot\n";
+    std::string reason;
+    if (calibration::run_gnuplot(dir + "/plots", "planar_profiles.gp", gp.str(), reason))
+      own.push_back("plots/planar_reversal_profiles.png");
+    else
+      note = reason;
+  }
+  times.clear();
+  if (write_profile_data(dir + "/flow_cylindrical_reversal/profiles.csv", dir + "/plots/cyl_profiles.dat", times,
+                         "r")) {
+    std::ostringstream gp;
+    gp << "set output 'cylindrical_shear_band.png'\nset datafile separator whitespace\nset multiplot layout 1,2 title "
+          "'Cylindrical Couette (inner wall moving): shear band'\nset xlabel 'r'\nset ylabel 'u_theta'\n"
+          "plot 'cyl_profiles.dat' index 0 using 1:2 with lines lw 2 title 'steady, before the switch'\n"
+          "set ylabel '|gamma_dot|'\nset logscale y\n"
+          "plot 'cyl_profiles.dat' index 0 using 1:(abs($3)) with lines lw 2 title 'steady, before the switch'\n"
+          "unset multiplot\n";
+    std::string reason;
+    if (calibration::run_gnuplot(dir + "/plots", "cyl_profiles.gp", gp.str(), reason))
+      own.push_back("plots/cylindrical_shear_band.png");
+    else
+      note = reason;
+  }
+  for (const auto& png : own) md << "![" << png << "](" << png << ")\n\n";
+  if (!note.empty()) md << "Plots: " << note << "\n\n";
+
+  md << "## Files\n\n- `calibration/`: parameters.json, validation.csv, report.md, plots/, runs/ (the DEM runs)\n"
+        "- `point_reversal/`, `point_cessation/`: the material point (point.csv, summary.json)\n"
+        "- `flow_*/`: Couette flows (wall.csv, profiles.csv, VTU/PVD for ParaView)\n- `scenes/`: every step's scene "
+        "file; rerun one with e.g. `grainflow flow scenes/flow_planar_reversal.prm -o flow_planar_reversal`\n";
+  write_file_atomic(dir + "/report.md", md.str());
+  rep.terminal_table = term.str();
+  return rep;
+}
+
+}  // namespace grainflow::app

@@ -1,0 +1,57 @@
+// A tiny version of the demo chain (seconds): DEM -> calibration -> point -> flows -> report,
+// and the numbers it writes agree with each other.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "calibration/parameters_file.h"
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(DemoCommand, TinyChainWritesConsistentReport) {
+  const std::string dir = ::testing::TempDir() + "/demo_tiny_" + std::to_string(getpid());
+  const std::string log = dir + ".log";
+  // 108 spheres, strain 1.5 of steady shear at a high rate and 0.5 after the switch: seconds.
+  const std::string cmd = std::string(GRAINFLOW_BINARY) +
+                          " demo -o " + dir +
+                          " -s Particles/Number=108 -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=3'"
+                          " -s 'Demo/End time=4' -s Demo/Jobs=2 -s 'Run/Sample interval=0.02'"
+                          " -s 'Continuum/Time step=0.02' -s Continuum/Cells=16 > " + log + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(log);
+  for (const char* f : {"report.md", "calibration/parameters.json", "calibration/validation.csv",
+                        "point_reversal/point.csv", "point_cessation/summary.json", "flow_planar_reversal/wall.csv",
+                        "flow_cylindrical_reversal/profiles.csv", "scenes/calibrate.prm", "scenes/dem.prm"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+
+  // parameters.json read back reproduces the continuum curves: the material point's jump at
+  // the reversal is -c4 g with c4 of the calibrated state (the table law at a tabulated rate
+  // returns the tabulated value), and at the cessation -c4 g / 2.
+  const auto params = grainflow::calibration::read_parameters_file(dir + "/calibration/parameters.json");
+  ASSERT_FALSE(params.points.empty());
+  const auto& p = params.points.front();
+  EXPECT_NEAR(p.gamma_dot, 0.5, 1e-12);
+  const double c4 = p.c[3].value, g = 0.5;
+  const auto rev = nlohmann::json::parse(slurp(dir + "/point_reversal/summary.json"));
+  const auto ces = nlohmann::json::parse(slurp(dir + "/point_cessation/summary.json"));
+  const double scale = std::abs(rev["steady"]["sxy"].get<double>());
+  EXPECT_NEAR(rev["jump_sxy"].get<double>(), -c4 * g, 1e-9 * scale);
+  EXPECT_NEAR(ces["jump_sxy"].get<double>(), -c4 * g / 2, 1e-9 * scale);
+  // The report quotes the same c4.
+  const std::string report = slurp(dir + "/report.md");
+  EXPECT_NE(report.find("| c4 |"), std::string::npos);
+  EXPECT_NE(report.find("reversal"), std::string::npos);
+}
+
+}  // namespace
