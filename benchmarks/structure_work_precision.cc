@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
       std::vector<Point> curve;
       std::vector<double> settings;
       if (std::string(m) == "cvode") settings = {1e-4, 1e-6, 1e-8, 1e-10};
-      else settings = {4e-2, 1e-2, 3e-3, 1e-3, 3e-4};
+      else settings = {4e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
       if (quick) settings.resize(2);
       for (double v : settings) {
         IntegrationSettings s;

@@ -135,6 +135,8 @@ TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
     es = std::max(es, (rot.samples[i].sigma - q * plain.samples[i].sigma * q.transpose()).norm());
     ea = std::max(ea, (fabric(rot.samples[i].y) - q * fabric(plain.samples[i].y) * q.transpose()).norm());
     ez = std::max(ez, std::abs(rot.samples[i].y[StructuredZR::kZeta] - plain.samples[i].y[StructuredZR::kZeta]));
+    // The evolution is traceless (dev D, spin terms): the fabric stays a deviator.
+    EXPECT_LT(std::abs(fabric(rot.samples[i].y).trace()), 1e-14);
     ss = std::max(ss, plain.samples[i].sigma.norm());
     sa = std::max(sa, fabric(plain.samples[i].y).norm());
   }
