@@ -174,7 +174,8 @@ DemoReport write_demo_report(const DemoInputs& in) {
   std::vector<double> times;
   if (write_profile_data(dir + "/flow_planar_reversal/profiles.csv", dir + "/plots/planar_profiles.dat", times, "y")) {
     std::ostringstream gp;
-    gp << "set output 'planar_reversal_profiles.png'\nset datafile separator whitespace\nset multiplot layout 1,2 "
+    gp << "set output 'planar_reversal_profiles.png'\nset termoption noenhanced\nset datafile separator whitespace\n"
+          "set multiplot layout 1,2 "
           "title 'Planar Couette through a reversal (calibrated model)'\n"
           "set xlabel 'u / U'\nset ylabel 'y / H'\nset key bottom right\n";
     double H = 1, U = 1;
@@ -186,7 +187,9 @@ DemoReport write_demo_report(const DemoInputs& in) {
     gp << "plot ";
     for (std::size_t i = 0; i < times.size(); ++i)
       gp << (i ? ", " : "") << "'planar_profiles.dat' index " << i << " using ($2/" << U << "):($1/" << H
-         << ") with lines lw 2 title 'strain after switch " << num(in.shear_rate * (times[i] - in.switch_time), 2)
+         << ") with lines lw 2 title '"
+         << (times[i] < in.switch_time ? std::string("steady, before the switch")
+                                       : "reversed strain " + num(in.shear_rate * (times[i] - in.switch_time), 2))
          << "'";
     gp << "\nset xlabel 'sigma_xy'\nplot ";
     for (std::size_t i = 0; i < times.size(); ++i)
@@ -203,10 +206,11 @@ DemoReport write_demo_report(const DemoInputs& in) {
   if (write_profile_data(dir + "/flow_cylindrical_reversal/profiles.csv", dir + "/plots/cyl_profiles.dat", times,
                          "r")) {
     std::ostringstream gp;
-    gp << "set output 'cylindrical_shear_band.png'\nset datafile separator whitespace\nset multiplot layout 1,2 title "
+    gp << "set output 'cylindrical_shear_band.png'\nset termoption noenhanced\nset format y '%g'\n"
+          "set datafile separator whitespace\nset multiplot layout 1,2 title "
           "'Cylindrical Couette (inner wall moving): shear band'\nset xlabel 'r'\nset ylabel 'u_theta'\n"
           "plot 'cyl_profiles.dat' index 0 using 1:2 with lines lw 2 title 'steady, before the switch'\n"
-          "set ylabel '|gamma_dot|'\nset logscale y\n"
+          "set ylabel '|gamma_dot| (local shear rate)'\nset logscale y\n"
           "plot 'cyl_profiles.dat' index 0 using 1:(abs($3)) with lines lw 2 title 'steady, before the switch'\n"
           "unset multiplot\n";
     std::string reason;

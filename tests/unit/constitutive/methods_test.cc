@@ -199,3 +199,21 @@ TEST(StressUpdate, OneStepAgreesWithImplicitIntegrator) {
 
 }  // namespace
 }  // namespace grainflow::testing
+
+namespace grainflow::testing {
+namespace {
+
+TEST(VolumeFraction, CompactionFollowsContinuity) {
+  // Isotropic compaction L = -e I: dphi/dt = -phi tr D = 3 e phi, phi = phi0 exp(3 e t).
+  auto model = reference_model();
+  const double e = 0.01, end = 5.0, phi0 = 0.55;
+  const auto path = make_tabulated_path({0.0, end}, {Mat3::Identity() * -e, Mat3::Identity() * -e});
+  for (const char* m : {"exact", "implicit", "cvode"}) {
+    const auto run = run_point(*model, *path, InitialState::rest, phi0, method(m, 1e-2, 1e-12), 1.0);
+    // SDIRK2 at h = 1e-2 on a rate 3e = 0.03: relative error ~ (3e h)^2 3e t / 12 ~ 1e-10.
+    EXPECT_NEAR(run.samples.back().y[Model::kPhi], phi0 * std::exp(3 * e * end), 1e-9) << m;
+  }
+}
+
+}  // namespace
+}  // namespace grainflow::testing
