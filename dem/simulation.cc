@@ -125,17 +125,20 @@ void Simulation::evaluate_forces(bool measure) {
 }
 
 void Simulation::check_finite() const {
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const bool ok = p_.x[i].allFinite() && p_.v[i].allFinite() && p_.w[i].allFinite();
-    if (!ok) {
-      std::ostringstream m;
-      m.precision(6);
-      m << "non-finite state at time step " << step_ << " (t = " << time() << "), particle " << i << " (x = "
-        << p_.x[i].transpose() << ", v = " << p_.v[i].transpose() << "); the time step " << dt_
-        << " may be too large for the contact law, or the input holds NaN";
-      throw SimulationError(m.str());
+  // Positions first: a NaN spreads through the forces to the neighbours within one step,
+  // but only the particle where it arose has a non-finite position.
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const bool ok = pass == 0 ? p_.x[i].allFinite() : (p_.v[i].allFinite() && p_.w[i].allFinite());
+      if (!ok) {
+        std::ostringstream m;
+        m.precision(6);
+        m << "non-finite state at time step " << step_ << " (t = " << time() << "), particle " << i << " (x = "
+          << p_.x[i].transpose() << ", v = " << p_.v[i].transpose() << "); the time step " << dt_
+          << " may be too large for the contact law, or the input holds NaN";
+        throw SimulationError(m.str());
+      }
     }
-  }
   throw SimulationError("non-finite state at time step " + std::to_string(step_));
 }
 

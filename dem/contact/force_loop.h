@@ -43,6 +43,10 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
       if (active[k]) {
         active[k] = 0;
         if (c.lifetimes) c.lifetimes->add(t - hist[k].t_created);
+        if constexpr (kEnergy) {
+          e.dissipated += normal.end_energy(hist[k]);
+          if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[k]);
+        }
       }
       continue;
     }

@@ -44,6 +44,7 @@ struct KelvinVoigt {
     }
     return spring.force(delta) + c * rate;
   }
+  double end_energy(const ContactHistory&) const { return 0.0; }  // the spring is relaxed at delta = 0
 };
 
 /// Maxwell (serial) normal element: spring K and dashpot R = K tau_f in series. The force F
@@ -85,6 +86,9 @@ struct MaxwellElement {
     }
     return f;
   }
+  /// A serial contact ends with its spring stretched (attractive force); that energy is lost
+  /// when the film breaks.
+  double end_energy(const ContactHistory& h) const { return 0.5 * h.normal_force * h.normal_force / k; }
 };
 
 }  // namespace grainflow::dem::contact

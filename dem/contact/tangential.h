@@ -13,6 +13,7 @@ namespace grainflow::dem::contact {
 
 struct NoTangential {
   static constexpr bool kActive = false;
+  double end_energy(const ContactHistory&) const { return 0.0; }
 };
 
 struct CoulombSpring {
@@ -24,6 +25,7 @@ struct CoulombSpring {
   Vec3 force(ContactHistory& h, bool fresh, const Vec3& n, const Vec3& vt, double fn, double dt,
              EnergyTally& e) const {
     Vec3 xi = fresh ? Vec3::Zero() : Vec3(h.xi[0], h.xi[1], h.xi[2]);
+    Vec3 xi_old;
     if (!fresh) {
       const double m2 = xi.squaredNorm();
       if (m2 > 0) {
@@ -32,21 +34,30 @@ struct CoulombSpring {
         if (p2 > 0) xi *= std::sqrt(m2 / p2);
       }
     }
-    xi += vt * dt;
+    if constexpr (kEnergy) xi_old = xi;
+    const Vec3 step = vt * dt;
+    xi += step;
     Vec3 ft = -kt * xi;
     const double limit = mu * std::max(fn, 0.0);
     const double f2 = ft.squaredNorm();
     if (f2 > limit * limit) {
       const double s = f2 > 0 ? limit / std::sqrt(f2) : 0.0;
-      if constexpr (kEnergy) e.dissipated += 0.5 * kt * xi.squaredNorm() * (1 - s * s);
       ft *= s;
       xi *= s;
+      // Dissipated = work done on the spring (trapezoid of the force over the tangential
+      // displacement) - change of its energy: 0 while sticking, mu F_n |slip| when sliding.
+      if constexpr (kEnergy)
+        e.dissipated += 0.5 * kt * (xi_old + xi).dot(step) - 0.5 * kt * (xi.squaredNorm() - xi_old.squaredNorm());
     }
     if constexpr (kEnergy) e.stored += 0.5 * kt * xi.squaredNorm();
     h.xi[0] = xi.x();
     h.xi[1] = xi.y();
     h.xi[2] = xi.z();
     return ft;
+  }
+  /// Energy left in the spring when the contact ends (lost with it).
+  double end_energy(const ContactHistory& h) const {
+    return 0.5 * kt * (h.xi[0] * h.xi[0] + h.xi[1] * h.xi[1] + h.xi[2] * h.xi[2]);
   }
 };
 

@@ -22,7 +22,7 @@ TEST(DemCommand, CollidePrintsRestitutionContactTimeAndTauF) {
   std::string out;
   ASSERT_EQ(run_command(std::string(GRAINFLOW_BINARY) + " dem collide -s Contact/Law=serial", &out), 0) << out;
   const auto j = nlohmann::json::parse(out);
-  EXPECT_NEAR(double(j["restitution"]), 0.8, 1e-4);
+  EXPECT_NEAR(double(j["restitution"]), 0.8, 5e-4);  // O(w0 dt) start/end-of-contact error (contact_test.cc)
   EXPECT_NEAR(double(j["contact_time"]), 0.0121, 5e-5);
   EXPECT_NEAR(double(j["tau_f"]) / double(j["contact_time"]), 2.45, 0.01);
 }

@@ -194,23 +194,28 @@ TEST(DemProtocols, ReversalChangesStreamingProfileHomogeneously) {
   sc.shear.switch_time = 0.5;
   Simulation sim(sc);
   sim.initialise();
-  while (sim.time() < 0.5 - 0.5 * sim.dt()) sim.step();
-  std::vector<Vec3> c;
   const auto& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) c.push_back(p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0));
-  const auto v_before = p.v;
-  sim.step();  // applies the switch, then one step
+  std::vector<Vec3> c, v_before;
+  while (sim.box().gamma_dot > 0) {
+    c.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) c.push_back(p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0));
+    v_before = p.v;
+    sim.step();  // the step that starts at the switch time applies it first
+  }
+  EXPECT_NEAR(sim.time(), 0.5, 2 * sim.dt());  // the step from the first t >= 0.5
   EXPECT_DOUBLE_EQ(sim.box().gamma_dot, -0.5);
-  double worst = 0;
+  double worst = 0, scale = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    // Over one step the peculiar velocity changes only by forces, O(F dt / m).
+    // Over one step the peculiar velocity changes only by the forces, O(F dt / m).
     const Vec3 ci = p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0);
     worst = std::max(worst, (ci - c[i]).norm());
+    scale = std::max(scale, c[i].norm());
   }
-  EXPECT_LT(worst, 0.05);
+  EXPECT_LT(worst, 0.1 * scale);
+  // The profile itself flipped: particles near the walls changed x-velocity by ~ g L_y.
   double jump = 0;
   for (std::size_t i = 0; i < p.size(); ++i) jump = std::max(jump, std::abs(p.v[i].x() - v_before[i].x()));
-  EXPECT_GT(jump, 0.5 * 0.5 * sim.box().L.y() * 0.8);  // the profile itself flipped
+  EXPECT_GT(jump, 0.8 * 0.5 * sim.box().L.y());
 }
 
 TEST(DemInitialState, PolydisperseCompressionReachesTargetWithoutLargeOverlaps) {
