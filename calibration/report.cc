@@ -56,7 +56,7 @@ bool run_gnuplot(const std::string& dir, const std::string& name, const std::str
     reason = "gnuplot with a PNG terminal was not found: no plots";
     return false;
   }
-  write_file_atomic(dir + "/" + name, term + "\nset datafile separator ','\n" + script);
+  write_file_atomic(dir + "/" + name, term + "\nset termoption noenhanced\nset datafile separator ','\n" + script);
   const std::string cmd = "cd " + shell_quote(dir) + " && gnuplot " + shell_quote(name) + " >/dev/null 2>" + shell_quote(name + ".log");
   if (std::system(cmd.c_str()) != 0) {
     reason = "gnuplot failed on " + dir + "/" + name + " (see " + name + ".log)";
@@ -68,7 +68,8 @@ bool run_gnuplot(const std::string& dir, const std::string& name, const std::str
 void write_validation_csv(const CalibrationResult& r, const std::string& path) {
   std::ostringstream out;
   out << "phi,gamma_dot,protocol,mode,held_out,nrms_sxy,nrms_syy,nrms_pressure,dem_jump_fraction,model_jump_fraction,"
-         "dem_zero_crossing_strain,model_zero_crossing_strain,dem_residual_fraction,model_residual_fraction,"
+         "dem_zero_crossing_strain,model_zero_crossing_strain,dem_half_rebuild_strain,model_half_rebuild_strain,"
+         "dem_residual_fraction,model_residual_fraction,"
          "dem_pressure_min_fraction,model_pressure_min_fraction,dem_Z_min_fraction,run\n";
   out << std::setprecision(8);
   auto n = [](double v) {
@@ -80,7 +81,7 @@ void write_validation_csv(const CalibrationResult& r, const std::string& path) {
     out << n(v.phi) << ',' << n(v.gamma_dot) << ',' << v.kind << ',' << v.mode << ',' << (v.held_out ? 1 : 0) << ','
         << n(v.nrms_sxy) << ',' << n(v.nrms_syy) << ',' << n(v.nrms_pressure) << ',' << n(v.dem.jump_fraction) << ','
         << n(v.model.jump_fraction) << ',' << n(v.dem.zero_crossing_strain) << ',' << n(v.model.zero_crossing_strain)
-        << ',' << n(v.dem.residual_fraction) << ',' << n(v.model.residual_fraction) << ','
+        << ',' << n(v.dem.half_rebuild_strain) << ',' << n(v.model.half_rebuild_strain) << ',' << n(v.dem.residual_fraction) << ',' << n(v.model.residual_fraction) << ','
         << n(v.dem.pressure_min_fraction) << ',' << n(v.model.pressure_min_fraction) << ',' << n(v.Z_min_fraction)
         << ',' << v.run << '\n';
   write_file_atomic(path, out.str());
@@ -348,17 +349,27 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
     }
     for (const auto& v : r.validations) {
       if (v.kind != "reversal") continue;
-      m << "- " << v.mode << ", gamma_dot = " << f(v.gamma_dot) << ": DEM sigma_xy drops by "
-        << f(-100 * v.dem.jump_fraction, 3) << " % of its steady value at the first sample after the reversal, the model by "
-        << f(-100 * v.model.jump_fraction, 3) << " % (the c4 jump); zero crossing at strain "
+      m << "- " << v.mode << ", gamma_dot = " << f(v.gamma_dot) << ": at the first sample after the reversal DEM sigma_xy has "
+        << "dropped by " << f(-100 * v.dem.jump_fraction, 3) << " % of its steady value, the model by "
+        << f(-100 * v.model.jump_fraction, 3) << " % (the c4 jump and what relaxes within one sample); zero crossing at strain "
         << f(v.dem.zero_crossing_strain, 3) << " (DEM) vs " << f(v.model.zero_crossing_strain, 3)
-        << " (model); the DEM coordination number falls to " << f(v.Z_min_fraction, 3) << " of its steady value at strain "
-        << f(v.Z_min_strain, 3) << ", the DEM pressure to " << f(v.dem.pressure_min_fraction, 3) << " (model "
+        << " (model); half of the reversed steady stress rebuilt at strain " << f(v.dem.half_rebuild_strain, 3)
+        << " (DEM) vs " << f(v.model.half_rebuild_strain, 3) << " (model). Through the reversal the DEM coordination "
+        << "number falls to " << f(v.Z_min_fraction, 3) << " of its steady value (at strain " << f(v.Z_min_strain, 3)
+        << ") and the DEM pressure to " << f(v.dem.pressure_min_fraction, 3) << " of its steady value (model "
         << f(v.model.pressure_min_fraction, 3) << ").\n";
+      // A single relaxation mode: the drop is c4 g (one number) and the rebuild runs on tau.
+      const double drop_err = std::abs(v.model.jump_fraction - v.dem.jump_fraction) / std::max(1e-12, std::abs(v.dem.jump_fraction));
+      const double rebuild_err = std::abs(v.model.half_rebuild_strain - v.dem.half_rebuild_strain) /
+                                 std::max(1e-12, std::abs(v.dem.half_rebuild_strain));
+      if (drop_err > 0.25 || rebuild_err > 0.25 || std::isnan(rebuild_err))
+        m << "  **The single-mode model does not reproduce both the fast drop and the rebuild** here: drop off by "
+          << f(100 * drop_err, 3) << " %, half-rebuild strain off by " << f(100 * rebuild_err, 3)
+          << " %. A second, short relaxation mode (binary contacts, seed 003) is not part of this model.\n";
+      else
+        m << "  The single-mode model reproduces the drop (within " << f(100 * drop_err, 2) << " %) and the rebuild (within "
+          << f(100 * rebuild_err, 2) << " %).\n";
     }
-    m << "\nA single relaxation mode ties the instantaneous drop (c4 (D+ - D-)) and the rebuild (time tau) to the same "
-         "steady stress; where the DEM drop is much larger than the model's and the rebuild slower, the numbers above "
-         "say so.\n";
   }
   if (!r.notes.empty() || std::any_of(r.states.begin(), r.states.end(), [](const StatePoint& s) { return !s.notes.empty(); })) {
     m << "\n## Notes\n\n";

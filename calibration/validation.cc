@@ -45,6 +45,14 @@ ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector
         m.zero_crossing_strain = std::abs(g) * (tc - ts);
         break;
       }
+  if (kind == "reversal") {
+    const std::vector<double> ss = running_mean(sxy, k0, 5);
+    for (std::size_t i = k0; i < n; ++i)
+      if (ss[i] * m.steady_sxy <= -0.5 * m.steady_sxy * m.steady_sxy) {
+        m.half_rebuild_strain = std::abs(g) * (t[i] - ts);
+        break;
+      }
+  }
   if (kind == "cessation") {
     const std::size_t tail = std::max<std::size_t>(1, (n - k0) / 10);
     double e = 0;

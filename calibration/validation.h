@@ -18,6 +18,7 @@ struct ProtocolMetrics {
   double jump_sxy = NAN;         // first sample after the switch minus steady_sxy
   double jump_fraction = NAN;    // jump / steady
   double zero_crossing_strain = NAN;  // reversal: |g| (t0 - t_s) at the first sign change
+  double half_rebuild_strain = NAN;   // reversal: strain to sigma_xy = -steady/2 (5-sample mean)
   double residual_fraction = NAN;     // cessation: mean of the last 10 % / steady
   double pressure_min_fraction = NAN; // min (5-sample running mean) pressure after the switch / steady
   double pressure_min_strain = NAN;   // |g| (t - t_s) where the pressure is lowest
