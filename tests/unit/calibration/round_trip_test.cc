@@ -144,5 +144,26 @@ TEST(CalibrationRoundTrip, SerialContactsAndTotalStress) {
   for (int i = 0; i < 4; ++i) expect_within(p.c[i], truth.point.c[i].value, 3, "c" + std::to_string(i + 1));
 }
 
+TEST(CalibrationRoundTrip, FixedTauPNeedsOnlyStressAndSummary) {
+  // A cluster run directory with stress.csv and summary.json only: Fixed tau_p = 10 (the
+  // truth) gives the steady c back within 3 sigma, with tau_p marked fixed.
+  const std::string dir = temp_dir("fixed");
+  const Truth truth;
+  auto dirs = write_runs(dir, truth, 0.0, "parallel", 31);
+  for (const auto& d : dirs) std::filesystem::remove(d + "/ages.csv");
+  FitSettings fs;
+  fs.mode = "steady";
+  fs.fixed_tau_p = truth.tau_p;
+  fs.rest_rate = truth.rest;
+  const CalibrationResult r = calibrate_runs(read_runs(dirs, fs), fs);
+  const auto& p = r.states[0].steady_point;
+  EXPECT_EQ(p.tau_p.kind, "fixed");
+  EXPECT_DOUBLE_EQ(p.tau_p.value, 10.0);
+  for (int i = 0; i < 4; ++i) expect_within(p.c[i], truth.point.c[i].value, 3, "c" + std::to_string(i + 1));
+  // Without Fixed tau_p the missing histogram is an error naming the file.
+  fs.fixed_tau_p = 0;
+  EXPECT_THROW(read_runs(dirs, fs), InputError);
+}
+
 }  // namespace
 }  // namespace grainflow::calibration
