@@ -177,7 +177,7 @@ DemoReport write_demo_report(const DemoInputs& in) {
     gp << "set output 'planar_reversal_profiles.png'\nset termoption noenhanced\nset datafile separator whitespace\n"
           "set multiplot layout 1,2 "
           "title 'Planar Couette through a reversal (calibrated model)'\n"
-          "set xlabel 'u / U'\nset ylabel 'y / H'\nset key bottom right\n";
+          "set xlabel 'u / U'\nset ylabel 'y / H'\nset key top left\n";
     double H = 1, U = 1;
     {
       const auto t = calibration::CsvTable::read(dir + "/flow_planar_reversal/profiles.csv");
