@@ -229,6 +229,7 @@ double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficien
   double norm = 0;
   scale = 0;
   for (unsigned int i = 0; i < residual_.size(); ++i) {
+    if (!std::isfinite(residual_[i])) return NAN;  // std::max would drop a NaN
     if (i == lower_dof_ || i == upper_dof_) continue;
     norm = std::max(norm, std::abs(residual_[i]));
     scale = std::max(scale, magnitude[i]);
@@ -422,6 +423,12 @@ void CouetteSolver::accept(double t1, double h) {
   h_prev_ = h;
   have_history_ = true;
   ++stats_.steps;
+  for (unsigned int i = 0; i < u_.size(); ++i)
+    if (!std::isfinite(u_[i])) {
+      std::ostringstream m;
+      m << "non-finite velocity at t = " << t1 << ", dof " << i;
+      throw NumericalError(m.str());
+    }
   for (std::size_t p = 0; p < qp_.size(); ++p) {
     std::ostringstream where;
     where << "at t = " << t1 << ", x = " << qp_.x[p];
@@ -493,7 +500,8 @@ CouetteResult CouetteSolver::run() {
       int cuts = 0;
       while (!step(t, h, have_history_ && h / h_prev_ <= BdfCoefficients::max_ratio)) {
         ++stats_.step_cuts;
-        if (++cuts > 30) {
+        // The smallest step worth trying: below it t + h no longer resolves the history.
+        if (++cuts > 30 || 0.25 * h < 1e-9 * dt) {
           std::ostringstream m;
           m << "the step from t = " << t << " failed down to h = " << h << ": " << failure_;
           throw NumericalError(m.str());
