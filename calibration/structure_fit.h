@@ -52,8 +52,9 @@ struct StructureIntegration {
 StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,
                                  const StructureIntegration& integration = {});
 
-/// Names of the parameters the fit can free: the six structured_zr keys (fabric_rate,
-/// fabric_amplitude, network_build, network_break, network_exponent, network_rest) and Z_ss.
+/// Names of the parameters the fit can free: the seven structured_zr keys (fabric_rate,
+/// fabric_amplitude, network_build, network_break, network_exponent, network_rest,
+/// network_viscous) and Z_ss.
 const std::vector<std::string>& structure_fit_parameter_names();
 
 struct StructureFitSettings {

@@ -78,7 +78,8 @@ Mat3 StructuredZR::c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldo
 
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  return from_voigt(y.head<6>()) + law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+  return from_voigt(y.head<6>()) +
+         positive_power(y[kZeta], p_.n_viscous) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
 }
 
 void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
@@ -90,15 +91,20 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const Mat3 Dd = deviator(k.D);
   const double e = g + (a.array() * Dd.array()).sum() / m_;
   ydot.resize(state_size());
-  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
-                            positive_power(zeta, p_.n_zeta) * production(phi, k, c) + c4_rate_term(phi, k, Ldot));
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * (1.0 - zeta) - p_.k_break * zeta * e;
+  // -(d(zeta^m c4)/dt) D = zeta^m (-(dc4/dt) D) - m zeta^(m-1) (dzeta/dt) c4 D.
+  Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
+  if (p_.n_viscous != 0)
+    viscous_rate = positive_power(zeta, p_.n_viscous) * viscous_rate -
+                   positive_power_derivative(zeta, p_.n_viscous) * ydot[kZeta] * c.c4 * k.D;
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
+                            positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
 }
 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
-  if (law_->depends_on_phi()) {
+  if (law_->depends_on_phi() || p_.n_viscous != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -147,11 +153,12 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
 }
 
 void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {
-  // sigma jumps by c4(before) (D+ - D-) as in the ZR law; zeta and a are continuous.
+  // sigma jumps by c4(before) (D+ - D-) as in the ZR law (c4 zeta^m with m > 0; zeta and a
+  // are continuous, so the factor is the same on both sides).
   const Kinematics kb(L_before), ka(L_after);
   const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
   const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
-  if (c4b != c4a) y.head<6>() += (c4b - c4a) * to_voigt(ka.D);
+  if (c4b != c4a) y.head<6>() += positive_power(y[kZeta], p_.n_viscous) * (c4b - c4a) * to_voigt(ka.D);
 }
 
 StructureParameters structure_parameters(const ParameterValues& v) {
@@ -162,6 +169,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.k_break = v.real("network_break");
   p.n_zeta = v.real("network_exponent");
   p.zeta_rest = v.real("network_rest");
+  p.n_viscous = v.real("network_viscous");
   return p;
 }
 
@@ -181,6 +189,8 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: n, stress production scales as zeta^n [-]"},
       {"network_rest", "1", K::Double, 0, 1e300, "",
        "structured_zr: zeta of the rest state = Z(0)/Z_ss of the start-up packing [-]"},
+      {"network_viscous", "0", K::Double, 0, 8, "",
+       "structured_zr: m, viscous part zeta^m c4 D (0: the ZR c4 D, independent of the network) [-]"},
   };
 }
 }  // namespace

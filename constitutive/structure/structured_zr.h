@@ -11,7 +11,9 @@
 //   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
 //   network  dzeta/dt     = k_b g (1 - zeta) - k_d zeta e
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - (dc4/dt) D
-//            sigma        = sp + c4 D,       dphi/dt = -phi tr D
+//            sigma        = sp + zeta^m c4 D, dphi/dt = -phi tr D
+// (m = 0 by default: the viscous part is the ZR c4 D; with m > 0 it is carried by the network
+// too, and the split term -(dc4/dt) D becomes -(d(zeta^m c4)/dt) D.)
 //
 // e = g (1 - s) with s = -a:D'/(m g) the alignment of the fabric with the compression axes,
 // normalised so that s = 1 in steady simple shear at any rate (there a:D' = -m g exactly).
@@ -36,6 +38,7 @@ struct StructureParameters {
   double k_break = 5.0;    // network destruction per unit strain and unit misfit [-]
   double n_zeta = 1.0;     // production scales as zeta^n [-]
   double zeta_rest = 1.0;  // network density of the rest state (start-up packing) [-]
+  double n_viscous = 0.0;  // viscous part zeta^m c4 D (0: the ZR c4 D, not network-borne) [-]
 };
 
 class StructuredZR final : public Model {
@@ -74,7 +77,7 @@ class StructuredZR final : public Model {
 };
 
 /// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,
-/// network_build, network_break, network_exponent, network_rest).
+/// network_build, network_break, network_exponent, network_rest, network_viscous).
 StructureParameters structure_parameters(const ParameterValues& material);
 
 }  // namespace grainflow::constitutive

@@ -10,7 +10,9 @@ namespace grainflow::testing {
 namespace {
 
 TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
-  auto s = structured();
+  for (const char* m : {"0", "1", "2.5"}) {
+  SCOPED_TRACE(std::string("network_viscous = ") + m);
+  auto s = structured({{"network_viscous", m}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -27,6 +29,7 @@ TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
     State f;
     s->rate(ys, L, Mat3::Zero(), f);
     EXPECT_LT(f.norm(), 1e-11 * std::max(1.0, std::abs(g)) * ys.norm()) << "g=" << g;
+  }
   }
 }
 
@@ -88,6 +91,27 @@ TEST(StructuredZR, JumpChangesTheStressByC4DeltaDAndKeepsTheStructure) {
   EXPECT_EQ(y.tail(7), y0.tail(7));  // phi, zeta, a
 }
 
+TEST(StructuredZR, NetworkBorneViscousPartJumpsByZetaToTheMC4DeltaD) {
+  // network_viscous m = 1: sigma = sp + zeta c4 D; a jump at zeta = 0.4 changes sigma_xy by
+  // 0.4 c4 (D+ - D-) = -0.4 c4 g, and by the full ZR c4 jump at the steady zeta = 1.
+  auto kv = structure_keys();
+  kv["Model"] = "structured_zr";
+  kv["Coefficient law"] = "constant";
+  kv["c4"] = "0.3";
+  kv["network_viscous"] = "1";
+  auto s = create_model(material(kv));
+  const double g = 1.5;
+  for (const double zeta : {1.0, 0.4}) {
+    State y = s->steady_state(simple_shear(g), 0.6);
+    y[StructuredZR::kZeta] = zeta;
+    const Mat3 before = s->stress(y, simple_shear(g));
+    s->jump(y, simple_shear(g), simple_shear(-g));
+    const Mat3 after = s->stress(y, simple_shear(-g));
+    EXPECT_NEAR(after(0, 1) - before(0, 1), -zeta * 0.3 * g, 1e-14) << zeta;
+    EXPECT_EQ(y[StructuredZR::kZeta], zeta);
+  }
+}
+
 // Simple shear seen by an observer turning at rate w about z (as methods_test.cc).
 class RotatedShear final : public LoadingPath {
  public:
@@ -122,7 +146,7 @@ class RotatedShear final : public LoadingPath {
 };
 
 TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
-  auto s = structured({{"network_rest", "0.7"}});
+  auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}});
   const double w = 2.3;
   ShearProtocol p{"reversal", 1.5, 1.0, 3.0};
   const auto plain = run_point(*s, *make_shear_path(p), InitialState::rest, 0.6, method("cvode", 1e-2, 1e-12), 0.1);
@@ -245,7 +269,9 @@ TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOr
 TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
   // c4 constant (n4 = 0): with c4 ~ 1/g the oscillatory path makes -(dc4/dt) D singular at
   // every zero crossing of the rate, for the ZR law as for this one.
-  auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}});
+  for (const char* m : {"0", "1"}) {
+  SCOPED_TRACE(std::string("network_viscous = ") + m);
+  auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}, {"network_viscous", m}});
   for (const char* kind : {"startup", "reversal", "cessation", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 1.3, 4.0};
     p.amplitude = 2.0;
@@ -265,6 +291,7 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
     // measured ~1e-6; CVODE at 1e-11 is the reference.
     EXPECT_LT(es / scale, 1e-5) << kind;
     EXPECT_LT(ez, 1e-5) << kind;
+  }
   }
 }
 
