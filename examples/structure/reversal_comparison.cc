@@ -123,7 +123,8 @@ double window_std(const std::vector<double>& x, std::size_t a, std::size_t b) {
 
 int main(int argc, char** argv) {
   std::string out = "structure_out", dirs[3];
-  bool dem_mode = false;
+  bool dem_mode = false, fit_reversal = false;
+  std::string free_list;
   double t_switch = 100, after = 40, g = 0.1;
   long n = 864;
   for (int i = 1; i < argc; ++i) {
@@ -134,6 +135,8 @@ int main(int argc, char** argv) {
     else if (a == "--switch" && i + 1 < argc) t_switch = std::atof(argv[++i]);
     else if (a == "--after" && i + 1 < argc) after = std::atof(argv[++i]);
     else if (a == "--particles" && i + 1 < argc) n = std::atol(argv[++i]);
+    else if (a == "--fit-reversal") fit_reversal = true;  // diagnostic: the reversal in the fit (not held out)
+    else if (a == "--free" && i + 1 < argc) free_list = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s --run-dem OUT [--switch T] [--after T] [--particles N] | --dirs S C R --out OUT\n",
                    argv[0]);
@@ -191,14 +194,20 @@ int main(int argc, char** argv) {
   set.fabric_noise = std::max(1e-4, window_std(axy, w.begin, w.end));
   set.integration.time_step = 0.05;
   if (sruns[0].fabric.empty()) std::printf("note: no fabric columns in %s\n", dirs[0].c_str());
-  const StructureFitResult fit = fit_structure(sruns, set);
+  if (!free_list.empty()) set.free = split_list(free_list);
+  std::vector<StructureRun> objective = sruns;
+  if (fit_reversal) {
+    objective.push_back(structure_run_of(read_dem_run(dirs[2], false), fs.part));
+    std::printf("DIAGNOSTIC: the reversal run is in the fit; its numbers below are not a prediction\n");
+  }
+  const StructureFitResult fit = fit_structure(objective, set);
   std::printf("structure fit (%s, %d iterations): noise sxy %.3g Z %.3g a %.3g\n",
               fit.least_squares.converged ? "converged" : "NOT converged", fit.least_squares.iterations,
               set.stress_noise, set.Z_noise, set.fabric_noise);
   for (std::size_t j = 0; j < fit.names.size(); ++j)
     std::printf("  %-17s %.4g +- %.2g\n", fit.names[j].c_str(), fit.value[j], fit.sigma[j]);
-  for (std::size_t k = 0; k < sruns.size(); ++k)
-    std::printf("  %s: weighted RMS stress %.2f Z %.2f fabric %.2f\n", sruns[k].label.c_str(), fit.stress_rms[k],
+  for (std::size_t k = 0; k < objective.size(); ++k)
+    std::printf("  %s: weighted RMS stress %.2f Z %.2f fabric %.2f\n", objective[k].label.c_str(), fit.stress_rms[k],
                 fit.Z_rms[k], fit.fabric_rms[k]);
   const auto szr = structured_model(fit.material);
 
@@ -231,23 +240,42 @@ int main(int argc, char** argv) {
     }
   }
   std::ostringstream md;
+  // Fabric: strain at which the principal angle first turns positive (the flip) and the
+  // depth of the dip of |dev A| (5-sample running mean) relative to before the switch.
+  auto fabric_numbers = [&](const std::vector<Vec6>& a, double& flip, double& dip) {
+    flip = dip = NAN;
+    if (a.empty()) return;
+    std::vector<double> mag;
+    for (const auto& x : a) mag.push_back(fabric_magnitude(x));
+    for (std::size_t i = k0; i < a.size(); ++i)
+      if (fabric_angle(a[i]) > 0) {
+        flip = g * (rr.t[i] - ts);
+        break;
+      }
+    const Rebuild r = rebuild(rr.t, mag, k0, ts, g);
+    dip = r.min / r.ss;
+  };
+  std::vector<Vec6> no_fabric;
   auto row = [&](const char* name, const std::vector<double>& sxy_, const std::vector<double>& p_,
-                 const std::vector<double>& Z_, bool model) {
+                 const std::vector<double>& Z_, bool model, const std::vector<Vec6>& a) {
     const Rebuild pr = rebuild(rr.t, p_, k0, ts, g), zr_ = rebuild(rr.t, Z_, k0, ts, g);
-    char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %.3f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f |\n", name,
+    double flip, dip;
+    fabric_numbers(a, flip, dip);
+    char buf[640];
+    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %.3f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f | %.3f | %.2f |\n", name,
                   model ? (std::to_string(nrms(sxy_, d_sxy, k0) * 100).substr(0, 5) + " %").c_str() : "-",
                   model ? (std::to_string(nrms(p_, d_p, k0) * 100).substr(0, 5) + " %").c_str() : "-",
                   model ? (std::to_string(nrms(Z_, d_Z, k0) * 100).substr(0, 5) + " %").c_str() : "-",
                   zero_crossing(rr.t, sxy_, k0, ts, g), pr.min / pr.ss, pr.min_strain, zr_.min / zr_.ss,
-                  zr_.min_strain, pr.strain90, zr_.strain90);
+                  zr_.min_strain, pr.strain90, zr_.strain90, flip, dip);
     md << buf;
   };
   md << "| series | NRMS sxy | NRMS p | NRMS Z | strain to sxy = 0 | p_min/p_ss | strain at p_min | Z_min/Z_ss | "
-        "strain at Z_min | strain to 90 % p | strain to 90 % Z |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  row("DEM", d_sxy, d_p, d_Z, false);
-  row("ZR", z_sxy, z_p, z_Z, true);
-  row("structured_zr", s_sxy, s_p, s_Z, true);
+        "strain at Z_min | strain to 90 % p | strain to 90 % Z | fabric flip strain | |dev A| dip |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  row("DEM", d_sxy, d_p, d_Z, false, rr.fabric);
+  row("ZR", z_sxy, z_p, z_Z, true, no_fabric);
+  row("structured_zr", s_sxy, s_p, s_Z, true, sz.fabric);
   std::ofstream(out + "/comparison.md") << md.str();
   std::printf("\n%s", md.str().c_str());
   return 0;
