@@ -26,7 +26,7 @@ std::string real_text(double x) {
 const std::vector<std::string>& structure_fit_parameter_names() {
   static const std::vector<std::string> names = {"fabric_rate",      "fabric_amplitude", "network_build",
                                                  "network_break",    "network_exponent", "network_rest",
-                                                 "network_viscous",  "Z_ss"};
+                                                 "network_viscous",  "network_cooperative", "Z_ss"};
   return names;
 }
 
@@ -105,9 +105,10 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_exponent") return {0, 8, 1};
   if (name == "network_rest") return {0, 2, 1};
   if (name == "network_viscous") return {0, 8, 1};
+  if (name == "network_cooperative") return {0, 1, 0.5};
   if (name == "Z_ss") return {0.1, 12, 5};
   throw InputError("structure fit: unknown parameter '" + name + "'; known: fabric_rate, fabric_amplitude, "
-                   "network_build, network_break, network_exponent, network_rest, network_viscous, Z_ss");
+                   "network_build, network_break, network_exponent, network_rest, network_viscous, network_cooperative, Z_ss");
 }
 
 // Residuals of one run, appended to r: stress xx yy zz xy, Z, fabric xx yy xy (where given).

@@ -92,7 +92,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const double e = g + (a.array() * Dd.array()).sum() / m_;
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
-  ydot[kZeta] = p_.k_build * g * (1.0 - zeta) - p_.k_break * zeta * e;
+  ydot[kZeta] = p_.k_build * g * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) - p_.k_break * zeta * e;
   // -(d(zeta^m c4)/dt) D = zeta^m (-(dc4/dt) D) - m zeta^(m-1) (dzeta/dt) c4 D.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0)
@@ -121,7 +121,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c));
   J.block<6, 6>(0, kFabric) = -p_.k_break * S * de_da;
   J(kPhi, kPhi) = -k.D.trace();
-  J(kZeta, kZeta) = -p_.k_build * g - p_.k_break * e;
+  J(kZeta, kZeta) = p_.k_build * g * (2 * p_.cooperative - 1 - 2 * p_.cooperative * zeta) - p_.k_break * e;
   J.block<1, 6>(kZeta, kFabric) = -p_.k_break * zeta * de_da;
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
 }
@@ -142,7 +142,16 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
     const Mat3 a = steady_fabric(L);
     y.segment<6>(kFabric) = to_voigt(a);
     e = misfit(y, L);
-    zeta = p_.k_build * k.gamma_eq / (p_.k_build * k.gamma_eq + p_.k_break * e);
+    // k_b g (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
+    const double A = p_.k_build * k.gamma_eq, c = p_.cooperative, b = p_.k_break * e - A * (2 * c - 1);
+    if (c > 0) {
+      const double disc = b * b + 4 * A * c * A * (1 - c);
+      // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
+      // equation is A z^2 + b z = 0.
+      zeta = c < 1 ? 2 * A * (1 - c) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * c));
+    } else {
+      zeta = A / (A + p_.k_break * e);
+    }
   }
   y[kZeta] = zeta;
   const double r = c.inv_tau() + p_.k_break * e;
@@ -170,6 +179,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.n_zeta = v.real("network_exponent");
   p.zeta_rest = v.real("network_rest");
   p.n_viscous = v.real("network_viscous");
+  p.cooperative = v.real("network_cooperative");
   return p;
 }
 
@@ -191,6 +201,8 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: zeta of the rest state = Z(0)/Z_ss of the start-up packing [-]"},
       {"network_viscous", "0", K::Double, 0, 8, "",
        "structured_zr: m, viscous part zeta^m c4 D (0: the ZR c4 D, independent of the network) [-]"},
+      {"network_cooperative", "0", K::Double, 0, 1, "",
+       "structured_zr: c, creation k_b g (1 - zeta)(1 - c + c zeta): 0 linear, 1 logistic (needs a network) [-]"},
   };
 }
 }  // namespace

@@ -9,7 +9,7 @@
 //
 //   fabric   D_J a/Dt     = -beta (g a + a_s D')                      (Jaumann, relaxes to -a_s D'/g)
 //   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
-//   network  dzeta/dt     = k_b g (1 - zeta) - k_d zeta e
+//   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) - k_d zeta e   (c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - (dc4/dt) D
 //            sigma        = sp + zeta^m c4 D, dphi/dt = -phi tr D
 // (m = 0 by default: the viscous part is the ZR c4 D; with m > 0 it is carried by the network
@@ -39,6 +39,7 @@ struct StructureParameters {
   double n_zeta = 1.0;     // production scales as zeta^n [-]
   double zeta_rest = 1.0;  // network density of the rest state (start-up packing) [-]
   double n_viscous = 0.0;  // viscous part zeta^m c4 D (0: the ZR c4 D, not network-borne) [-]
+  double cooperative = 0.0;  // creation k_b g (1 - zeta) (1 - c + c zeta): c = 0 linear, 1 logistic [-]
 };
 
 class StructuredZR final : public Model {
@@ -77,7 +78,8 @@ class StructuredZR final : public Model {
 };
 
 /// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,
-/// network_build, network_break, network_exponent, network_rest, network_viscous).
+/// network_build, network_break, network_exponent, network_rest, network_viscous,
+/// network_cooperative).
 StructureParameters structure_parameters(const ParameterValues& material);
 
 }  // namespace grainflow::constitutive

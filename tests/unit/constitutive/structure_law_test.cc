@@ -12,7 +12,7 @@ namespace {
 TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
   for (const char* m : {"0", "1", "2.5"}) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
-  auto s = structured({{"network_viscous", m}});
+  auto s = structured({{"network_viscous", m}, {"network_cooperative", std::string(m) == "1" ? "0.7" : "0"}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -30,6 +30,23 @@ TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
     s->rate(ys, L, Mat3::Zero(), f);
     EXPECT_LT(f.norm(), 1e-11 * std::max(1.0, std::abs(g)) * ys.norm()) << "g=" << g;
   }
+  }
+}
+
+TEST(StructuredZR, SteadyStateOfAGeneralFlowIsAFixedPointOfTheRate) {
+  // Shear plus planar extension: the fabric has no simple-shear lag, e != 0, zeta != 1 (the
+  // quadratic root when creation is cooperative).
+  Mat3 L = simple_shear(0.7);
+  L(0, 0) = 0.4;
+  L(1, 1) = -0.4;
+  for (const char* c : {"0", "0.5", "1"}) {
+    auto s = structured({{"network_cooperative", c}});
+    const State y = s->steady_state(L, 0.6);
+    State f;
+    s->rate(y, L, Mat3::Zero(), f);
+    EXPECT_LT(f.norm(), 1e-12 * y.norm()) << c;
+    EXPECT_GT(y[StructuredZR::kZeta], 0.0) << c;
+    EXPECT_NE(y[StructuredZR::kZeta], 1.0) << c;
   }
 }
 
@@ -171,7 +188,7 @@ TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
 }
 
 TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
-  auto s = structured({{"network_exponent", "1.5"}});
+  auto s = structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
   Mat3 L = simple_shear(0.8);
   L(1, 0) = -0.3;
   L(0, 0) = 0.2;
@@ -271,7 +288,8 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
   // every zero crossing of the rate, for the ZR law as for this one.
   for (const char* m : {"0", "1"}) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
-  auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}, {"network_viscous", m}});
+  auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}, {"network_viscous", m},
+                       {"network_cooperative", std::string(m) == "1" ? "0.8" : "0"}});
   for (const char* kind : {"startup", "reversal", "cessation", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 1.3, 4.0};
     p.amplitude = 2.0;
