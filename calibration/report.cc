@@ -67,7 +67,7 @@ bool run_gnuplot(const std::string& dir, const std::string& name, const std::str
 
 void write_validation_csv(const CalibrationResult& r, const std::string& path) {
   std::ostringstream out;
-  out << "phi,gamma_dot,protocol,mode,held_out,nrms_sxy,nrms_syy,nrms_pressure,dem_jump_fraction,model_jump_fraction,"
+  out << "phi,gamma_dot,protocol,mode,held_out,nrms_sxy,nrms_syy,nrms_pressure,floor_sxy,floor_syy,floor_pressure,dem_jump_fraction,model_jump_fraction,"
          "dem_zero_crossing_strain,model_zero_crossing_strain,dem_half_rebuild_strain,model_half_rebuild_strain,"
          "dem_residual_fraction,model_residual_fraction,"
          "dem_pressure_min_fraction,model_pressure_min_fraction,dem_Z_min_fraction,run\n";
@@ -79,7 +79,8 @@ void write_validation_csv(const CalibrationResult& r, const std::string& path) {
   };
   for (const auto& v : r.validations)
     out << n(v.phi) << ',' << n(v.gamma_dot) << ',' << v.kind << ',' << v.mode << ',' << (v.held_out ? 1 : 0) << ','
-        << n(v.nrms_sxy) << ',' << n(v.nrms_syy) << ',' << n(v.nrms_pressure) << ',' << n(v.dem.jump_fraction) << ','
+        << n(v.nrms_sxy) << ',' << n(v.nrms_syy) << ',' << n(v.nrms_pressure) << ',' << n(v.floor_sxy) << ','
+        << n(v.floor_syy) << ',' << n(v.floor_pressure) << ',' << n(v.dem.jump_fraction) << ','
         << n(v.model.jump_fraction) << ',' << n(v.dem.zero_crossing_strain) << ',' << n(v.model.zero_crossing_strain)
         << ',' << n(v.dem.half_rebuild_strain) << ',' << n(v.model.half_rebuild_strain) << ',' << n(v.dem.residual_fraction) << ',' << n(v.model.residual_fraction) << ','
         << n(v.dem.pressure_min_fraction) << ',' << n(v.model.pressure_min_fraction) << ',' << n(v.Z_min_fraction)
@@ -156,18 +157,20 @@ std::vector<std::string> write_plots(const CalibrationResult& r, const std::stri
       const DemRun* src = !st.steady_runs.empty() ? st.steady_runs[0] : st.cessation_runs[0];
       if (src->ages) {
         const auto& h = *src->ages;
-        CsvWriter csv(pdir + "/" + sname + "_ages.csv", {"age_mid", "live", "fit"}, 10);
+        // Densities (count / bin width): bins widen with age, and an exponential is a line.
+        CsvWriter csv(pdir + "/" + sname + "_ages.csv", {"age_mid", "live_density", "fit_density"}, 10);
         for (std::size_t i = 0; i < h.lo.size(); ++i) {
           if (!std::isfinite(h.hi[i])) continue;
           const double a = h.lo[i] - st.tail->tail_start, b = h.hi[i] - st.tail->tail_start;
           const double fit = i >= st.tail->first_bin
                                  ? st.tail->amplitude * (std::exp(-a / st.tail->tau) - std::exp(-b / st.tail->tau))
                                  : NAN;
-          csv.row({0.5 * (h.lo[i] + h.hi[i]), h.live[i], fit});
+          const double w = h.hi[i] - h.lo[i];
+          csv.row({0.5 * (h.lo[i] + h.hi[i]), h.live[i] / w, fit / w});
         }
         csv.close();
         std::ostringstream gp;
-        gp << "set size 1,1\nset logscale y\nset xlabel 'contact age'\nset ylabel 'count (live contacts)'\n"
+        gp << "set size 1,1\nset logscale y\nset xlabel 'contact age'\nset ylabel 'live contacts per unit age (count / bin width)'\n"
            << "set title 'age tail at phi = " << f(st.phi) << ", gamma_dot = " << f(st.gamma_dot) << ": tau_p = "
            << f(st.tail->tau) << " +- " << f(st.tail->sigma, 2) << " (tail from " << f(st.tail->tail_start) << ")'\n"
            << "set arrow from " << st.tail->tail_start << ", graph 0 to " << st.tail->tail_start
@@ -310,16 +313,20 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
     }
   }
   m << "\n## Validation: model with calibrated parameters against DEM\n\n"
-    << "NRMS = RMS(model - DEM) / RMS(DEM) after the switch. Jump: sigma_xy at the first sample after the switch minus "
+    << "NRMS = RMS(model - DEM) after the switch / RMS(DEM) in the steady second half before it. Jump: sigma_xy at the first sample after the switch minus "
        "the steady value, as a fraction of the steady value. Reversal runs are held out of every fit; cessation runs "
        "are held out of the steady fit only.\n\n"
-    << "| protocol | phi | gamma_dot | mode | held out | NRMS sxy | NRMS syy | NRMS p | jump DEM | jump model | "
-       "zero-crossing strain DEM | model | residual DEM | model | p_min/p DEM | model | Z_min/Z DEM |\n"
+    << "Noise floor: the NRMS of the DEM about its own steady mean before the switch (what a perfect mean-field "
+       "model would score against the DEM fluctuations).\n\n"
+    << "| protocol | phi | gamma_dot | mode | held out | NRMS sxy (floor) | NRMS syy (floor) | NRMS p (floor) | jump DEM | "
+       "jump model | zero-crossing strain DEM | zero-crossing model | residual DEM | residual model | p_min/p DEM | "
+       "p_min/p model | Z_min/Z DEM |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& v : r.validations)
     m << "| " << v.kind << " | " << f(v.phi) << " | " << f(v.gamma_dot) << " | " << v.mode << " | "
-      << (v.held_out ? "yes" : "no") << " | " << f(v.nrms_sxy, 3) << " | " << f(v.nrms_syy, 3) << " | "
-      << f(v.nrms_pressure, 3) << " | " << f(v.dem.jump_fraction, 3) << " | " << f(v.model.jump_fraction, 3) << " | "
+      << (v.held_out ? "yes" : "no") << " | " << f(v.nrms_sxy, 3) << " (" << f(v.floor_sxy, 2) << ") | "
+      << f(v.nrms_syy, 3) << " (" << f(v.floor_syy, 2) << ") | " << f(v.nrms_pressure, 3) << " ("
+      << f(v.floor_pressure, 2) << ") | " << f(v.dem.jump_fraction, 3) << " | " << f(v.model.jump_fraction, 3) << " | "
       << f(v.dem.zero_crossing_strain, 3) << " | " << f(v.model.zero_crossing_strain, 3) << " | "
       << f(v.dem.residual_fraction, 3) << " | " << f(v.model.residual_fraction, 3) << " | "
       << f(v.dem.pressure_min_fraction, 3) << " | " << f(v.model.pressure_min_fraction, 3) << " | "

@@ -47,6 +47,8 @@ double deviance(const Tail& t, double tau, double& amplitude) {
 struct Fit1 {
   double tau, lmax, D, A;
   int dof;
+  double N = 0;      // counts in the tail
+  double sigma = 0;  // quasi-Poisson sigma of tau (curvature, widened by max(1, D/dof))
 };
 
 Fit1 fit_tail(const Tail& t) {
@@ -88,6 +90,10 @@ Fit1 fit_tail(const Tail& t) {
   f.lmax = profile(t, f.tau);
   f.D = deviance(t, f.tau, f.A);
   f.dof = int(t.n.size()) - 2;
+  f.N = t.N;
+  const double h = 1e-3 * f.tau;
+  const double l2 = (profile(t, f.tau + h) - 2 * f.lmax + profile(t, f.tau - h)) / (h * h);
+  f.sigma = l2 < 0 ? std::sqrt(std::max(1.0, f.dof > 0 ? f.D / f.dof : 1.0) / -l2) : INFINITY;
   return f;
 }
 
@@ -151,10 +157,17 @@ TailFit fit_exponential_tail(const std::vector<double>& lo, const std::vector<do
     chosen = fits.size() - 1;
     for (std::size_t j = 0; j < fits.size(); ++j) {
       const double dof = std::max(1, fits[j].dof);
-      if (fits[j].D / dof < plateau * (1 + 3 * std::sqrt(2 / dof))) {
-        chosen = j;
-        break;
-      }
+      if (!(fits[j].D / dof < plateau * (1 + 3 * std::sqrt(2 / dof)))) continue;
+      // Stability: the fit from where half of these counts remain must agree within two
+      // combined sigmas (a head mistaken for tail shifts tau; the dispersion test alone
+      // cannot see that when snapshots over-disperse every bin).
+      std::size_t j2 = j;
+      while (j2 + 1 < fits.size() && fits[j2].N > 0.5 * fits[j].N) ++j2;
+      if (j2 != j && std::abs(fits[j].tau - fits[j2].tau) >
+                         2 * std::sqrt(fits[j].sigma * fits[j].sigma + fits[j2].sigma * fits[j2].sigma))
+        continue;
+      chosen = j;
+      break;
     }
   }
   const Fit1& f = fits[chosen];

@@ -11,9 +11,10 @@
 // from counting the same contact in successive snapshots.
 //
 // Tail start: the first bin from which the fit is acceptable: D/dof below the dispersion of
-// the far tail (the fit over the last quarter of the counts) times 1 + 3 sqrt(2/dof). A
-// head that decays faster than the tail (short binary contacts) fails this test until
-// its bins are dropped.
+// the far tail (median D/dof over the later half of the admissible starts) times
+// 1 + 3 sqrt(2/dof), and tau within two combined sigmas of the fit started where half of
+// the tail counts remain (stability). A head that decays faster or slower than the tail
+// fails these tests until its bins are dropped.
 #pragma once
 
 #include <cmath>

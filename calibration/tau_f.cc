@@ -117,6 +117,9 @@ TauFResult extract_tau_f(const RunSummary& summary, const std::vector<const DemR
       if (r.decay.decays)
         note << "; DEM decay after cessation T = " << r.decay.T << " +- " << r.decay.sigma_T << " (T/tau_f = " << r.decay.T / v
              << ")";
+      else if (r.decay.relaxed_in_drop)
+        note << "; after cessation sigma_xy fell below 10 % of its steady value within the fast drop (consistent with "
+                "a tau_f shorter than the sampling interval)";
       else
         note << "; no resolved decay after cessation (T > " << r.decay.lower_bound << ")";
     }

@@ -31,7 +31,7 @@ ProtocolMetrics protocol_metrics(const std::vector<double>& t, const std::vector
   double s = 0, q = 0;
   int c = 0;
   for (std::size_t i = 0; i < k0; ++i)
-    if (t[i] >= ts - 0.05 * span) s += sxy[i], q += p[i], ++c;
+    if (t[i] >= ts - 0.5 * span) s += sxy[i], q += p[i], ++c;
   if (c == 0) s = sxy[k0 - 1], q = p[k0 - 1], c = 1;
   m.steady_sxy = s / c;
   m.steady_pressure = q / c;
@@ -93,18 +93,40 @@ Validation validate(const DemRun& run, const constitutive::Model& model, StressP
     mp[i] = -(v.model_stress[i][0] + v.model_stress[i][1] + v.model_stress[i][2]) / 3;
   }
   const std::size_t from = k0 < n ? k0 : 0;
+  // Normalised by the RMS of the DEM in the steady second half before the switch: after a
+  // cessation the DEM stress may vanish, and RMS(DEM) after the switch would be no scale.
+  const std::size_t ref_begin = from > 4 ? from / 2 : 0, ref_end = from > 4 ? from : n;
   auto nrms = [&](auto get) {
     double e = 0, r = 0;
     for (std::size_t i = from; i < n; ++i) {
       const double d = get(v.dem_stress[i]), m = get(v.model_stress[i]);
       e += (m - d) * (m - d);
-      r += d * d;
     }
-    return r > 0 ? std::sqrt(e / r) : NAN;
+    for (std::size_t i = ref_begin; i < ref_end; ++i) r += std::pow(get(v.dem_stress[i]), 2);
+    return r > 0 ? std::sqrt(e / double(n - from) / (r / double(ref_end - ref_begin))) : NAN;
   };
   v.nrms_sxy = nrms([](const Vec6& x) { return x[3]; });
   v.nrms_syy = nrms([](const Vec6& x) { return x[1]; });
   v.nrms_pressure = nrms([](const Vec6& x) { return -(x[0] + x[1] + x[2]) / 3; });
+  // Noise floor: the NRMS a model equal to the DEM mean would score in the steady second
+  // half before the switch (DEM fluctuations alone).
+  if (k0 > 4 && k0 <= n) {
+    auto floor = [&](auto get) {
+      const std::size_t a = k0 / 2;
+      double mean = 0;
+      for (std::size_t i = a; i < k0; ++i) mean += get(v.dem_stress[i]) / double(k0 - a);
+      double e = 0, r = 0;
+      for (std::size_t i = a; i < k0; ++i) {
+        const double d = get(v.dem_stress[i]);
+        e += (d - mean) * (d - mean);
+        r += d * d;
+      }
+      return r > 0 ? std::sqrt(e / r) : NAN;
+    };
+    v.floor_sxy = floor([](const Vec6& x) { return x[3]; });
+    v.floor_syy = floor([](const Vec6& x) { return x[1]; });
+    v.floor_pressure = floor([](const Vec6& x) { return -(x[0] + x[1] + x[2]) / 3; });
+  }
   const double ts = run.protocol.switch_time, g = run.protocol.shear_rate;
   v.dem = protocol_metrics(s.t, ds, dp, k0, ts, g, v.kind);
   v.model = protocol_metrics(s.t, ms, mp, k0, ts, g, v.kind);

@@ -1,6 +1,7 @@
 // The point of the calibration: the model with calibrated parameters against a DEM protocol,
-// above all the reversal test that no fit saw. NRMS = RMS(model - DEM) / RMS(DEM) over the
-// samples after the switch; protocol numbers are measured the same way on both series.
+// above all the reversal test that no fit saw. NRMS = RMS(model - DEM) over the samples
+// after the switch / RMS(DEM) over the steady second half before it; protocol numbers are
+// measured the same way on both series.
 #pragma once
 
 #include <string>
@@ -13,7 +14,7 @@ namespace grainflow::calibration {
 
 /// Numbers of one series (t, sxy, pressure) through a switch at t_s (index k0 first after).
 struct ProtocolMetrics {
-  double steady_sxy = NAN;       // mean over the last 5 % of the time before the switch
+  double steady_sxy = NAN;       // mean over the second half of the time before the switch
   double steady_pressure = NAN;
   double jump_sxy = NAN;         // first sample after the switch minus steady_sxy
   double jump_fraction = NAN;    // jump / steady
@@ -35,6 +36,9 @@ struct Validation {
   bool held_out = true;          // not used by the fit that made the parameters
   double phi = NAN, gamma_dot = NAN;
   double nrms_sxy = NAN, nrms_syy = NAN, nrms_pressure = NAN;
+  /// NRMS of the DEM about its own steady mean (second half before the switch): what a
+  /// perfect mean-field model scores against these fluctuations.
+  double floor_sxy = NAN, floor_syy = NAN, floor_pressure = NAN;
   ProtocolMetrics dem, model;
   double Z_steady = NAN, Z_min_fraction = NAN, Z_min_strain = NAN;  // DEM coordination number
   std::vector<double> t;
