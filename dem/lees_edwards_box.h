@@ -33,8 +33,15 @@ struct LeesEdwardsBox {
       d.x() += offset;
       dvx = -gamma_dot * ly;
     }
-    const double lx = L.x(), lz = L.z();
-    d.x() -= lx * std::nearbyint(d.x() / lx);
+    // |d_x| < 2 L_x here (offset in [0, L_x)): two conditional shifts, no rounding call.
+    const double lx = L.x(), lz = L.z(), hx = 0.5 * lx;
+    if (d.x() > hx) {
+      d.x() -= lx;
+      if (d.x() > hx) d.x() -= lx;
+    } else if (d.x() < -hx) {
+      d.x() += lx;
+      if (d.x() < -hx) d.x() += lx;
+    }
     if (d.z() > 0.5 * lz) d.z() -= lz;
     else if (d.z() < -0.5 * lz) d.z() += lz;
     return dvx;

@@ -59,6 +59,14 @@ Simulation::Simulation(const SceneConfig& scene) : scene_(scene) {
   ctx_.dt = dt_;
 }
 
+namespace {
+double uniform_reduced_mass(const Particles& p) {
+  for (double m : p.mass)
+    if (m != p.mass[0]) return 0.0;
+  return p.mass.empty() ? 0.0 : 0.5 * p.mass[0];
+}
+}  // namespace
+
 Simulation::~Simulation() = default;
 
 std::string Simulation::fingerprint() const {
@@ -239,6 +247,7 @@ void Simulation::compress(double target_box) {
 void Simulation::initialise() {
   const double g0 = protocol_->shear_rate(0.0);
   const InitialState st = make_initial_state(scene_, g0, p_, box_);
+  ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
   step_ = 0;
   if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
   rebuild_neighbours();
@@ -376,6 +385,7 @@ void Simulation::load(std::istream& in) {
   p_.resize(n);
   p_.x = x, p_.v = v, p_.w = w, p_.f = f, p_.torque = t, p_.peculiar_displacement = d;
   for (std::size_t i = 0; i < n; ++i) p_.set_sphere(i, radius[i], mass[i]);
+  ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
   read_pod(in, box_.L);
   read_pod(in, box_.offset);
   read_pod(in, box_.gamma_dot);

@@ -19,10 +19,11 @@ template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
   Particles& p = *c.particles;
   const LeesEdwardsBox& box = *c.box;
-  const auto& I = c.pairs->first;
-  const auto& J = c.pairs->second;
-  auto& active = c.store->active;
-  auto& hist = c.store->history;
+  const std::uint32_t* __restrict I = c.pairs->first.data();
+  const std::uint32_t* __restrict J = c.pairs->second.data();
+  std::uint8_t* __restrict active = c.store->active.data();
+  ContactHistory* __restrict hist = c.store->history.data();
+  const Vec3* __restrict w = p.w.data();
   const double t = c.time, dt = c.dt;
   Vec3* __restrict f = p.f.data();
   Vec3* __restrict tq = p.torque.data();
@@ -32,7 +33,9 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
   const double* __restrict mass = p.mass.data();
   PairSums& s = c.sums;
   EnergyTally e;
-  const std::size_t npairs = I.size();
+  const std::size_t npairs = c.pairs->first.size();
+  // Equal masses (monodisperse): one reduced mass for every pair.
+  const double m_red_uniform = c.uniform_reduced_mass;
   for (std::size_t k = 0; k < npairs; ++k) {
     const std::uint32_t i = I[k], j = J[k];
     Vec3 d = x[i] - x[j];
@@ -63,11 +66,11 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
     Vec3 vij = v[i] - v[j];
     vij.x() -= dvx;
     const double vn = vij.dot(n);
-    const double m_red = mass[i] * mass[j] / (mass[i] + mass[j]);
+    const double m_red = m_red_uniform > 0 ? m_red_uniform : mass[i] * mass[j] / (mass[i] + mass[j]);
     const double fn = normal.template force<kEnergy>(h, fresh, delta, -vn, m_red, dt, e);
     Vec3 F = fn * n;
     if constexpr (Tangential::kActive) {
-      const Vec3 vc = vij - (rad[i] * p.w[i] + rad[j] * p.w[j]).cross(n);
+      const Vec3 vc = vij - (rad[i] * w[i] + rad[j] * w[j]).cross(n);
       const Vec3 vt = vc - vc.dot(n) * n;
       const Vec3 ft = tangential.template force<kEnergy>(h, fresh, n, vt, fn, dt, e);
       F += ft;

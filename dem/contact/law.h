@@ -41,6 +41,7 @@ struct ForceContext {
   ContactStore* store = nullptr;
   double time = 0.0;  // time of the positions
   double dt = 0.0;
+  double uniform_reduced_mass = 0.0;  // > 0: every pair has this reduced mass
   bool measure = false;  // fill virial/fabric/contacts, live ages, touching
   bool energy = false;   // fill the energy terms
   AgeStatistics* live_ages = nullptr;   // with measure: record live contacts' ages and forces

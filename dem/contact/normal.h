@@ -33,11 +33,16 @@ struct KelvinVoigt {
   LinearSpring spring;
   ViscousDashpot dashpot;
   bool damped = true;
+  double m_red_cached = -1.0, c_cached = 0.0;  // the coefficient of the reference pair
+  void cache(double m_red) {
+    m_red_cached = m_red;
+    c_cached = dashpot.coefficient(m_red);
+  }
 
   template <bool kEnergy>
   double force(ContactHistory&, bool /*fresh*/, double delta, double rate, double m_red, double dt,
                EnergyTally& e) const {
-    const double c = damped ? dashpot.coefficient(m_red) : 0.0;
+    const double c = damped ? (m_red == m_red_cached ? c_cached : dashpot.coefficient(m_red)) : 0.0;
     if constexpr (kEnergy) {
       e.stored += spring.energy(delta);
       e.dissipated += c * rate * rate * dt;

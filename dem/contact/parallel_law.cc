@@ -25,7 +25,7 @@ class ParallelLaw : public ContactLaw {
     tangential_.mu = mu_;
   }
   std::string name() const override { return "parallel"; }
-  void setup(const LawSetup&) override {}
+  void setup(const LawSetup& s) override { normal_.cache(s.reference_reduced_mass); }
   double contact_time(double m_red) const override { return theory::parallel_contact_time(kn_, m_red, e_); }
   double tau_f() const override { return std::numeric_limits<double>::infinity(); }
   bool tangential() const override { return mu_ > 0 && alpha_ > 0; }

@@ -1,0 +1,35 @@
+// Cost per particle-step of the DEM engine against system size: the seed-003 dry case
+// (phi = 0.6, mu = 0.3, e = 0.8, gamma_dot = 0.1) at N = 4 m^3 for m = 6, 12, 24, 48
+// (864 ... 110592), a fixed simulated time each. Prints wall and CPU microseconds per
+// particle-step and the ratio to N = 864 (aim: within 1.3).
+// usage: dem_scaling [END_TIME=1] [MAX_CELLS=48]
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+
+#include "dem/api.h"
+
+int main(int argc, char** argv) {
+  using namespace grainflow::dem;
+  const double end = argc > 1 ? std::atof(argv[1]) : 1.0;
+  const int max_cells = argc > 2 ? std::atoi(argv[2]) : 48;
+  std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/N=864");
+  double ref = 0;
+  for (int m = 6; m <= max_cells; m *= 2) {
+    SceneConfig s;
+    s.particles.number = 4L * m * m * m;
+    s.shear.end_time = end;
+    s.run.statistics = {"stress"};
+    s.run.sample_interval = 0.1;
+    RunOptions o;
+    o.progress = false;
+    const auto dir = (std::filesystem::temp_directory_path() / ("dem_scaling_" + std::to_string(m))).string();
+    const std::clock_t c0 = std::clock();
+    const auto r = run(s, dir, o);
+    const double cpu = 1e6 * double(std::clock() - c0) / CLOCKS_PER_SEC / (double(r.steps) * double(r.particles));
+    if (ref == 0) ref = cpu;
+    std::printf("%8ld %8ld %14.4f %14.4f %10.2f\n", r.particles, r.steps, r.us_per_particle_step, cpu, cpu / ref);
+    std::fflush(stdout);
+  }
+}
