@@ -114,7 +114,10 @@ SteadyAverage steady_average(const StressSeries& s, StressPart part, std::size_t
   auto drift = [&](const std::vector<double>& x) {
     const std::size_t mid = begin + n / 2;
     double m1, e1, m2, e2;
-    const int hb = std::max(2, B / 2);
+    // As many blocks per half as the whole window has (t with 2(B-1) dof: a false alarm at
+    // drift_z = 4 is below 1e-3 per component for B = 10), fewer only if blocks get too short.
+    int hb = B;
+    while (hb > 2 && (mid - begin) / hb < 4) --hb;
     block_mean(x, begin, mid, hb, m1, e1);
     block_mean(x, mid, end, hb, m2, e2);
     const double se = std::sqrt(e1 * e1 + e2 * e2);
