@@ -22,11 +22,14 @@ struct StageData {
 };
 
 /// Solves Y = base + gamma h f(Y, L, Ldot) by Newton (direct solve when the rate is affine).
-/// Throws NumericalError naming `where` if Newton does not converge.
+/// Throws NumericalError naming `where` if Newton does not converge. With
+/// jacobian_at_solution, out.J and out.lu belong to the converged Y (for tangents).
 void solve_stage(const Model& model, const State& base, double gh, const Mat3& L, const Mat3& Ldot,
-                 const State& guess, StageData& out, IntegratorStats& stats, const char* where);
+                 const State& guess, StageData& out, IntegratorStats& stats, const char* where,
+                 bool jacobian_at_solution = false);
 
-/// One step from t to t + h; returns the new state, fills the two stages if asked.
+/// One step from t to t + h; returns the new state, fills the two stages if asked (their
+/// Jacobians then taken at the converged stage values).
 State step(const Model& model, const State& y, double t, double h, const PathAt& path, IntegratorStats& stats,
            StageData* s1 = nullptr, StageData* s2 = nullptr);
 

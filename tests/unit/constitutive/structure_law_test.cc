@@ -203,12 +203,9 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
   EXPECT_LT((J - Jfd).norm(), 1e-7 * J.norm());
 }
 
-// Disabled until sdirk2::solve_stage refreshes the stage Jacobian and its LU at the converged
-// stage value when the caller asks for the stage data: it keeps J(y_n) of the modified Newton
-// iteration, exact for the ZR law (J independent of y) but not for this law, whose J depends
-// on zeta and a. Measured now: 1.6e-2 relative through this reversal step, 5.9e-5 for a step
-// without reversal; the stress itself is unaffected (Newton converges to 1e-12).
-TEST(StructuredZR, DISABLED_StressUpdateTangentMatchesFiniteDifferences) {
+// The stage Jacobians of the tangent are taken at the converged stage values (this law's J
+// depends on zeta and a, unlike the ZR law's).
+TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
   auto model = structured();
   Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-1.0);
   L1(1, 0) = 0.3;
