@@ -1,14 +1,16 @@
 // Work-precision of the Couette solvers on the planar and cylindrical reversal scenes: the
 // error of the wall stress against a converged reference versus run time, for
 //   reduced: the path the solver is built for (Q2, second order in time, mesh graded toward
-//            the moving wall, time step refined alone),
+//            the moving wall; cells grow like dt^(-2/3) so the O(h^3) space error follows
+//            the O(dt^2) time error),
 //   plain:   uniform Q1 refinement of mesh and step together (h and dt halved each level),
 // and the ratio of their run times at equal error (log-log interpolation).
 // Scenes: co-rotational Jeffreys (c1 = -0.5, c2 = 2, c3 = 0.1, c4 = 0.2, tau = 1), rho = 1,
 // steady at U = 1 for t < 1, -U after; end 3. Error: max over t = 0.125 k (t > 0) of
-// |s - s_ref| / max |s_ref| at the moving wall. The reference is the reduced path at a
-// quarter of the smallest step of the ladder; its own error is estimated by Richardson
-// (second order: |ref - ref(2 dt)| / 3) and printed.
+// |s - s_ref| / max |s_ref| at the moving wall. The reference is the reduced path with 96
+// cells at a quarter of the smallest step of the ladder; its own time error is estimated by
+// Richardson (second order: |ref - ref(2 dt)| / 3), its space error by the change from 64
+// cells; both are printed.
 //
 // Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick]
 #include <algorithm>
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
                               {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
                               {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"},
                               {"Output/Interval", "0.125"}, {"Output/VTU", "false"}};
+  const std::string grading = argc > 2 ? argv[2] : "0.25";
   for (const std::string type : {"planar", "cylindrical"}) {
     Overrides base = material;
     base["Geometry/Type"] = type;
@@ -107,19 +110,23 @@ int main(int argc, char** argv) {
       o["Discretization/Refinement"] = "graded";
       o["Discretization/Grading"] = "4";
       o["Discretization/Time step"] = num(dt);
+      o["Discretization/Switch grading"] = grading;
       return o;
     };
     const std::vector<double> dts = quick ? std::vector<double>{0.04, 0.02, 0.01}
                                           : std::vector<double>{0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125};
     const double dt_ref = dts.back() / 4;
-    const Run ref = run(reduced(dt_ref, 32)), ref2 = run(reduced(2 * dt_ref, 32));
-    std::printf("\n== %s reversal: reference Q2, 32 graded cells, dt = %g (%.2f s); its Richardson error %.1e\n",
-                type.c_str(), dt_ref, ref.seconds, error(ref2, ref) / 3);
+    const Run ref = run(reduced(dt_ref, 96)), ref2 = run(reduced(2 * dt_ref, 96)), ref3 = run(reduced(dt_ref, 64));
+    std::printf("\n== %s reversal: reference Q2, 96 graded cells, dt = %g (%.2f s); its time error %.1e, space "
+                "error < %.1e\n",
+                type.c_str(), dt_ref, ref.seconds, error(ref2, ref) / 3, error(ref3, ref));
     std::vector<Point> red, plain;
     std::printf("%-10s %-28s %12s %10s\n", "path", "resolution", "rel. error", "seconds");
-    for (const double dt : dts) {
-      const Run r = run(reduced(dt, 16));
-      red.push_back({error(r, ref), r.seconds, "Q2, 16 graded, dt " + num(dt)});
+    for (std::size_t l = 0; l < dts.size(); ++l) {
+      const double dt = dts[l];
+      const int cells = int(std::lround(8 * std::pow(2.0, 2.0 * l / 3.0)));
+      const Run r = run(reduced(dt, cells));
+      red.push_back({error(r, ref), r.seconds, "Q2, " + std::to_string(cells) + " graded, dt " + num(dt)});
       std::printf("%-10s %-28s %12.3e %10.3f\n", "reduced", red.back().label.c_str(), red.back().error, r.seconds);
     }
     const int levels = quick ? 3 : 6;
