@@ -99,7 +99,6 @@ int main(int argc, char** argv) {
                               {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
                               {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"},
                               {"Output/Interval", "0.125"}, {"Output/VTU", "false"}};
-  const std::string grading = argc > 2 ? argv[2] : "0.25";
   for (const std::string type : {"planar", "cylindrical"}) {
     Overrides base = material;
     base["Geometry/Type"] = type;
@@ -110,7 +109,6 @@ int main(int argc, char** argv) {
       o["Discretization/Refinement"] = "graded";
       o["Discretization/Grading"] = "4";
       o["Discretization/Time step"] = num(dt);
-      o["Discretization/Switch grading"] = grading;
       return o;
     };
     const std::vector<double> dts = quick ? std::vector<double>{0.04, 0.02, 0.01}

@@ -484,7 +484,7 @@ CouetteResult CouetteSolver::run() {
   }
 
   const double dt = settings_.discretization.time_step;
-  double t = 0, h_goal = dt, t_jump = -1;
+  double t = 0, h_goal = dt;
   std::size_t next_jump = 0;
   Progress progress("flow", end, out.progress);
   try {
@@ -493,16 +493,6 @@ CouetteResult CouetteSolver::run() {
         apply_jump(t);
         ++next_jump;
         h_goal = dt / std::pow(2.0, settings_.discretization.switch_substeps);
-        t_jump = t;
-      }
-      // Graded steps after a jump: t_n = t_jump + T (n/N)^4, N = T/dt, the classical grading
-      // for a solution singular at t_jump (the wall layer, stress ~ (t - t_jump)^-1/2), which
-      // keeps the step error second order where a geometric ramp loses order.
-      const double T_grade = settings_.discretization.switch_grading;
-      if (T_grade > 0 && t_jump >= 0 && t - t_jump < T_grade * (1 - 1e-12)) {
-        const double N = std::ceil(T_grade / dt);
-        const double n = std::floor(N * std::pow((t - t_jump) / T_grade, 0.25) + 1e-6) + 1;
-        h_goal = std::min(dt, t_jump + T_grade * std::pow(std::min(n, N) / N, 4.0) - t);
       }
       const double bp = *std::upper_bound(breaks.begin(), breaks.end(), t + eps);
       double h = std::min(h_goal, bp - t);

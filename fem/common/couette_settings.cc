@@ -49,10 +49,7 @@ std::vector<SectionSpec> couette_sections() {
        {"Grading", "10", K::Double, 1, 1e6, "", "graded mesh: largest / smallest cell [-]"},
        {"Adaptive cycles", "3", K::Integer, 0, 20, "", "adaptive mesh: refinement cycles (30 % of cells each)"},
        {"Switch substeps", "20", K::Integer, 0, 40, "",
-        "after a jump of the wall speed the first step is Time step / 2^n, then steps double"},
-       {"Switch grading", "0", K::Double, 0, inf, "",
-        "if > 0: over this time after a jump, step ends at t_jump + T (n/N)^4 (N = T / Time step), "
-        "which keeps second order through the wall layer's singularity [time]"}}};
+        "after a jump of the wall speed the first step is Time step / 2^n, then steps double"}}};
   SectionSpec output{
       "Output",
       {{"Interval", "0", K::Double, 0, inf, "", "time between rows of wall.csv and VTU frames (0: every step, no VTU)"},
@@ -95,7 +92,6 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.grading = discretization.real("Grading");
   d.adaptive_cycles = int(discretization.integer("Adaptive cycles"));
   d.switch_substeps = int(discretization.integer("Switch substeps"));
-  d.switch_grading = discretization.real("Switch grading");
 
   s.output.interval = output.real("Interval");
   s.output.profiles_at = output.reals("Profiles at");

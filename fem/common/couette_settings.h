@@ -48,7 +48,6 @@ struct DiscretizationSettings {
   double grading = 10.0;      // graded: largest / smallest cell
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
   int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
-  double switch_grading = 0;  // > 0: steps graded like (n/N)^4 over this time after a jump
 };
 
 struct OutputSettings {
