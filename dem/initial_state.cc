@@ -65,7 +65,18 @@ InitialState make_initial_state(const SceneConfig& s, double gamma_dot, Particle
     for (int iy = 0; iy < m; ++iy)
       for (int ix = 0; ix < m; ++ix)
         for (const auto& c : basis) sites.emplace_back(b * (ix + c[0] + 0.25), b * (iy + c[1] + 0.25), b * (iz + c[2] + 0.25));
-  for (std::size_t k = sites.size(); k > 1; --k) std::swap(sites[k - 1], sites[std::size_t(rng.next() % k)]);
+  // N of the lattice sites, chosen at random if there are more; kept in lattice order so that
+  // particles close in space are close in memory (the pair loop's cache behaviour at large N).
+  if (sites.size() > n) {
+    std::vector<std::size_t> order(sites.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[std::size_t(rng.next() % k)]);
+    order.resize(n);
+    std::sort(order.begin(), order.end());
+    std::vector<Vec3> chosen;
+    for (auto k : order) chosen.push_back(sites[k]);
+    sites.swap(chosen);
+  }
   // Random displacement within a cube of half-width h: two neighbours approach by at most
   // 2 sqrt(3) h, less than the gap between the largest spheres.
   const double gap = b / std::sqrt(2.0) - dmax;
