@@ -74,7 +74,7 @@ std::vector<SectionSpec> declare_scene_sections() {
                 {"Initial fluctuation", "auto", K::Text, 0, 0, "",
                  "rms of the random part of the initial velocities per component (auto: 0.1 |gamma_dot| d)"},
                 {"Skin", "0.3", K::Double, 0.01, 10, "", "Verlet-list skin in mean diameters"},
-                {"Threads", "1", K::Integer, 1, 256, "", "threads for the force loop"}}});
+                {"Threads", "1", K::Integer, 1, 1, "", "threads for the force loop (the loop is serial: 1 is the only value)"}}});
   return s;
 }
 
@@ -222,7 +222,10 @@ void validate(const SceneConfig& s) {
     throw InputError("Run/Sample interval = " + fmt(s.run.sample_interval) + " is shorter than the time step " + fmt(dt));
   if (s.run.checkpoint_interval < 0) throw InputError("Run/Checkpoint interval must be >= 0");
   if (!(s.run.skin > 0)) throw InputError("Run/Skin must be positive");
-  if (s.run.threads < 1) throw InputError("Run/Threads must be at least 1");
+  if (s.run.threads != 1)
+    throw InputError("Run/Threads = " + std::to_string(s.run.threads) +
+                     ": the force loop is serial, so 1 is the only value (run several scenes at once instead, "
+                     "e.g. the calibration's Sweep/Jobs)");
 }
 
 }  // namespace grainflow::dem
