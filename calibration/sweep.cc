@@ -91,13 +91,13 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
         }
   std::vector<std::string> dirs;
   for (const auto& j : jobs) dirs.push_back(j.dir);
-  std::vector<const Job*> todo;
+  std::vector<const Job*> pending;
   for (const auto& j : jobs) {
     const bool done = std::filesystem::exists(j.dir + "/summary.json") && read_text(j.dir + "/run.key") == j.key;
     if (done) {
       if (progress) std::cerr << "sweep: reusing " << j.dir << "\n";
     } else {
-      todo.push_back(&j);
+      pending.push_back(&j);
     }
   }
   std::atomic<std::size_t> next{0};
@@ -106,8 +106,8 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
   auto worker = [&] {
     for (;;) {
       const std::size_t i = next++;
-      if (i >= todo.size()) return;
-      const Job& j = *todo[i];
+      if (i >= pending.size()) return;
+      const Job& j = *pending[i];
       try {
         make_directories(j.dir);
         std::filesystem::remove(j.dir + "/summary.json");
@@ -121,17 +121,17 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
         if (progress) {
           std::lock_guard<std::mutex> lock(mu);
           std::cerr << "sweep: " << j.dir << " done in " << std::fixed << std::setprecision(1) << wall_seconds() - t0
-                    << " s (" << i + 1 << "/" << todo.size() << ")\n";
+                    << " s (" << i + 1 << "/" << pending.size() << ")\n";
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mu);
         if (error.empty()) error = j.dir + ": " + e.what();
-        next = todo.size();
+        next = pending.size();
       }
     }
   };
   std::vector<std::thread> pool;
-  const int n = std::max(1, std::min<int>(plan.jobs, int(todo.size())));
+  const int n = std::max(1, std::min<int>(plan.jobs, int(pending.size())));
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (!error.empty()) throw InputError("DEM sweep failed: " + error);
