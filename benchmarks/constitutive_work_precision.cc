@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/work_precision.h"
 #include "common/io.h"
 #include "constitutive/parameters.h"
 #include "constitutive/point_driver/point_driver.h"
@@ -16,12 +17,11 @@
 
 using namespace grainflow;
 using namespace grainflow::constitutive;
+using grainflow::benchmarks::Point;
+using grainflow::benchmarks::measure;
+using grainflow::benchmarks::time_at;
 
 namespace {
-
-struct Point {
-  double error, seconds;
-};
 
 ParameterValues jeffreys_material() {
   ParameterValues v("Material");
@@ -34,43 +34,6 @@ ParameterValues jeffreys_material() {
   v.set("tau_p", "2");
   v.set("tau_f", "3");
   return v;
-}
-
-double max_error(const PointRun& a, const PointRun& ref) {
-  double e = 0, s = 0;
-  for (std::size_t i = 0; i < std::min(a.samples.size(), ref.samples.size()); ++i) {
-    e = std::max(e, (a.samples[i].sigma - ref.samples[i].sigma).norm());
-    s = std::max(s, ref.samples[i].sigma.norm());
-  }
-  return e / s;
-}
-
-Point measure(const Model& m, const LoadingPath& path, const IntegrationSettings& s, const PointRun& ref) {
-  // Repeat until 0.2 s have passed so short runs are timed reliably.
-  int reps = 0;
-  PointRun run;
-  const double t0 = wall_seconds();
-  do {
-    run = run_point(m, path, InitialState::rest, 0.6, s, 0.1);
-    ++reps;
-  } while (wall_seconds() - t0 < 0.2);
-  return {max_error(run, ref), (wall_seconds() - t0) / reps};
-}
-
-// Run time at error `target` by log-log interpolation along a method's curve (NaN if the
-// curve does not bracket the target).
-double time_at(std::vector<Point> c, double target) {
-  std::sort(c.begin(), c.end(), [](const Point& a, const Point& b) { return a.error > b.error; });
-  for (std::size_t i = 0; i + 1 < c.size(); ++i)
-    if (c[i].error >= target && c[i + 1].error <= target) {
-      const double u = std::log(target / c[i].error) / std::log(c[i + 1].error / c[i].error);
-      return std::exp(std::log(c[i].seconds) + u * std::log(c[i + 1].seconds / c[i].seconds));
-    }
-  // Below the target everywhere: the cheapest point that meets it.
-  double best = NAN;
-  for (const auto& p : c)
-    if (p.error <= target) best = std::isnan(best) ? p.seconds : std::min(best, p.seconds);
-  return best;
 }
 
 }  // namespace
@@ -104,7 +67,7 @@ int main(int argc, char** argv) {
         s.method = m;
         s.time_step = std::string(m) == "cvode" ? 1e-2 : v;
         s.tolerance = std::string(m) == "cvode" ? v : 1e-8;
-        const Point pt = measure(*model, *path, s, ref);
+        const Point pt = measure(*model, *path, InitialState::rest, s, ref);
         curve.push_back(pt);
         std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", m, v, pt.error, pt.seconds);
       }

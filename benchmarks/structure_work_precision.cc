@@ -11,18 +11,18 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/work_precision.h"
 #include "common/io.h"
 #include "constitutive/parameters.h"
 #include "constitutive/point_driver/point_driver.h"
 
 using namespace grainflow;
 using namespace grainflow::constitutive;
+using grainflow::benchmarks::Point;
+using grainflow::benchmarks::measure;
+using grainflow::benchmarks::time_at;
 
 namespace {
-
-struct Point {
-  double error, seconds;
-};
 
 // The synthetic material of tests/unit/constitutive/structure_helpers.h, c4 constant so that
 // the oscillatory path has no singular dc4/dt at the zero crossings of the rate.
@@ -36,40 +36,6 @@ ParameterValues structured_material() {
       {"network_rest", "0.6"}};
   for (const auto& [k, val] : kv) v.set(k, val);
   return v;
-}
-
-double max_error(const PointRun& a, const PointRun& ref) {
-  double e = 0, s = 0;
-  for (std::size_t i = 0; i < std::min(a.samples.size(), ref.samples.size()); ++i) {
-    e = std::max(e, (a.samples[i].sigma - ref.samples[i].sigma).norm());
-    s = std::max(s, ref.samples[i].sigma.norm());
-  }
-  return e / s;
-}
-
-Point measure(const Model& m, const LoadingPath& path, InitialState init, const IntegrationSettings& s,
-              const PointRun& ref) {
-  int reps = 0;
-  PointRun run;
-  const double t0 = wall_seconds();
-  do {
-    run = run_point(m, path, init, 0.6, s, 0.1);
-    ++reps;
-  } while (wall_seconds() - t0 < 0.2);
-  return {max_error(run, ref), (wall_seconds() - t0) / reps};
-}
-
-double time_at(std::vector<Point> c, double target) {
-  std::sort(c.begin(), c.end(), [](const Point& a, const Point& b) { return a.error > b.error; });
-  for (std::size_t i = 0; i + 1 < c.size(); ++i)
-    if (c[i].error >= target && c[i + 1].error <= target) {
-      const double u = std::log(target / c[i].error) / std::log(c[i + 1].error / c[i].error);
-      return std::exp(std::log(c[i].seconds) + u * std::log(c[i + 1].seconds / c[i].seconds));
-    }
-  double best = NAN;
-  for (const auto& p : c)
-    if (p.error <= target) best = std::isnan(best) ? p.seconds : std::min(best, p.seconds);
-  return best;
 }
 
 }  // namespace
