@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "calibration/calibrate.h"
 #include "calibration/model_series.h"
@@ -26,9 +27,12 @@ std::string temp_dir(const std::string& name) {
 }
 
 int run(const std::string& command, std::string& output) {
-  const std::string full = command + " > cmd_output.txt 2>&1";
+  // One log per test process, outside the source tree: ctest runs tests in parallel.
+  const std::string log = (std::filesystem::temp_directory_path() /
+                           ("grainflow_cmd_output_" + std::to_string(getpid()) + ".txt")).string();
+  const std::string full = command + " > " + log + " 2>&1";
   const int rc = std::system(full.c_str());
-  std::ifstream in("cmd_output.txt");
+  std::ifstream in(log);
   std::stringstream s;
   s << in.rdbuf();
   output = s.str();
