@@ -23,11 +23,12 @@ std::string slurp(const std::string& path) {
 TEST(DemoCommand, TinyChainWritesConsistentReport) {
   const std::string dir = ::testing::TempDir() + "/demo_tiny_" + std::to_string(getpid());
   const std::string log = dir + ".log";
-  // 108 spheres, strain 1.5 of steady shear at a high rate and 0.5 after the switch: seconds.
+  // 108 spheres, strain 4 of steady shear at a high rate (enough for the calibration's steady
+  // window test) and 0.5 after the switch: seconds.
   const std::string cmd = std::string(GRAINFLOW_BINARY) +
                           " demo -o " + dir +
-                          " -s Particles/Number=108 -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=3'"
-                          " -s 'Demo/End time=4' -s Demo/Jobs=2 -s 'Run/Sample interval=0.02'"
+                          " -s Particles/Number=108 -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=8'"
+                          " -s 'Demo/End time=9' -s Demo/Jobs=2 -s 'Run/Sample interval=0.02'"
                           " -s 'Continuum/Time step=0.02' -s Continuum/Cells=16 > " + log + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(log);
   for (const char* f : {"report.md", "calibration/parameters.json", "calibration/validation.csv",
