@@ -8,6 +8,7 @@
 #include <string>
 
 #include "constitutive/parameters.h"
+#include "constitutive/stress_update.h"
 #include "constitutive/zhang_rauenzahn.h"
 
 namespace grainflow::testing {
@@ -63,6 +64,22 @@ inline double max_rel_diff(const std::vector<PointSample>& a, const std::vector<
   double e = 0;
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) e = std::max(e, (a[i].sigma - b[i].sigma).norm());
   return e / scale;
+}
+
+/// Largest relative difference between update_stress's tangent and central differences
+/// (h = 1e-5) of the whole update, over the nine components of L_np1.
+inline double tangent_fd_error(const Model& model, const State& y0, const Mat3& L0, const Mat3& L1, double dt) {
+  const auto r = update_stress(model, y0, L0, L1, dt, true);
+  double err = 0;
+  for (int k = 0; k < 9; ++k) {
+    const double h = 1e-5;
+    Mat3 E = Mat3::Zero();
+    E(k / 3, k % 3) = h;
+    const Vec6 fd = (to_voigt(update_stress(model, y0, L0, L1 + E, dt, false).sigma) -
+                     to_voigt(update_stress(model, y0, L0, L1 - E, dt, false).sigma)) / (2 * h);
+    err = std::max(err, (fd - r.tangent.col(k)).norm());
+  }
+  return err / r.tangent.norm();
 }
 
 }  // namespace grainflow::testing

@@ -213,18 +213,8 @@ TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
   L1(1, 1) = -0.1;
   const State y0 = model->steady_state(L0, 0.6);
   const double dt = 0.02;
-  const auto r = update_stress(*model, y0, L0, L1, dt, true);
-  double err = 0, scale = r.tangent.norm();
-  for (int k = 0; k < 9; ++k) {
-    const double h = 1e-5;
-    Mat3 E = Mat3::Zero();
-    E(k / 3, k % 3) = h;
-    const Vec6 fd = (to_voigt(update_stress(*model, y0, L0, L1 + E, dt, false).sigma) -
-                     to_voigt(update_stress(*model, y0, L0, L1 - E, dt, false).sigma)) / (2 * h);
-    err = std::max(err, (fd - r.tangent.col(k)).norm());
-  }
   // As for the ZR law (methods_test.cc): differences of h = 1e-5 on both sides, 1e-7 relative.
-  EXPECT_LT(err / scale, 1e-7);
+  EXPECT_LT(tangent_fd_error(*model, y0, L0, L1, dt), 1e-7);
 }
 
 struct ReversalNumbers {
