@@ -59,14 +59,30 @@ struct RunConfig {
   int threads = 1;
 };
 
+/// subsection Preparation: how the packing at rest that the shear starts from is made.
+/// lattice: the FCC start (polydisperse spreads that do not fit: compressed) as always;
+/// unjammed / jammed: a random gas at Start volume fraction, compressed isotropically to
+/// Particles/Volume fraction with velocity damping (frictionless for unjammed, with the
+/// scene's friction for jammed), then relaxed until at rest (docs/dem.md). Durations are in
+/// units of the binary contact time t_c of the reference pair.
+struct PreparationConfig {
+  std::string protocol = "lattice";  // lattice | unjammed | jammed
+  double start_volume_fraction = 0.3;
+  double mixing_time = 250.0;         // gas phase at the start volume fraction [t_c]
+  double compression_time = 200.0;    // [t_c]
+  double relaxation_time = 2000.0;    // longest relaxation [t_c]
+  double kinetic_energy_threshold = 1e-20;  // at rest: (kinetic + |F|^2 t_c^2 / 2m) per particle / (K_n d^2)
+};
+
 struct SceneConfig {
   ParticlesConfig particles;
   ContactConfig contact;
   ShearConfig shear;
   RunConfig run;
+  PreparationConfig preparation;
 };
 
-/// The sections and keys of a DEM scene (Particles, Contact, Shear, Run), with defaults,
+/// The sections and keys of a DEM scene (Particles, Contact, Shear, Run, Preparation), with defaults,
 /// bounds and documentation, for the scene parser and --print-parameters.
 std::vector<SectionSpec> declare_scene_sections();
 

@@ -144,9 +144,40 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
                            {"source", "live-contact ages in the steady window; first estimate only (the calibration fits the tail)"}};
     j["contacts_ended_in_window"] = sim.lifetimes().total();
   }
+  if (sim.prepared() && !sim.rows().empty()) {
+    // The prepared packing as the shear finds it: the row at t = 0 (columns as in stress.csv).
+    const auto& q = sc.preparation;
+    const auto& rep = sim.preparation();
+    const auto& r0 = sim.rows().front();
+    double vol = 0.0;
+    for (double a : sim.particles().radius) vol += 4.0 / 3.0 * M_PI * a * a * a;
+    const double tc = sim.contact_time();
+    j["preparation"] = {
+        {"protocol", q.protocol},
+        {"Z0", r0[14]},
+        {"p0", -(r0[2] + r0[3] + r0[4] + r0[8] + r0[9] + r0[10]) / 3},
+        {"p0_contact", -(r0[2] + r0[3] + r0[4]) / 3},
+        {"Z_at_rest", rep.z_at_rest},
+        {"p_at_rest", rep.p_at_rest},
+        {"volume_fraction", vol / sim.box().volume()},
+        {"start_volume_fraction", q.start_volume_fraction},
+        {"friction_during_compression", q.protocol == "jammed" ? sc.contact.friction : 0.0},
+        {"mixing_time", q.mixing_time * tc},
+        {"compression_time", q.compression_time * tc},
+        {"relaxation_time_limit", q.relaxation_time * tc},
+        {"relaxation_time_used", double(rep.relaxation_steps) * sim.dt()},
+        {"time_unit_note", "times in simulation time units; the keys give them in contact times t_c"},
+        {"kinetic_energy_threshold", q.kinetic_energy_threshold},
+        {"rest_energy_at_end", rep.rest_energy / (sc.contact.normal_stiffness * 4 * sc.particles.radius * sc.particles.radius)},
+        {"at_rest", rep.at_rest},
+        {"mixing_rms_displacement", rep.mixing_rms_displacement},
+        {"start_box", rep.start_box},
+        {"steps", rep.mixing_steps + rep.compression_steps + rep.relaxation_steps}};
+  }
   j["performance"] = {{"steps", perf.steps}, {"particles", perf.particles}, {"wall_seconds", perf.wall_seconds},
                       {"us_per_particle_step", perf.us_per_particle_step},
                       {"neighbour_builds", sim.neighbours().builds}};
+  if (sim.prepared()) j["performance"]["preparation_wall_seconds"] = sim.preparation().wall_seconds;
   return j.dump(2) + "\n";
 }
 

@@ -75,6 +75,20 @@ std::vector<SectionSpec> declare_scene_sections() {
                  "rms of the random part of the initial velocities per component (auto: 0.1 |gamma_dot| d)"},
                 {"Skin", "0.3", K::Double, 0.01, 10, "", "Verlet-list skin in mean diameters"},
                 {"Threads", "1", K::Integer, 1, 1, "", "threads for the force loop (the loop is serial: 1 is the only value)"}}});
+  s.push_back({"Preparation",
+               {{"Protocol", "lattice", K::Selection, 0, 0, "lattice|unjammed|jammed",
+                 "packing the shear starts from: lattice (FCC at the target, perturbed); unjammed (random gas "
+                 "compressed without friction, then friction switched on); jammed (compressed with the scene's friction)"},
+                {"Start volume fraction", "0.3", K::Double, 1e-6, kFccPacking, "",
+                 "unjammed/jammed: volume fraction of the loose random gas, below Particles/Volume fraction"},
+                {"Mixing time", "250", K::Double, 0, 1e300, "",
+                 "unjammed/jammed: gas phase at the start volume fraction that melts the start lattice, in contact times t_c"},
+                {"Compression time", "200", K::Double, 1, 1e300, "",
+                 "unjammed/jammed: duration of the isotropic compression to the target, in contact times t_c"},
+                {"Relaxation time", "2000", K::Double, 0, 1e300, "",
+                 "unjammed/jammed: longest damped relaxation at the target, in contact times t_c (ends earlier at rest)"},
+                {"Kinetic energy threshold", "1e-20", K::Double, 0, 1e300, "",
+                 "unjammed/jammed: at rest when the mean kinetic energy per particle, plus the energy the unbalanced force gives a particle in one t_c (|F|^2 t_c^2 / 2m), is below this times K_n d^2"}}});
   return s;
 }
 
@@ -123,6 +137,13 @@ SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>
   c.run.skin = r.real("Skin");
   c.run.initial_fluctuation = auto_or_real(r, "Initial fluctuation", -1.0);
   c.run.threads = int(r.integer("Threads"));
+  const auto q = section("Preparation");
+  c.preparation.protocol = trim(q.text("Protocol"));
+  c.preparation.start_volume_fraction = q.real("Start volume fraction");
+  c.preparation.mixing_time = q.real("Mixing time");
+  c.preparation.compression_time = q.real("Compression time");
+  c.preparation.relaxation_time = q.real("Relaxation time");
+  c.preparation.kinetic_energy_threshold = q.real("Kinetic energy threshold");
   validate(c);
   return c;
 }
@@ -226,6 +247,33 @@ void validate(const SceneConfig& s) {
     throw InputError("Run/Threads = " + std::to_string(s.run.threads) +
                      ": the force loop is serial, so 1 is the only value (run several scenes at once instead, "
                      "e.g. the calibration's Sweep/Jobs)");
+  // Preparation.
+  const auto& pr = s.preparation;
+  if (pr.protocol != "lattice" && pr.protocol != "unjammed" && pr.protocol != "jammed")
+    throw InputError("Preparation/Protocol = '" + pr.protocol + "' is not one of lattice|unjammed|jammed");
+  if (pr.protocol != "lattice") {
+    if (!(pr.start_volume_fraction > 0 && pr.start_volume_fraction < phi))
+      throw InputError("Preparation/Start volume fraction = " + fmt(pr.start_volume_fraction) +
+                       " must be positive and below Particles/Volume fraction = " + fmt(phi) +
+                       " (the packing is compressed from it)");
+    if (pr.start_volume_fraction > phi_lattice)
+      throw InputError("Preparation/Start volume fraction = " + fmt(pr.start_volume_fraction) +
+                       ": the largest spheres overlap on the FCC start lattice above phi = " + fmt(phi_lattice));
+    // An isotropic compression cannot pass random close packing without crystallising.
+    if (phi > kRandomClosePacking)
+      throw InputError("Particles/Volume fraction = " + fmt(phi) + " is above random close packing (" +
+                       fmt(kRandomClosePacking) + "): Preparation/Protocol = " + pr.protocol +
+                       " compresses a random packing, which jams before; use Protocol = lattice");
+    if (!(pr.mixing_time >= 0) || !std::isfinite(pr.mixing_time))
+      throw InputError("Preparation/Mixing time = " + fmt(pr.mixing_time) + " must be finite and >= 0");
+    if (!(pr.compression_time >= 1) || !std::isfinite(pr.compression_time))
+      throw InputError("Preparation/Compression time = " + fmt(pr.compression_time) +
+                       " must be finite and at least 1 contact time (a faster compression cannot be resolved)");
+    if (!(pr.relaxation_time >= 0) || !std::isfinite(pr.relaxation_time))
+      throw InputError("Preparation/Relaxation time = " + fmt(pr.relaxation_time) + " must be finite and >= 0");
+    if (!(pr.kinetic_energy_threshold >= 0))
+      throw InputError("Preparation/Kinetic energy threshold = " + fmt(pr.kinetic_energy_threshold) + " must be >= 0");
+  }
 }
 
 }  // namespace grainflow::dem

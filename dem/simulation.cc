@@ -80,6 +80,13 @@ std::string Simulation::fingerprint() const {
     << c.shear.history_file << '|' << dt_ << ' ' << c.run.seed << ' ' << c.run.sample_interval << ' ' << c.run.skin << ' '
     << avg_start_ << ' ' << avg_end_ << ' ' << c.run.initial_fluctuation;
   for (const auto& st : c.run.statistics) s << ' ' << st;
+  // Lattice scenes keep the fingerprint they had before the preparation protocols existed,
+  // so that their checkpoints still resume.
+  if (prepared()) {
+    const auto& q = c.preparation;
+    s << '|' << q.protocol << ' ' << q.start_volume_fraction << ' ' << q.mixing_time << ' ' << q.compression_time << ' '
+      << q.relaxation_time << ' ' << q.kinetic_energy_threshold;
+  }
   return s.str();
 }
 
@@ -246,10 +253,14 @@ void Simulation::compress(double target_box) {
 
 void Simulation::initialise() {
   const double g0 = protocol_->shear_rate(0.0);
-  const InitialState st = make_initial_state(scene_, g0, p_, box_);
-  ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
-  step_ = 0;
-  if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
+  if (prepared()) {
+    prepare(g0);
+  } else {
+    const InitialState st = make_initial_state(scene_, g0, p_, box_);
+    ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
+    step_ = 0;
+    if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
+  }
   rebuild_neighbours();
   evaluate_forces(true);
   if (want_energy_) {
@@ -362,6 +373,12 @@ void Simulation::save(std::ostream& out) const {
   const std::uint64_t nrows = rows_.size();
   write_pod(out, nrows);
   for (const auto& r : rows_) write_vector(out, r);
+  if (prepared()) {
+    for (double v : {prep_.start_box, prep_.target_box, prep_.mixing_rms_displacement, prep_.rest_energy, prep_.wall_seconds,
+                     prep_.z_at_rest, prep_.p_at_rest})
+      write_pod(out, v);
+    for (long v : {prep_.mixing_steps, prep_.compression_steps, prep_.relaxation_steps, long(prep_.at_rest)}) write_pod(out, v);
+  }
 }
 
 void Simulation::load(std::istream& in) {
@@ -408,6 +425,14 @@ void Simulation::load(std::istream& in) {
   read_pod(in, nrows);
   rows_.assign(nrows, {});
   for (auto& r : rows_) read_vector(in, r);
+  if (prepared()) {
+    for (double* v : {&prep_.start_box, &prep_.target_box, &prep_.mixing_rms_displacement, &prep_.rest_energy,
+                      &prep_.wall_seconds, &prep_.z_at_rest, &prep_.p_at_rest})
+      read_pod(in, *v);
+    long at_rest = 0;
+    for (long* v : {&prep_.mixing_steps, &prep_.compression_steps, &prep_.relaxation_steps, &at_rest}) read_pod(in, *v);
+    prep_.at_rest = at_rest != 0;
+  }
 }
 
 }  // namespace grainflow::dem

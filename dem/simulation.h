@@ -25,6 +25,18 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What a preparation protocol (Preparation/Protocol = unjammed | jammed) did; written to
+/// summary.json and to checkpoints.
+struct PreparationReport {
+  double start_box = 0.0, target_box = 0.0;
+  long mixing_steps = 0, compression_steps = 0, relaxation_steps = 0;
+  double mixing_rms_displacement = 0.0;  // unwrapped rms displacement in the gas phase, in mean diameters
+  double rest_energy = 0.0;  // per particle when the relaxation ended: kinetic + |F|^2 t_c^2 / 2m (+ rotation)
+  bool at_rest = false;                  // the rest energy fell below the threshold
+  double z_at_rest = 0.0, p_at_rest = 0.0;  // coordination and contact pressure, velocities zero
+  double wall_seconds = 0.0;
+};
+
 class Simulation {
  public:
   explicit Simulation(const SceneConfig& scene);
@@ -59,6 +71,9 @@ class Simulation {
   double average_start() const { return avg_start_; }
   double average_end() const { return avg_end_; }
   double accumulated_strain() const { return strain_; }
+  /// Filled by initialise() for Preparation/Protocol = unjammed | jammed.
+  const PreparationReport& preparation() const { return prep_; }
+  bool prepared() const { return scene_.preparation.protocol != "lattice"; }
 
   /// Total and peculiar (relative to the streaming profile) linear momentum; energies.
   Vec3 momentum() const;
@@ -76,6 +91,10 @@ class Simulation {
   void record_row();
   void set_shear_rate(double g);
   void compress(double target_box);
+  // Preparation protocols (preparation.cc).
+  void prepare(double gamma_dot0);
+  void preparation_forces(const contact::ContactLaw& law, bool measure = false);
+  void preparation_step(const contact::ContactLaw& law, bool rotations, double new_box);
   void check_finite() const;
   bool in_window(double t) const { return t >= avg_start_ - 1e-12 && t <= avg_end_ + 1e-12; }
 
@@ -99,6 +118,8 @@ class Simulation {
   AgeStatistics live_ages_, lifetimes_;
   // Energy budget (energy statistic): cumulative shear work and dissipation, energy at t=0.
   double work_ = 0.0, dissipated_ = 0.0, energy0_ = 0.0, power_prev_ = 0.0, stored_ = 0.0;
+
+  PreparationReport prep_;
 
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
