@@ -7,6 +7,7 @@
 #include "app/command.h"
 #include "app/scene.h"
 #include "calibration/calibrate.h"
+#include "calibration/structure_study.h"
 #include "calibration/sweep.h"
 #include "common/io.h"
 
@@ -29,14 +30,17 @@ std::string utc_now() {
 
 int run_calibrate_command(const std::vector<std::string>& args) {
   const CommandLine cl = parse_command_line(args, {"quiet"});
-  Scene scene({sweep_section(), fit_section()});
+  Scene scene({sweep_section(), fit_section(), structure_section()});
   const std::string usage = "grainflow calibrate SCENE.prm [-s Section/Key=value]... [-o DIR] [--quiet]";
   if (cl.help || cl.print_parameters) {
     std::cout << (cl.help ? command_help(usage,
                                          "Calibrates the continuum model on DEM runs: either the runs of subsection "
                                          "Sweep (embedded DEM, from `DEM scene`) or existing run directories "
                                          "(`Runs = ...`). Writes DIR/parameters.json (read by the `table` coefficient "
-                                         "law), DIR/validation.csv, DIR/report.md and PNG plots in DIR/plots.",
+                                         "law), DIR/validation.csv, DIR/report.md and PNG plots in DIR/plots. With Structure/Fit = true "
+                                         "it also fits the structured_zr law (Z and fabric in the objective) and "
+                                         "compares both laws with the held-out reversal: DIR/structure.md, "
+                                         "DIR/structure.prm, DIR/structure_comparison.csv.",
                                          scene)
                           : scene.reference());
     return 0;
@@ -45,6 +49,7 @@ int run_calibrate_command(const std::vector<std::string>& args) {
   scene.load(cl.scene_file, cl.overrides);
   const ParameterValues sweep = scene.section("Sweep"), fit = scene.section("Fit");
   const FitSettings settings = fit_settings(fit, sweep);
+  const StructureStudySettings structure = structure_settings(scene.section("Structure"));
   const std::string dir = cl.output_dir.empty() ? "out/calibrate" : cl.output_dir;
   make_directories(dir);
   write_file_atomic(dir + "/parameters.prm", scene.used_parameters());
@@ -73,6 +78,22 @@ int run_calibrate_command(const std::vector<std::string>& args) {
   const std::vector<DemRun> runs = read_runs(run_dirs, settings);
   const CalibrationResult result = calibrate_runs(runs, settings);
   write_calibration(result, dir, provenance, fit.boolean("Plots"));
+  if (structure.enabled) {
+    const std::string pjson = std::filesystem::absolute(dir + "/parameters.json").string();
+    const StructureStudy study = run_structure_study(result, runs, pjson, structure);
+    write_structure_study(study, dir, fit.boolean("Plots"));
+    if (!cl.flags.count("quiet")) {
+      std::cout << "structured_zr fit on " << study.objective.size() << " run(s):";
+      for (std::size_t j = 0; j < study.fit.names.size(); ++j)
+        std::cout << " " << study.fit.names[j] << " " << study.fit.value[j] << " +- " << study.fit.sigma[j];
+      std::cout << "\n";
+      for (const auto& c : study.comparisons)
+        for (std::size_t k = 1; k < c.series.size(); ++k)
+          std::cout << "  " << c.label << " (held out), " << c.series[k].name << ": NRMS sxy "
+                    << c.series[k].metrics.nrms_sxy << ", p " << c.series[k].metrics.nrms_p << ", Z "
+                    << c.series[k].metrics.nrms_Z << "\n";
+    }
+  }
 
   if (!cl.flags.count("quiet")) {
     const ParametersFile& p = result.primary();

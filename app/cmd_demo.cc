@@ -78,9 +78,10 @@ int run_demo(const std::vector<std::string>& args) {
                                             {"Jobs", demo.text("Jobs")},
                                             {"Switch time", fmt(ts)},
                                             {"End time", fmt(te)}}) +
-                        sections_prm(scene, {"Fit"}));
+                        sections_prm(scene, {"Fit", "Structure"}));
   run_step("[1/4] DEM runs and calibration", "calibrate", {scenes + "/calibrate.prm", "-o", dir + "/calibration"});
   const std::string params = dir + "/calibration/parameters.json";
+  const bool structured = scene.section("Structure").boolean("Fit");
 
   // 2. Material point on the DEM protocols with the calibrated table law.
   // Rest (after the cessation) lies below the calibrated rates: the table law continues its
@@ -138,6 +139,27 @@ int run_demo(const std::vector<std::string>& args) {
             prm_block("Output", {{"Interval", fmt(out_dt)}, {"Profiles at", profile_times}, {"VTU", "true"}}));
     run_step("[3/4] Couette flow, " + f.name, "flow", {scenes + "/flow_" + f.name + ".prm", "-o", dir + "/flow_" + f.name, "--quiet"});
   }
+  if (structured) {
+    // The same planar reversal with the fitted structured_zr law (calibration/structure.prm
+    // holds its Material section; the flow needs the density too).
+    std::string m = read_text_file(dir + "/calibration/structure.prm");
+    const auto end = m.rfind("end\n");
+    if (end == std::string::npos) throw std::runtime_error(dir + "/calibration/structure.prm has no Material section");
+    m.insert(end, "  set Density = " + cont.text("Density") + "\n");
+    write_file_atomic(
+        scenes + "/flow_planar_reversal_structured.prm",
+        prm_block("Geometry", {{"Type", "planar"}, {"Gap", fmt(H)}}) +
+            prm_block("Boundary", {{"Protocol", "reversal"},
+                                   {"Wall speed", fmt(g * H)},
+                                   {"Switch time", fmt(flow_switch)},
+                                   {"End time", fmt(flow_end)},
+                                   {"Initial state", "steady"}}) +
+            m +
+            prm_block("Discretization", {{"Cells", cont.text("Cells")}, {"Time step", fmt(dt)}, {"Refinement", "uniform"}}) +
+            prm_block("Output", {{"Interval", fmt(out_dt)}, {"Profiles at", profile_times}, {"VTU", "true"}}));
+    run_step("[3/4] Couette flow, planar_reversal with structured_zr", "flow",
+             {scenes + "/flow_planar_reversal_structured.prm", "-o", dir + "/flow_planar_reversal_structured", "--quiet"});
+  }
 
   // 4. Report.
   std::cerr << "grainflow demo: [4/4] report\n";
@@ -151,6 +173,7 @@ int run_demo(const std::vector<std::string>& args) {
   in.phi = phi;
   in.stress_part = scene.section("Fit").text("Stress");
   in.scene_file = scene_file.empty() ? "(embedded default)" : scene_file;
+  in.structured = structured;
   in.run_seconds = wall_seconds() - t0;
   const DemoReport report = write_demo_report(in);
   std::cout << report.terminal_table;

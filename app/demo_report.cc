@@ -96,6 +96,63 @@ bool write_profile_data(const std::string& profiles_csv, const std::string& out_
   return true;
 }
 
+// Wall shear stress of the planar reversal with both laws, one PNG.
+bool plot_wall_stress(const std::string& dir, const DemoInputs& in, std::string& reason) {
+  const std::string a = dir + "/flow_planar_reversal/wall.csv", b = dir + "/flow_planar_reversal_structured/wall.csv";
+  if (!fs::exists(a) || !fs::exists(b)) {
+    reason = "no structured_zr Couette run";
+    return false;
+  }
+  std::ostringstream gp;
+  gp << "set output 'planar_wall_stress_two_laws.png'\nset termoption noenhanced\nset datafile separator ','\n"
+        "set title 'Planar Couette through the reversal: wall shear stress'\nset xlabel 'reversed strain'\n"
+        "set ylabel 'sigma_xy at the lower wall'\nset grid\nset key bottom left\nset xrange [-0.5:*]\n"
+        "plot '../flow_planar_reversal/wall.csv' skip 1 using ("
+     << in.shear_rate << "*($1-" << in.switch_time
+     << ")):3 with lines lw 2 lc rgb 'blue' title 'ZR law', '../flow_planar_reversal_structured/wall.csv' skip 1 using ("
+     << in.shear_rate << "*($1-" << in.switch_time << ")):3 with lines lw 2 lc rgb 'red' title 'structured_zr'\n";
+  return calibration::run_gnuplot(dir + "/plots", "planar_wall_two_laws.gp", gp.str(), reason);
+}
+
+// The structured_zr study of the calibration (calibration/structure.md), headings demoted
+// and links made relative to the demo directory; its comparison rows on the terminal.
+std::string structure_section_md(const std::string& dir, const DemoInputs& in, std::ostringstream& term) {
+  std::ostringstream md;
+  md << "## Two laws on the held-out reversal: ZR and structured_zr\n\n"
+        "`grainflow calibrate` (subsection Structure) fitted the structured_zr law (docs/structure.md: network "
+        "density and fabric as internal state, same coefficient law) on the runs the ZR law was calibrated on, with "
+        "the DEM's Z and fabric in the objective, and ran both laws on the held-out reversal.\n\n";
+  const std::string path = dir + "/calibration/structure.md";
+  if (!fs::exists(path)) return md.str() + "(calibration/structure.md is missing)\n\n";
+  std::istringstream in_md(read_text_file(path));
+  std::string line;
+  std::getline(in_md, line);  // its own title
+  term << "\nheld-out reversal        NRMS(sxy)  NRMS(p)  NRMS(Z)\n";
+  while (std::getline(in_md, line)) {
+    if (line.rfind("## ", 0) == 0) line = "#" + line;
+    std::size_t at;
+    while ((at = line.find("](plots/")) != std::string::npos) line.replace(at, 8, "](calibration/plots/");
+    while ((at = line.find("[plots/")) != std::string::npos) line.replace(at, 7, "[calibration/plots/");
+    md << line << "\n";
+    for (const char* law : {"| ZR |", "| structured_zr |"})
+      if (line.rfind(law, 0) == 0) {
+        const auto cells = split_list(line.substr(1), '|');
+        if (cells.size() > 3)
+          term << "  " << std::left << std::setw(22) << trim(cells[0]) << std::setw(11) << trim(cells[1])
+               << std::setw(9) << trim(cells[2]) << trim(cells[3]) << "\n";
+      }
+  }
+  std::string reason;
+  make_directories(dir + "/plots");
+  if (plot_wall_stress(dir, in, reason))
+    md << "\nThe planar Couette flow through the same reversal with both laws (`flow_planar_reversal/` and "
+          "`flow_planar_reversal_structured/`):\n\n![plots/planar_wall_stress_two_laws.png]"
+          "(plots/planar_wall_stress_two_laws.png)\n\n";
+  else
+    md << "\nPlanar Couette with both laws: " << reason << "\n\n";
+  return md.str();
+}
+
 }  // namespace
 
 DemoReport write_demo_report(const DemoInputs& in) {
@@ -162,6 +219,7 @@ DemoReport write_demo_report(const DemoInputs& in) {
          << (num(cell(r, "dem_zero_crossing_strain"), 3) + "/" + num(cell(r, "model_zero_crossing_strain"), 3))
          << (num(cell(r, "dem_residual_fraction"), 3) + "/" + num(cell(r, "model_residual_fraction"), 3)) << "\n";
   }
+  if (in.structured) md << structure_section_md(dir, in, term);
   md << "\nThe calibration's own report, with every number and its uncertainty: "
         "[calibration/report.md](calibration/report.md).\n\n";
   md << "## Plots\n\n";
@@ -224,6 +282,8 @@ DemoReport write_demo_report(const DemoInputs& in) {
 
   md << "## Files\n\n- `calibration/`: parameters.json, validation.csv, report.md, plots/, runs/ (the DEM runs)\n"
         "- `point_reversal/`, `point_cessation/`: the material point (point.csv, summary.json)\n"
+        "- `calibration/structure.md`, `structure.prm`, `structure_comparison.csv`: the structured_zr fit and the "
+        "two-law comparison (when Structure/Fit is on)\n"
         "- `flow_*/`: Couette flows (wall.csv, profiles.csv, VTU/PVD for ParaView)\n- `scenes/`: every step's scene "
         "file; rerun one with e.g. `grainflow flow scenes/flow_planar_reversal.prm -o flow_planar_reversal`\n";
   write_file_atomic(dir + "/report.md", md.str());

@@ -9,6 +9,7 @@ namespace grainflow::app {
 struct DemoInputs {
   std::string dir, title, reductions, stress_part, scene_file;
   double shear_rate = 0, switch_time = 0, end_time = 0, phi = 0, run_seconds = 0;
+  bool structured = false;  // the structured_zr study ran (calibration/structure.md)
 };
 
 struct DemoReport {

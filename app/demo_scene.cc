@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "calibration/calibrate.h"
+#include "calibration/structure_study.h"
 #include "dem/api.h"
 
 namespace grainflow::app {
@@ -11,6 +12,7 @@ std::vector<SectionSpec> demo_sections() {
   using K = PatternKind;
   std::vector<SectionSpec> s = dem::declare_scene_sections();
   s.push_back(calibration::fit_section());
+  s.push_back(calibration::structure_section());
   s.push_back({"Demo",
                {{"Title", "dry frictional spheres (seed-003 case)", K::Text, 0, 0, "", "name of the case in the report"},
                 {"Reductions", "", K::Text, 0, 0, "", "what the demo reduces against the paper (quoted in the report)"},
@@ -67,6 +69,10 @@ subsection Fit
   set Stress = contact
   # rest of the table law: tau_p = kappa / 1e-4 after a cessation (dense, slow flow)
   set Rest shear rate = 1e-4
+end
+subsection Structure
+  # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md)
+  set Fit = true
 end
 )";
 }

@@ -26,7 +26,8 @@ std::string real_text(double x) {
 const std::vector<std::string>& structure_fit_parameter_names() {
   static const std::vector<std::string> names = {"fabric_rate",      "fabric_amplitude", "network_build",
                                                  "network_break",    "network_exponent", "network_rest",
-                                                 "network_viscous",  "network_cooperative", "Z_ss"};
+                                                 "network_viscous",  "network_cooperative", "network_alignment",
+                                                 "Z_ss",             "Z_offset"};
   return names;
 }
 
@@ -106,13 +107,16 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_rest") return {0, 2, 1};
   if (name == "network_viscous") return {0, 8, 1};
   if (name == "network_cooperative") return {0, 1, 0.5};
+  if (name == "network_alignment") return {0, 16, 1};
   if (name == "Z_ss") return {0.1, 12, 5};
-  throw InputError("structure fit: unknown parameter '" + name + "'; known: fabric_rate, fabric_amplitude, "
-                   "network_build, network_break, network_exponent, network_rest, network_viscous, network_cooperative, Z_ss");
+  if (name == "Z_offset") return {0, 6, 1};
+  std::string known;
+  for (const auto& n : structure_fit_parameter_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("structure fit: unknown parameter '" + name + "'; known: " + known);
 }
 
 // Residuals of one run, appended to r: stress xx yy zz xy, Z, fabric xx yy xy (where given).
-void append_residuals(const StructureRun& run, const StructureSeries& m, double Z_ss, const StructureFitSettings& s,
+void append_residuals(const StructureRun& run, const StructureSeries& m, const NetworkScale& z, const StructureFitSettings& s,
                       std::vector<double>& r, double* ss, double* zs, double* fs) {
   double a2 = 0, b2 = 0, c2 = 0;
   long na = 0, nb = 0, nc = 0;
@@ -122,7 +126,7 @@ void append_residuals(const StructureRun& run, const StructureSeries& m, double 
       r.push_back(v), a2 += v * v, ++na;
     }
     if (!run.Z.empty()) {
-      const double v = (Z_ss * m.zeta[i] - run.Z[i]) / s.Z_noise;
+      const double v = (z.Z(m.zeta[i]) - run.Z[i]) / s.Z_noise;
       r.push_back(v), b2 += v * v, ++nb;
     }
     if (!run.fabric.empty())
@@ -159,15 +163,19 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   for (int j = 0; j < n; ++j) {
     const Bounds b = bounds_of(settings.free[j]);
     q.lower[j] = b.lower, q.upper[j] = b.upper, q.typical[j] = b.typical;
-    p0[j] = settings.free[j] == "Z_ss" ? settings.Z_ss : base.real(settings.free[j]);
+    p0[j] = settings.free[j] == "Z_ss"       ? settings.network.Z_ss
+            : settings.free[j] == "Z_offset" ? settings.network.Z_offset
+                                             : base.real(settings.free[j]);
     p0[j] = std::min(std::max(p0[j], b.lower), b.upper);
   }
-  auto apply = [&](const Eigen::VectorXd& p, ParameterValues& m, double& Z_ss) {
+  auto apply = [&](const Eigen::VectorXd& p, ParameterValues& m, NetworkScale& z) {
     m = base;
-    Z_ss = settings.Z_ss;
+    z = settings.network;
     for (int j = 0; j < n; ++j) {
       if (settings.free[j] == "Z_ss")
-        Z_ss = p[j];
+        z.Z_ss = p[j];
+      else if (settings.free[j] == "Z_offset")
+        z.Z_offset = p[j];
       else
         m.set(settings.free[j], real_text(p[j]));
     }
@@ -175,8 +183,8 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   std::vector<double> srms(runs.size()), zrms(runs.size()), frms(runs.size());
   q.residuals = [&](const Eigen::VectorXd& p) {
     ParameterValues m;
-    double Z_ss;
-    apply(p, m, Z_ss);
+    NetworkScale z;
+    apply(p, m, z);
     const auto model = create_model(m);
     std::vector<double> r;
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -189,7 +197,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
         series.zeta.assign(runs[k].t.size(), 1e6);
         series.fabric.assign(runs[k].t.size(), Vec6::Constant(1e6));
       }
-      append_residuals(runs[k], series, Z_ss, settings, r, &srms[k], &zrms[k], &frms[k]);
+      append_residuals(runs[k], series, z, settings, r, &srms[k], &zrms[k], &frms[k]);
     }
     return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
   };
@@ -199,7 +207,9 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   out.names = settings.free;
   out.value = out.least_squares.p;
   out.sigma = out.least_squares.sigma;
-  apply(out.value, out.material, out.Z_ss);
+  apply(out.value, out.material, out.network);
+  if (!(out.network.Z_offset < out.network.Z_ss))
+    throw InputError("structure fit: Z_offset must stay below Z_ss");
   q.residuals(out.value);  // fills the per-run RMS at the solution
   out.stress_rms = srms, out.Z_rms = zrms, out.fabric_rms = frms;
   return out;

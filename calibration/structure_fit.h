@@ -52,16 +52,27 @@ struct StructureIntegration {
 StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,
                                  const StructureIntegration& integration = {});
 
-/// Names of the parameters the fit can free: the seven structured_zr keys (fabric_rate,
+/// How the law's network density maps to the DEM's coordination number:
+/// Z = Z_offset + zeta (Z_ss - Z_offset). Z_offset is the coordination number of a packing
+/// that carries no stress (the contacts of a flowing, unjammed packing: collisions and
+/// rattlers); 0 makes zeta = Z / Z_ss.
+struct NetworkScale {
+  double Z_ss = 6.0;
+  double Z_offset = 0.0;
+  double Z(double zeta) const { return Z_offset + zeta * (Z_ss - Z_offset); }
+  double zeta(double Z) const { return (Z - Z_offset) / (Z_ss - Z_offset); }
+};
+
+/// Names of the parameters the fit can free: the structured_zr keys (fabric_rate,
 /// fabric_amplitude, network_build, network_break, network_exponent, network_rest,
-/// network_viscous) and Z_ss.
+/// network_viscous, network_cooperative, network_alignment) and Z_ss, Z_offset.
 const std::vector<std::string>& structure_fit_parameter_names();
 
 struct StructureFitSettings {
   /// Subsection Material with the coefficient law and starting values of the structure keys
   /// (Model is forced to structured_zr).
   ParameterValues material{"Material"};
-  double Z_ss = 6.0;                  // starting value of the steady coordination number
+  NetworkScale network;               // starting values (Z_ss, Z_offset free or fixed)
   std::vector<std::string> free = {"fabric_rate", "fabric_amplitude", "network_build", "network_break", "Z_ss"};
   /// Noise levels (one standard deviation) of each measured quantity: residuals are divided
   /// by them, so the covariance of the fit is in the units of the parameters.
@@ -76,7 +87,7 @@ struct StructureFitResult {
   std::vector<std::string> names;  // = settings.free
   Eigen::VectorXd value, sigma;    // estimates and one-sigma uncertainties
   ParameterValues material{"Material"};  // the fitted Material section (Model = structured_zr)
-  double Z_ss = NAN;
+  NetworkScale network;
   LeastSquaresResult least_squares;
   /// Per run: RMS of the weighted residuals of stress, Z and fabric (about 1 when the model
   /// fits to the stated noise).

@@ -46,13 +46,6 @@ std::string key_of(const dem::SceneConfig& c) {
   return k.str();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan& plan, const std::string& dir,
@@ -93,7 +86,8 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
   for (const auto& j : jobs) dirs.push_back(j.dir);
   std::vector<const Job*> pending;
   for (const auto& j : jobs) {
-    const bool done = std::filesystem::exists(j.dir + "/summary.json") && read_text(j.dir + "/run.key") == j.key;
+    const bool done = std::filesystem::exists(j.dir + "/summary.json") && std::filesystem::exists(j.dir + "/run.key") &&
+                      read_text_file(j.dir + "/run.key") == j.key;
     if (done) {
       if (progress) std::cerr << "sweep: reusing " << j.dir << "\n";
     } else {

@@ -11,6 +11,8 @@ namespace grainflow {
 /// Writes `content` to `path` through a temporary file in the same directory and a rename,
 /// so a reader (or a crash) never sees half a file.
 void write_file_atomic(const std::string& path, const std::string& content);
+/// The whole file as text; throws InputError naming the file if it cannot be read.
+std::string read_text_file(const std::string& path);
 
 /// Creates a directory (and parents); throws InputError if that fails.
 void make_directories(const std::string& dir);

@@ -35,6 +35,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.k_break >= 0)) throw InputError("Material/network_break must be non-negative");
   if (!(p_.n_zeta >= 0)) throw InputError("Material/network_exponent must be non-negative");
   if (!(p_.zeta_rest >= 0)) throw InputError("Material/network_rest must be non-negative");
+  if (!(p_.q_alignment >= 0)) throw InputError("Material/network_alignment must be non-negative");
   // Steady fabric in simple shear u_x = g y (see docs/structure.md): with a = [[q1, q],[q, -q1]]
   // in the shear plane, 0 = g q - beta g q1 and 0 = -g q1 - beta g (q + a_s/2), so
   // q = -a_s beta^2 / (2 (1 + beta^2)) and a:D' = q g: m = -q.
@@ -76,10 +77,22 @@ Mat3 StructuredZR::c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldo
   return -c4dot * k.D;
 }
 
+double StructuredZR::viscous_factor(const State& y, const Mat3& L) const {
+  double v = positive_power(y[kZeta], p_.n_viscous);
+  if (p_.q_alignment != 0) {
+    const Kinematics k(L);
+    // At rest D = 0 and the viscous part vanishes whatever v is.
+    if (k.gamma_eq > 0) {
+      const double s = -(from_voigt(y.segment<6>(kFabric)).array() * deviator(k.D).array()).sum() / (m_ * k.gamma_eq);
+      v *= positive_power(0.5 * (1 + s), p_.q_alignment);
+    }
+  }
+  return v;
+}
+
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  return from_voigt(y.head<6>()) +
-         positive_power(y[kZeta], p_.n_viscous) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+  return from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
 }
 
 void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
@@ -93,18 +106,19 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) - p_.k_break * zeta * e;
-  // -(d(zeta^m c4)/dt) D = zeta^m (-(dc4/dt) D) - m zeta^(m-1) (dzeta/dt) c4 D.
+  // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
+  // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
-  if (p_.n_viscous != 0)
-    viscous_rate = positive_power(zeta, p_.n_viscous) * viscous_rate -
-                   positive_power_derivative(zeta, p_.n_viscous) * ydot[kZeta] * c.c4 * k.D;
+  if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
                             positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
 }
 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
-  if (law_->depends_on_phi() || p_.n_viscous != 0) {
+  // v multiplies only the -(dc4/dt) D term, which vanishes when L is constant.
+  const bool variable_viscous = (p_.n_viscous != 0 || p_.q_alignment != 0) && Ldot.squaredNorm() > 0;
+  if (law_->depends_on_phi() || variable_viscous) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -162,12 +176,12 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
 }
 
 void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {
-  // sigma jumps by c4(before) (D+ - D-) as in the ZR law (c4 zeta^m with m > 0; zeta and a
-  // are continuous, so the factor is the same on both sides).
+  // sp, zeta and a are continuous; sigma = sp + v c4 D jumps with D and with v (the alignment
+  // s flips sign with D). As in the ZR law the viscous part after the jump uses c4(before).
   const Kinematics kb(L_before), ka(L_after);
   const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
   const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
-  if (c4b != c4a) y.head<6>() += positive_power(y[kZeta], p_.n_viscous) * (c4b - c4a) * to_voigt(ka.D);
+  if (c4b != c4a) y.head<6>() += viscous_factor(y, L_after) * (c4b - c4a) * to_voigt(ka.D);
 }
 
 StructureParameters structure_parameters(const ParameterValues& v) {
@@ -180,6 +194,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.zeta_rest = v.real("network_rest");
   p.n_viscous = v.real("network_viscous");
   p.cooperative = v.real("network_cooperative");
+  p.q_alignment = v.real("network_alignment");
   return p;
 }
 
@@ -203,6 +218,9 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: m, viscous part zeta^m c4 D (0: the ZR c4 D, independent of the network) [-]"},
       {"network_cooperative", "0", K::Double, 0, 1, "",
        "structured_zr: c, creation k_b g (1 - zeta)(1 - c + c zeta): 0 linear, 1 logistic (needs a network) [-]"},
+      {"network_alignment", "0", K::Double, 0, 16, "",
+       "structured_zr: q, viscous part zeta^m ((1 + s)/2)^q c4 D, s = fabric alignment with the compression (1 steady, -1 "
+       "just after a reversal) [-]"},
   };
 }
 }  // namespace

@@ -10,10 +10,11 @@
 //   fabric   D_J a/Dt     = -beta (g a + a_s D')                      (Jaumann, relaxes to -a_s D'/g)
 //   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) - k_d zeta e   (c = 0 by default)
-//   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - (dc4/dt) D
-//            sigma        = sp + zeta^m c4 D, dphi/dt = -phi tr D
-// (m = 0 by default: the viscous part is the ZR c4 D; with m > 0 it is carried by the network
-// too, and the split term -(dc4/dt) D becomes -(d(zeta^m c4)/dt) D.)
+//   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
+//            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
+// The viscous part v c4 D is carried by the network: v = zeta^m ((1 + s)/2)^q with s the
+// alignment below (m = q = 0 by default: v = 1, the ZR c4 D). It follows zeta and s at once:
+// when the network collapses or the fabric points the wrong way, so does the viscous stress.
 //
 // e = g (1 - s) with s = -a:D'/(m g) the alignment of the fabric with the compression axes,
 // normalised so that s = 1 in steady simple shear at any rate (there a:D' = -m g exactly).
@@ -40,6 +41,7 @@ struct StructureParameters {
   double zeta_rest = 1.0;  // network density of the rest state (start-up packing) [-]
   double n_viscous = 0.0;  // viscous part zeta^m c4 D (0: the ZR c4 D, not network-borne) [-]
   double cooperative = 0.0;  // creation k_b g (1 - zeta) (1 - c + c zeta): c = 0 linear, 1 logistic [-]
+  double q_alignment = 0.0;  // viscous part scales as ((1 + s)/2)^q, s the fabric alignment [-]
 };
 
 class StructuredZR final : public Model {
@@ -65,6 +67,9 @@ class StructuredZR final : public Model {
   double alignment_scale() const { return m_; }
   /// The misfit e = g + a:D'/m at state y under L (0 in steady simple shear and at rest).
   double misfit(const State& y, const Mat3& L) const;
+  /// v = zeta^m ((1 + s)/2)^q: the share of the ZR viscous part c4 D the network carries
+  /// (1 in steady simple shear and whenever m = q = 0).
+  double viscous_factor(const State& y, const Mat3& L) const;
   /// The steady fabric under L (zero at rest).
   Mat3 steady_fabric(const Mat3& L) const;
 
@@ -79,7 +84,7 @@ class StructuredZR final : public Model {
 
 /// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,
 /// network_build, network_break, network_exponent, network_rest, network_viscous,
-/// network_cooperative).
+/// network_cooperative, network_alignment).
 StructureParameters structure_parameters(const ParameterValues& material);
 
 }  // namespace grainflow::constitutive

@@ -71,7 +71,7 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
   settings.material.set("fabric_amplitude", "0.3");
   settings.material.set("network_build", "1");
   settings.material.set("network_break", "6");
-  settings.Z_ss = 6.5;
+  settings.network.Z_ss = 6.5;
   settings.stress_noise = ns;
   settings.Z_noise = nz;
   settings.fabric_noise = na;

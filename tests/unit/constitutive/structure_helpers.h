@@ -31,6 +31,17 @@ inline std::unique_ptr<Model> structured(std::map<std::string, std::string> extr
   return create_model(material(kv));
 }
 
+/// structured_zr on the constant coefficient law with c4 = 0.3 (the jump tests: sigma moves
+/// by exactly v c4 (D+ - D-)), plus `extra` keys.
+inline std::unique_ptr<Model> structured_constant_c4(std::map<std::string, std::string> extra = {}) {
+  auto kv = structure_keys();
+  kv["Model"] = "structured_zr";
+  kv["Coefficient law"] = "constant";
+  kv["c4"] = "0.3";
+  for (const auto& [k, v] : extra) kv[k] = v;
+  return create_model(material(kv));
+}
+
 inline std::unique_ptr<Model> zr_dense(std::map<std::string, std::string> extra = {}) {
   auto kv = dense_keys();
   for (const auto& [k, v] : extra) kv[k] = v;

@@ -12,7 +12,9 @@ namespace {
 TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
   for (const char* m : {"0", "1", "2.5"}) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
-  auto s = structured({{"network_viscous", m}, {"network_cooperative", std::string(m) == "1" ? "0.7" : "0"}});
+  auto s = structured({{"network_viscous", m},
+                       {"network_cooperative", std::string(m) == "1" ? "0.7" : "0"},
+                       {"network_alignment", std::string(m) == "0" ? "0" : "3"}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -93,11 +95,7 @@ TEST(StructuredZR, CessationFreezesNetworkAndFabricAndKeepsTheRestStress) {
 
 TEST(StructuredZR, JumpChangesTheStressByC4DeltaDAndKeepsTheStructure) {
   // Constant-law c4 = 0.3: reversal from +g to -g changes sigma by c4 (D+ - D-) = -c4 g in xy.
-  auto kv = structure_keys();
-  kv["Model"] = "structured_zr";
-  kv["Coefficient law"] = "constant";
-  kv["c4"] = "0.3";
-  auto s = create_model(material(kv));
+  auto s = structured_constant_c4();
   const double g = 1.5;
   State y = s->steady_state(simple_shear(g), 0.6);
   const State y0 = y;
@@ -108,15 +106,34 @@ TEST(StructuredZR, JumpChangesTheStressByC4DeltaDAndKeepsTheStructure) {
   EXPECT_EQ(y.tail(7), y0.tail(7));  // phi, zeta, a
 }
 
+TEST(StructuredZR, AlignedViscousPartVanishesAtAReversalAndReturnsWithTheFabric) {
+  // network_alignment q = 2: v = ((1 + s)/2)^2 with s = 1 before and s = -1 just after a
+  // reversal from the steady state, so sigma drops from sp + c4 D to sp exactly; a 90 degree
+  // turned fabric (s = 0) carries a quarter of it.
+  auto s = structured_constant_c4({{"network_alignment", "2"}});
+  const auto& law = dynamic_cast<const StructuredZR&>(*s);
+  const double g = 1.5;
+  State y = s->steady_state(simple_shear(g), 0.6);
+  EXPECT_NEAR(law.viscous_factor(y, simple_shear(g)), 1.0, 1e-12);
+  const Mat3 before = s->stress(y, simple_shear(g));
+  s->jump(y, simple_shear(g), simple_shear(-g));
+  const Mat3 after = s->stress(y, simple_shear(-g));
+  EXPECT_NEAR(before(0, 1) - after(0, 1), 0.3 * g / 2, 1e-13);
+  EXPECT_NEAR(after(0, 1), y[3], 1e-14);
+  EXPECT_NEAR(law.viscous_factor(y, simple_shear(-g)), 0.0, 1e-12);
+  // Turn the fabric by 45 degrees in the shear plane (a_xy -> 0, a_xx - a_yy from 2 a_xy): s = 0.
+  State r = s->steady_state(simple_shear(g), 0.6);
+  const double axy = r[StructuredZR::kFabric + 3];
+  r[StructuredZR::kFabric + 3] = 0;
+  r[StructuredZR::kFabric + 0] += axy, r[StructuredZR::kFabric + 1] -= axy;
+  // a:D' only sees a_xy in simple shear, now 0: s = 0 and v = (1/2)^2.
+  EXPECT_NEAR(law.viscous_factor(r, simple_shear(g)), 0.25, 1e-12);
+}
+
 TEST(StructuredZR, NetworkBorneViscousPartJumpsByZetaToTheMC4DeltaD) {
   // network_viscous m = 1: sigma = sp + zeta c4 D; a jump at zeta = 0.4 changes sigma_xy by
   // 0.4 c4 (D+ - D-) = -0.4 c4 g, and by the full ZR c4 jump at the steady zeta = 1.
-  auto kv = structure_keys();
-  kv["Model"] = "structured_zr";
-  kv["Coefficient law"] = "constant";
-  kv["c4"] = "0.3";
-  kv["network_viscous"] = "1";
-  auto s = create_model(material(kv));
+  auto s = structured_constant_c4({{"network_viscous", "1"}});
   const double g = 1.5;
   for (const double zeta : {1.0, 0.4}) {
     State y = s->steady_state(simple_shear(g), 0.6);
@@ -163,7 +180,7 @@ class RotatedShear final : public LoadingPath {
 };
 
 TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
-  auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}});
+  auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}, {"network_alignment", "2"}});
   const double w = 2.3;
   ShearProtocol p{"reversal", 1.5, 1.0, 3.0};
   const auto plain = run_point(*s, *make_shear_path(p), InitialState::rest, 0.6, method("cvode", 1e-2, 1e-12), 0.1);
@@ -276,7 +293,8 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
   for (const char* m : {"0", "1"}) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
   auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}, {"network_viscous", m},
-                       {"network_cooperative", std::string(m) == "1" ? "0.8" : "0"}});
+                       {"network_cooperative", std::string(m) == "1" ? "0.8" : "0"},
+                       {"network_alignment", std::string(m) == "1" ? "2" : "0"}});
   for (const char* kind : {"startup", "reversal", "cessation", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 1.3, 4.0};
     p.amplitude = 2.0;

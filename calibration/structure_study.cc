@@ -1,0 +1,428 @@
+#include "calibration/structure_study.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "calibration/model_series.h"
+#include "calibration/report.h"
+#include "calibration/validation.h"
+#include "common/io.h"
+#include "constitutive/structure/structured_zr.h"
+
+namespace grainflow::calibration {
+
+using namespace constitutive;
+
+namespace {
+
+// The structured_zr keys the study starts from (declared defaults of the law otherwise).
+const std::vector<std::pair<std::string, std::string>> kStartKeys = {
+    {"fabric_rate", "10"},    {"fabric_amplitude", "0.2"}, {"network_build", "1"},
+    {"network_break", "10"},  {"network_exponent", "1"},   {"network_viscous", "0"},
+    {"network_alignment", "0"}, {"network_cooperative", "0"}};
+
+std::string real_text(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+double pressure_of(const Vec6& s) { return -(s[0] + s[1] + s[2]) / 3; }
+double magnitude_of(const Vec6& a) {
+  return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + 2 * (a[3] * a[3] + a[4] * a[4] + a[5] * a[5]));
+}
+// Principal direction of the shear-plane fabric, degrees from x (-45 in steady u_x = g y, g > 0).
+double angle_of(const Vec6& a) { return 0.5 * std::atan2(2 * a[3], a[0] - a[1]) * 180 / M_PI; }
+
+double nrms(const std::vector<double>& m, const std::vector<double>& d, std::size_t k0) {
+  if (m.size() != d.size() || m.empty()) return NAN;
+  double e = 0, s = 0;
+  for (std::size_t i = k0; i < d.size(); ++i) e += (m[i] - d[i]) * (m[i] - d[i]), s += d[i] * d[i];
+  return s > 0 ? std::sqrt(e / s) : NAN;
+}
+
+// Depth and timing of the minimum of x after the switch and the strain to 90 % rebuild, on
+// 5-sample running means; x_ss is the mean over the 5 % of the time before the switch.
+void minimum_and_rebuild(const std::vector<double>& t, const std::vector<double>& x, std::size_t k0, double ts,
+                         double g, double& ratio, double& strain_min, double& strain90) {
+  ratio = strain_min = strain90 = NAN;
+  if (x.empty() || k0 == 0 || k0 >= x.size()) return;
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < k0; ++i)
+    if (t[i] >= 0.95 * ts) sum += x[i], ++n;
+  if (n == 0) return;
+  const double ss = sum / n;
+  const auto m = running_mean(x, k0, 5);
+  std::size_t imin = k0;
+  for (std::size_t i = k0; i < x.size(); ++i)
+    if (m[i] < m[imin]) imin = i;
+  ratio = m[imin] / ss;
+  strain_min = g * (t[imin] - ts);
+  for (std::size_t i = imin; i < x.size(); ++i)
+    if (m[i] >= m[imin] + 0.9 * (ss - m[imin])) {
+      strain90 = g * (t[i] - ts);
+      break;
+    }
+}
+
+double window_std(const std::vector<double>& x, double t0, double t1, const std::vector<double>& t) {
+  double m = 0, v = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) m += x[i], ++n;
+  if (n < 3) return NAN;
+  m /= n;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) v += (x[i] - m) * (x[i] - m);
+  return std::sqrt(v / (n - 1));
+}
+
+bool same_grid(const StructureRun& a, const StructureRun& b) {
+  if (a.t.size() != b.t.size() || a.switch_index != b.switch_index || a.protocol.kind != b.protocol.kind) return false;
+  for (std::size_t i = 0; i < a.t.size(); ++i)
+    if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i]))) return false;
+  return a.Z.size() == b.Z.size() && a.fabric.size() == b.fabric.size();
+}
+
+// Runs of one protocol: averaged where their grids agree (seeds of one scene), else kept apart.
+std::vector<StructureRun> averaged(const std::vector<StructureRun>& runs) {
+  std::vector<std::vector<StructureRun>> groups;
+  for (const auto& r : runs) {
+    bool placed = false;
+    for (auto& g : groups)
+      if (same_grid(g.front(), r)) g.push_back(r), placed = true;
+    if (!placed) groups.push_back({r});
+  }
+  std::vector<StructureRun> out;
+  for (const auto& g : groups) out.push_back(g.size() == 1 ? g.front() : ensemble_mean(g));
+  return out;
+}
+
+}  // namespace
+
+SectionSpec structure_section() {
+  using K = PatternKind;
+  std::vector<ParameterSpec> e = {
+      {"Fit", "false", K::Bool, 0, 0, "",
+       "fit the structured_zr law (docs/structure.md) on the start-up, steady and cessation runs with Z and the fabric in "
+       "the objective, and compare it and the ZR law with the held-out reversal runs"},
+      {"Free parameters", "fabric_rate, fabric_amplitude, network_build, network_break, Z_ss", K::TextList, 0, 0, "",
+       "parameters the fit frees: structured_zr keys and Z_ss, Z_offset (docs/structure.md)"},
+      {"Z offset", "0", K::Double, 0, 1e300, "",
+       "Z of a packing that carries no stress (Z = Z_offset + zeta (Z_ss - Z_offset)); the start value if freed"},
+      {"Integrator", "cvode", K::Selection, 0, 0, "cvode|implicit",
+       "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-7) or implicit (SDIRK2, fixed Time step)"},
+      {"Time step", "0.05", K::Double, 1e-6, 1e300, "",
+       "step of the implicit integrator inside the fit; the first step of cvode [time]"}};
+  for (const auto& [k, v] : kStartKeys)
+    e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
+  return {"Structure", e};
+}
+
+StructureStudySettings structure_settings(const ParameterValues& v) {
+  StructureStudySettings s;
+  s.enabled = v.boolean("Fit");
+  s.free = v.texts("Free parameters");
+  const auto& known = structure_fit_parameter_names();
+  for (const auto& f : s.free)
+    if (std::find(known.begin(), known.end(), f) == known.end()) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      throw InputError("Structure/Free parameters: unknown parameter '" + f + "'; known: " + list);
+    }
+  if (s.enabled && s.free.empty()) throw InputError("Structure/Free parameters: give at least one parameter");
+  s.Z_offset = v.real("Z offset");
+  s.time_step = v.real("Time step");
+  s.method = v.text("Integrator");
+  for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
+  return s;
+}
+
+StructureRun ensemble_mean(const std::vector<StructureRun>& runs) {
+  if (runs.empty()) throw InputError("ensemble mean of no runs");
+  StructureRun m = runs.front();
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    if (!same_grid(m, runs[k]))
+      throw InputError("ensemble mean: run '" + runs[k].label + "' has other sample times than '" + m.label + "'");
+    for (std::size_t i = 0; i < m.t.size(); ++i) {
+      m.stress[i] += runs[k].stress[i];
+      if (!m.Z.empty()) m.Z[i] += runs[k].Z[i];
+      if (!m.fabric.empty()) m.fabric[i] += runs[k].fabric[i];
+    }
+  }
+  const double n = double(runs.size());
+  for (std::size_t i = 0; i < m.t.size(); ++i) {
+    m.stress[i] /= n;
+    if (!m.Z.empty()) m.Z[i] /= n;
+    if (!m.fabric.empty()) m.fabric[i] /= n;
+  }
+  m.label = runs.front().protocol.kind + " (mean of " + std::to_string(runs.size()) + " runs)";
+  return m;
+}
+
+ComparisonSeries dem_series(const StructureRun& run) {
+  ComparisonSeries s;
+  s.name = "DEM";
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    s.sxy.push_back(run.stress[i][3]);
+    s.p.push_back(pressure_of(run.stress[i]));
+    if (!run.Z.empty()) s.Z.push_back(run.Z[i]);
+    if (!run.fabric.empty()) {
+      s.fabric_magnitude.push_back(magnitude_of(run.fabric[i]));
+      s.fabric_angle.push_back(angle_of(run.fabric[i]));
+    }
+  }
+  return s;
+}
+
+ComparisonSeries model_series(const std::string& name, const Model& model, const StructureRun& run,
+                              const NetworkScale& scale, const StructureIntegration& integration) {
+  const StructureSeries m = structure_series(model, run, integration);
+  const bool structured = model.state_size() >= StructuredZR::kFabric + 6;
+  ComparisonSeries s;
+  s.name = name;
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    s.sxy.push_back(m.stress[i][3]);
+    s.p.push_back(pressure_of(m.stress[i]));
+    // The ZR law has no network: its Z is the steady one throughout.
+    s.Z.push_back(structured ? scale.Z(m.zeta[i]) : scale.Z_ss);
+    if (structured) {
+      s.fabric_magnitude.push_back(magnitude_of(m.fabric[i]));
+      s.fabric_angle.push_back(angle_of(m.fabric[i]));
+    }
+  }
+  return s;
+}
+
+void compute_metrics(ReversalComparison& c, std::size_t k0) {
+  const ComparisonSeries& dem = c.series.front();
+  const double g = std::abs(c.shear_rate), ts = c.switch_time;
+  for (auto& s : c.series) {
+    ReversalMetrics& m = s.metrics;
+    if (&s != &dem) {
+      m.nrms_sxy = nrms(s.sxy, dem.sxy, k0);
+      m.nrms_p = nrms(s.p, dem.p, k0);
+      m.nrms_Z = nrms(s.Z, dem.Z, k0);
+    }
+    for (std::size_t i = k0; i < s.sxy.size() && k0 > 0; ++i)
+      if (s.sxy[i] * s.sxy[k0 - 1] <= 0) {
+        m.zero_crossing_strain = g * (c.t[i] - ts);
+        break;
+      }
+    minimum_and_rebuild(c.t, s.p, k0, ts, g, m.p_min_ratio, m.p_min_strain, m.p_rebuild90_strain);
+    minimum_and_rebuild(c.t, s.Z, k0, ts, g, m.Z_min_ratio, m.Z_min_strain, m.Z_rebuild90_strain);
+    if (!s.fabric_angle.empty() && k0 > 0) {
+      const double before = s.fabric_angle[k0 - 1];
+      for (std::size_t i = k0; i < s.fabric_angle.size(); ++i)
+        if (s.fabric_angle[i] * before < 0) {
+          m.fabric_flip_strain = g * (c.t[i] - ts);
+          break;
+        }
+      double r, sm, s90;
+      minimum_and_rebuild(c.t, s.fabric_magnitude, k0, ts, g, r, sm, s90);
+      m.fabric_dip = r;
+    }
+    // A series that does not dip (the ZR pressure and Z) has no minimum to time.
+    if (m.p_min_ratio > 0.99) m.p_min_strain = m.p_rebuild90_strain = NAN;
+    if (m.Z_min_ratio > 0.99) m.Z_min_strain = m.Z_rebuild90_strain = NAN;
+  }
+}
+
+std::string comparison_table(const ReversalComparison& c) {
+  auto f = [](double v, int prec) {
+    if (std::isnan(v)) return std::string("-");
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(prec) << v;
+    return s.str();
+  };
+  auto pc = [&](double v) { return std::isnan(v) ? std::string("-") : f(100 * v, 1) + " %"; };
+  std::ostringstream md;
+  md << "| series | NRMS sxy | NRMS p | NRMS Z | strain to sxy = 0 | p_min/p_ss | strain at p_min | Z_min/Z_ss | "
+        "strain at Z_min | strain to 90 % p | strain to 90 % Z | fabric flip strain | dev A dip |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : c.series) {
+    const auto& m = s.metrics;
+    md << "| " << s.name << " | " << pc(m.nrms_sxy) << " | " << pc(m.nrms_p) << " | " << pc(m.nrms_Z) << " | "
+       << f(m.zero_crossing_strain, 3) << " | " << f(m.p_min_ratio, 2) << " | " << f(m.p_min_strain, 3) << " | "
+       << f(m.Z_min_ratio, 2) << " | " << f(m.Z_min_strain, 3) << " | " << f(m.p_rebuild90_strain, 2) << " | "
+       << f(m.Z_rebuild90_strain, 2) << " | " << f(m.fabric_flip_strain, 3) << " | " << f(m.fabric_dip, 2) << " |\n";
+  }
+  return md.str();
+}
+
+StructureStudy run_structure_study(const CalibrationResult& cal, const std::vector<DemRun>& runs,
+                                   const std::string& parameters_json, const StructureStudySettings& settings) {
+  StructureStudy study;
+  const StressPart part = cal.settings.part;
+  std::vector<StructureRun> fit_runs, held_out;
+  for (const auto& r : runs) {
+    StructureRun s = structure_run_of(r, part);
+    (s.protocol.kind == "reversal" ? held_out : fit_runs).push_back(std::move(s));
+  }
+  if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady or cessation run to fit");
+  std::vector<StructureRun> steady, cessation;
+  for (auto& r : fit_runs) (r.protocol.kind == "cessation" ? cessation : steady).push_back(r);
+  std::vector<StructureRun> objective = averaged(steady);
+  for (auto& r : averaged(cessation)) objective.push_back(r);
+  held_out = averaged(held_out);
+  for (const auto& r : objective) {
+    if (r.Z.empty()) throw InputError("Structure/Fit: run '" + r.label + "' has no Z column (Statistics pressure)");
+    if (r.fabric.empty()) study.notes.push_back("run '" + r.label + "' has no fabric columns: fitted on stress and Z");
+    study.objective.push_back(r.label);
+  }
+
+  // Noise levels: per-sample standard deviation over the steady window of the first state,
+  // measured on the (averaged) fit runs themselves.
+  const StatePoint& st = cal.states.front();
+  const double t0 = st.steady.t_begin, t1 = st.steady.t_end;
+  const StructureRun& ref = objective.front();
+  std::vector<double> sxy, Z, axy;
+  for (std::size_t i = 0; i < ref.t.size() && i < ref.switch_index; ++i) {
+    sxy.push_back(ref.stress[i][3]);
+    Z.push_back(ref.Z[i]);
+    axy.push_back(ref.fabric.empty() ? 0.0 : ref.fabric[i][3]);
+  }
+  std::vector<double> tt(ref.t.begin(), ref.t.begin() + long(sxy.size()));
+  StructureFitSettings fs;
+  fs.material.set("Coefficient law", "table");
+  fs.material.set("Calibration file", parameters_json);
+  fs.material.set("Extrapolate", "true");
+  fs.material.set("Volume fraction", real_text(ref.phi));
+  for (const auto& kv : kStartKeys) fs.material.set(kv.first, settings.start.text(kv.first));
+  fs.network.Z_ss = st.steady.Z;
+  fs.network.Z_offset = settings.Z_offset;
+  const double Z0 = ref.Z.front();
+  fs.material.set("network_rest", real_text(std::max(0.0, fs.network.zeta(Z0))));
+  fs.stress_noise = window_std(sxy, t0, t1, tt);
+  fs.Z_noise = window_std(Z, t0, t1, tt);
+  fs.fabric_noise = ref.fabric.empty() ? 1.0 : std::max(1e-4, window_std(axy, t0, t1, tt));
+  if (!(fs.stress_noise > 0 && fs.Z_noise > 0))
+    throw InputError("Structure/Fit: the steady window [" + real_text(t0) + ", " + real_text(t1) + "] of '" + ref.label +
+                     "' has too few samples to measure the noise");
+  fs.integration.method = settings.method;
+  fs.integration.time_step = settings.time_step;
+  fs.integration.tolerance = 1e-7;
+  fs.free = settings.free;
+  study.fit = fit_structure(objective, fs);
+  study.settings = fs;
+  if (!study.fit.least_squares.converged)
+    study.notes.push_back("the structure fit did not converge: " + study.fit.least_squares.message);
+
+  std::ostringstream prm;
+  prm << "# structured_zr fitted by grainflow calibrate (subsection Structure); Z = " << study.fit.network.Z_offset
+      << " + zeta (" << study.fit.network.Z_ss << " - " << study.fit.network.Z_offset << ")\nsubsection Material\n"
+      << "  set Model = structured_zr\n";
+  for (const auto& k : {"Coefficient law", "Calibration file", "Extrapolate", "Volume fraction", "fabric_rate",
+                        "fabric_amplitude", "network_build", "network_break", "network_exponent", "network_rest",
+                        "network_viscous", "network_alignment", "network_cooperative"})
+    prm << "  set " << k << " = " << study.fit.material.text(k) << "\n";
+  prm << "end\n";
+  study.material_prm = prm.str();
+
+  // Both laws on the held-out reversals, from the streaming state as the DEM starts; CVODE
+  // at a tight tolerance, so that the comparison carries no integration error (fixed
+  // SDIRK2 steps can overshoot a fast network collapse: R(z) < 0 for h k_d g > 3.4).
+  const auto szr = structured_model(study.fit.material);
+  const auto zr = table_model(cal.primary(), true);
+  StructureIntegration integ;
+  integ.method = "cvode";
+  integ.time_step = std::min(0.02, settings.time_step);
+  integ.tolerance = 1e-8;
+  for (const auto& r : held_out) {
+    ReversalComparison c;
+    c.label = r.label;
+    c.switch_time = r.protocol.switch_time;
+    c.shear_rate = r.protocol.shear_rate;
+    c.t = r.t;
+    c.series.push_back(dem_series(r));
+    c.series.push_back(model_series("ZR", *zr, r, NetworkScale{st.steady.Z, 0}, integ));
+    c.series.push_back(model_series("structured_zr", *szr, r, study.fit.network, integ));
+    compute_metrics(c, r.switch_index);
+    study.comparisons.push_back(std::move(c));
+  }
+  if (held_out.empty()) study.notes.push_back("no reversal run: nothing held out to compare");
+  return study;
+}
+
+void write_structure_study(const StructureStudy& s, const std::string& dir, bool plots) {
+  make_directories(dir + "/plots");
+  write_file_atomic(dir + "/structure.prm", s.material_prm);
+  std::ostringstream md;
+  md << "# The structured_zr law against the ZR law on the held-out reversal\n\n"
+        "Fitted (bounded least squares, stress xx yy zz xy, Z and fabric xx yy xy in one objective) on: ";
+  for (std::size_t k = 0; k < s.objective.size(); ++k) md << (k ? ", " : "") << s.objective[k];
+  md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
+     << real_text(s.settings.stress_noise) << ", Z " << real_text(s.settings.Z_noise) << ", fabric "
+     << real_text(s.settings.fabric_noise) << ". Both laws share the coefficient law of `parameters.json`; "
+        "the fitted law is in `structure.prm`.\n\n| parameter | value | +- |\n|---|---|---|\n";
+  for (std::size_t j = 0; j < s.fit.names.size(); ++j)
+    md << "| " << s.fit.names[j] << " | " << real_text(s.fit.value[j]) << " | " << real_text(s.fit.sigma[j]) << " |\n";
+  md << "\nWeighted residual RMS (1 = fit to the noise):\n\n| run | stress | Z | fabric |\n|---|---|---|---|\n";
+  for (std::size_t k = 0; k < s.objective.size(); ++k)
+    md << "| " << s.objective[k] << " | " << real_text(s.fit.stress_rms[k]) << " | " << real_text(s.fit.Z_rms[k])
+       << " | " << real_text(s.fit.fabric_rms[k]) << " |\n";
+  for (const auto& n : s.notes) md << "\nNote: " << n << "\n";
+
+  std::ostringstream csv;
+  csv << std::setprecision(10);
+  csv << "block,t,strain_after_switch,dem_sxy,dem_p,dem_Z,dem_A,dem_angle,zr_sxy,zr_p,szr_sxy,szr_p,szr_Z,szr_A,szr_angle\n";
+  std::vector<std::string> pngs;
+  std::string plot_note;
+  for (std::size_t b = 0; b < s.comparisons.size(); ++b) {
+    const auto& c = s.comparisons[b];
+    md << "\n## " << c.label << " (held out)\n\nNRMS = RMS(model - DEM)/RMS(DEM) after the switch; minima and 90 % "
+          "rebuild on 5-sample running means, p_ss and Z_ss the means over the 5 % of the time before the switch; "
+          "strains are reversed strains.\n\n"
+       << comparison_table(c);
+    const auto &d = c.series[0], &z = c.series[1], &m = c.series[2];
+    auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
+    for (std::size_t i = 0; i < c.t.size(); ++i)
+      csv << b << ',' << c.t[i] << ',' << std::abs(c.shear_rate) * (c.t[i] - c.switch_time) << ',' << d.sxy[i] << ','
+          << d.p[i] << ',' << at(d.Z, i) << ',' << at(d.fabric_magnitude, i) << ',' << at(d.fabric_angle, i) << ','
+          << z.sxy[i] << ',' << z.p[i] << ',' << m.sxy[i] << ',' << m.p[i] << ',' << m.Z[i] << ','
+          << m.fabric_magnitude[i] << ',' << m.fabric_angle[i] << '\n';
+  }
+  write_file_atomic(dir + "/structure_comparison.csv", csv.str());
+  for (std::size_t b = 0; b < s.comparisons.size(); ++b) {
+    const auto& c = s.comparisons[b];
+    if (plots) {
+      const std::string png = "structure_reversal" + (b ? "_" + std::to_string(b) : std::string()) + ".png";
+      std::ostringstream gp;
+      gp << "set output '" << png << "'\nset termoption noenhanced\nset datafile separator ','\n"
+         << "set multiplot layout 2,3 title 'Held-out reversal: DEM, ZR law, structured_zr (" << c.label << ")'\n"
+         << "set xlabel 'reversed strain'\nset xrange [-0.5:*]\nset xtics "
+         << (std::abs(c.shear_rate) * (c.t.back() - c.switch_time) > 1.5 ? "0.5" : "0.25")
+         << "\nset key bottom right\nset grid\n"
+         << "cond(col) = (column(1) == " << b << " ? column(col) : NaN)\n";
+      auto panel = [&](const std::string& ylabel, int dem_col, int zr_col, int szr_col) {
+        gp << "set ylabel '" << ylabel << "'\nplot '../structure_comparison.csv' skip 1 using 3:(cond(" << dem_col
+           << ")) with lines lw 1 lc rgb 'gray40' title 'DEM'";
+        if (zr_col > 0)
+          gp << ", '' skip 1 using 3:(cond(" << zr_col << ")) with lines lw 2 lc rgb 'blue' title 'ZR'";
+        gp << ", '' skip 1 using 3:(cond(" << szr_col << ")) with lines lw 2 lc rgb 'red' title 'structured_zr'\n";
+      };
+      panel("sigma_xy", 4, 9, 11);
+      panel("p", 5, 10, 12);
+      panel("Z", 6, 0, 13);
+      panel("|dev A|", 7, 0, 14);
+      panel("fabric angle [deg]", 8, 0, 15);
+      gp << "unset multiplot\n";
+      std::string reason;
+      if (run_gnuplot(dir + "/plots", png + ".gp", gp.str(), reason))
+        pngs.push_back("plots/" + png);
+      else
+        plot_note = reason;
+    }
+  }
+  md << "\n";
+  for (const auto& p : pngs) md << "![" << p << "](" << p << ")\n\n";
+  if (!plot_note.empty()) md << "Plots: " << plot_note << "\n";
+  write_file_atomic(dir + "/structure.md", md.str());
+}
+
+}  // namespace grainflow::calibration

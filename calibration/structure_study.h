@@ -1,0 +1,87 @@
+// The structure-law study of a calibration (issue #7, docs/structure.md): after the ZR
+// calibration, the structured_zr law (same coefficient law) is fitted to the start-up,
+// steady and cessation runs with Z and the fabric in the objective, and both laws are
+// compared with the held-out reversal runs on sigma_xy, p, Z and the fabric. Runs of one
+// protocol at one state with the same sample times (several seeds) are averaged first: a
+// single small DEM run fluctuates by ~30 % of its stress, an average of n runs by 1/sqrt n.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate.h"
+#include "calibration/structure_fit.h"
+#include "common/parameters.h"
+
+namespace grainflow::calibration {
+
+/// subsection Structure of a calibration scene.
+SectionSpec structure_section();
+
+struct StructureStudySettings {
+  bool enabled = false;
+  std::vector<std::string> free;
+  ParameterValues start{"Material"};  // starting values of the structured_zr keys
+  double Z_offset = 0;                // starting (or fixed) Z_offset
+  std::string method = "cvode";
+  double time_step = 0.05;
+};
+StructureStudySettings structure_settings(const ParameterValues& section);
+
+/// Samples-wise mean of runs with identical times and protocol; the label says how many.
+StructureRun ensemble_mean(const std::vector<StructureRun>& runs);
+
+/// The numbers that characterise a reversal (strains are reversed strains |gamma_dot| (t - t_s)).
+struct ReversalMetrics {
+  double nrms_sxy = NAN, nrms_p = NAN, nrms_Z = NAN;  // against the DEM, after the switch
+  double zero_crossing_strain = NAN;                  // first sign change of sigma_xy
+  double p_min_ratio = NAN, p_min_strain = NAN;       // depth (p_min/p_ss) and timing
+  double Z_min_ratio = NAN, Z_min_strain = NAN;
+  double p_rebuild90_strain = NAN, Z_rebuild90_strain = NAN;  // back to min + 0.9 (ss - min)
+  double fabric_flip_strain = NAN;  // principal angle first changes sign
+  double fabric_dip = NAN;          // min |dev A| / its value before the switch
+};
+
+struct ComparisonSeries {
+  std::string name;
+  std::vector<double> sxy, p, Z, fabric_magnitude, fabric_angle;  // empty Z/fabric: not predicted
+  ReversalMetrics metrics;
+};
+
+struct ReversalComparison {
+  std::string label;
+  double switch_time = 0, shear_rate = 0;
+  std::vector<double> t;
+  std::vector<ComparisonSeries> series;  // DEM first
+};
+
+/// A model along the DEM run's protocol, as ComparisonSeries (Z = scale.Z(zeta) where the
+/// model has a network, else empty).
+ComparisonSeries model_series(const std::string& name, const constitutive::Model& model, const StructureRun& run,
+                              const NetworkScale& scale, const StructureIntegration& integration);
+ComparisonSeries dem_series(const StructureRun& run);
+/// Fills the metrics of every series of c (NRMS against c.series[0], the DEM).
+void compute_metrics(ReversalComparison& c, std::size_t switch_index);
+
+struct StructureStudy {
+  StructureFitSettings settings;
+  StructureFitResult fit;
+  std::vector<std::string> objective;  // labels of the (averaged) runs in the fit
+  std::vector<ReversalComparison> comparisons;
+  std::string material_prm;  // subsection Material of the fitted structured_zr law
+  std::vector<std::string> notes;
+};
+
+/// The study on the runs of a calibration; parameters_json is the calibration's
+/// parameters.json (the coefficient law of both laws).
+StructureStudy run_structure_study(const CalibrationResult& calibration, const std::vector<DemRun>& runs,
+                                   const std::string& parameters_json, const StructureStudySettings& settings);
+
+/// DIR/structure.prm (the fitted law), DIR/structure_comparison.csv (one block per
+/// reversal), DIR/structure.md and DIR/plots/structure_reversal*.png.
+void write_structure_study(const StructureStudy& study, const std::string& dir, bool plots);
+
+/// The Markdown table of a comparison (one row per series).
+std::string comparison_table(const ReversalComparison& c);
+
+}  // namespace grainflow::calibration
