@@ -139,9 +139,9 @@ void Simulation::prepare(double gamma_dot0) {
   for (const auto& t : travelled) msd += t.squaredNorm();
   prep_.mixing_rms_displacement = std::sqrt(msd / double(p_.size())) / d;
 
-  // 2. Compression (geometric in the box edge, ending exactly on the target box) and
-  // 3. relaxation, both cooled by halving the velocities once per contact time. The
-  // frictional compression starts its tangential springs from zero.
+  // 2. Compression, geometric in the box edge and ending exactly on the target box, cooled
+  // by halving the velocities once per contact time. The frictional compression starts its
+  // tangential springs from zero.
   for (auto& h : store_.history) h.xi[0] = h.xi[1] = h.xi[2] = 0.0;
   for (auto& w : p_.w) w.setZero();
   preparation_forces(compression_law);
