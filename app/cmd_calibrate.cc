@@ -89,7 +89,7 @@ int run_calibrate_command(const std::vector<std::string>& args) {
       std::cout << "\n";
       for (const auto& c : study.comparisons)
         for (std::size_t k = 1; k < c.series.size(); ++k)
-          std::cout << "  " << c.label << " (held out), " << c.series[k].name << ": NRMS sxy "
+          std::cout << "  " << c.label << (study.in_sample ? " (in the fit), " : " (held out), ") << c.series[k].name << ": NRMS sxy "
                     << c.series[k].metrics.nrms_sxy << ", p " << c.series[k].metrics.nrms_p << ", Z "
                     << c.series[k].metrics.nrms_Z << "\n";
     }

@@ -65,7 +65,7 @@ int run_demo(const std::vector<std::string>& args) {
   for (double r : rates) rate_list += (rate_list.empty() ? "" : ", ") + fmt(r);
   write_file_atomic(scenes + "/dem.prm",
                     "# DEM base scene of the demo (the sweep sets protocol, rate and times)\n" +
-                        sections_prm(scene, {"Particles", "Contact", "Run"}) +
+                        sections_prm(scene, {"Particles", "Contact", "Preparation", "Run"}) +
                         prm_block("Shear", {{"Protocol", "steady"}, {"Shear rate", fmt(g)},
                                             {"Switch time", fmt(ts)}, {"End time", fmt(te)}}));
   write_file_atomic(scenes + "/calibrate.prm",

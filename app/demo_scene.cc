@@ -58,6 +58,10 @@ subsection Contact
   set Restitution = 0.8
   set Friction = 0.3
 end
+subsection Preparation
+  # start-up from rest of an unjammed packing (frictionless compression, then friction on)
+  set Protocol = unjammed
+end
 subsection Run
   set Time step = auto
   set Seed = 1

@@ -116,6 +116,8 @@ RunSummary read_run_summary(const std::string& path) {
     }
   }
   if (const json* t = find_any(j, {"switch_time"})) s.switch_time = json_real(*t);
+  if (const json* p = find_any(j, {"preparation"}); p && p->is_object())
+    if (const json* k = find_any(*p, {"protocol"}); k && k->is_string()) s.preparation = k->get<std::string>();
   if (const json* c = find_any(j, {"contact_law", "contact"})) {
     if (c->is_string()) s.contact_law = c->get<std::string>();
     if (c->is_object()) {

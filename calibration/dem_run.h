@@ -44,6 +44,7 @@ struct RunSummary {
   std::string contact_law;       // parallel | serial | ... ("" if not stated)
   std::map<std::string, double> contact_parameters;  // e.g. K, R, kn, mu, e
   long seed = -1;
+  std::string preparation = "lattice";  // the packing the run started from (DEM Preparation/Protocol)
 };
 
 /// The protocol as read from the gamma_dot column (and the summary where it says more).

@@ -27,6 +27,7 @@ const std::vector<std::string>& structure_fit_parameter_names() {
   static const std::vector<std::string> names = {"fabric_rate",      "fabric_amplitude", "network_build",
                                                  "network_break",    "network_exponent", "network_rest",
                                                  "network_viscous",  "network_cooperative", "network_alignment",
+                                                 "network_fabric_rate", "network_creation_alignment",
                                                  "Z_ss",             "Z_offset"};
   return names;
 }
@@ -40,7 +41,8 @@ std::unique_ptr<Model> structured_model(const ParameterValues& material) {
   return create_model(m);
 }
 
-StructureSeries structure_series(const Model& model, const StructureRun& run, const StructureIntegration& integration) {
+StructureSeries structure_series(const Model& model, const StructureRun& run, const StructureIntegration& integration,
+                                 const NetworkScale& scale) {
   const ProtocolSpec& p = run.protocol;
   ShearProtocol sp;
   sp.kind = p.kind == "steady" ? "startup" : p.kind;
@@ -59,6 +61,19 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   // Start-up: from rest (the jump rule with c4 at rest) or from the streaming state, whose
   // grains already move with the shear profile (the DEM start): sigma_p = 0, no jump.
   if (!integration.streaming_start) model.jump(y, Mat3::Zero(), path->L(0.0));
+  if (run.measured_start && !run.t.empty()) {
+    // The DEM's stress at t0 is that of the packing before it is sheared: structural.
+    y.head<6>() = run.stress.front();
+    if (structured && !run.Z.empty()) {
+      y[StructuredZR::kZeta] = std::max(0.0, scale.zeta(run.Z.front()));
+      // Fewer than one contact per grain makes no fabric (a handful of pairs): isotropic then.
+      if (!run.fabric.empty() && run.Z.front() >= 1) {
+        y.segment<6>(StructuredZR::kFabric) = run.fabric.front();
+        if (model.state_size() > StructuredZR::kNetworkFabric)
+          y.segment<6>(StructuredZR::kNetworkFabric) = run.fabric.front();
+      }
+    }
+  }
   StructureSeries out;
   out.stress.resize(run.t.size());
   out.zeta.resize(run.t.size());
@@ -108,6 +123,8 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_viscous") return {0, 8, 1};
   if (name == "network_cooperative") return {0, 1, 0.5};
   if (name == "network_alignment") return {0, 16, 1};
+  if (name == "network_fabric_rate") return {0.1, 500, 5};
+  if (name == "network_creation_alignment") return {0, 16, 1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;
@@ -190,7 +207,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     for (std::size_t k = 0; k < runs.size(); ++k) {
       StructureSeries series;
       try {
-        series = structure_series(*model, runs[k], settings.integration);
+        series = structure_series(*model, runs[k], settings.integration, z);
       } catch (const NumericalError&) {
         // A trial point where the model fails is a bad point, not an error of the fit.
         series.stress.assign(runs[k].t.size(), Vec6::Constant(1e6 * settings.stress_noise));
@@ -222,6 +239,7 @@ StructureRun structure_run_of(const DemRun& run, StressPart part) {
   r.phi = run.summary.volume_fraction;
   r.t = run.stress.t;
   r.switch_index = run.protocol.switch_index;
+  r.preparation = run.summary.preparation;
   for (std::size_t i = 0; i < run.stress.size(); ++i) r.stress.push_back(run.stress.stress(i, part));
   r.Z = run.stress.Z;
   const CsvTable table = CsvTable::read(run.dir + "/stress.csv");

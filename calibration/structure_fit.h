@@ -16,6 +16,17 @@
 
 namespace grainflow::calibration {
 
+/// How the law's network density maps to the DEM's coordination number:
+/// Z = Z_offset + zeta (Z_ss - Z_offset). Z_offset is the coordination number of a packing
+/// that carries no stress (the contacts of a flowing, unjammed packing: collisions and
+/// rattlers); 0 makes zeta = Z / Z_ss.
+struct NetworkScale {
+  double Z_ss = 6.0;
+  double Z_offset = 0.0;
+  double Z(double zeta) const { return Z_offset + zeta * (Z_ss - Z_offset); }
+  double zeta(double Z) const { return (Z - Z_offset) / (Z_ss - Z_offset); }
+};
+
 /// One run in the objective: what the DEM measured at times t (fabric, Z may be empty).
 struct StructureRun {
   std::string label;
@@ -26,6 +37,10 @@ struct StructureRun {
   std::vector<Vec6> stress;      // Cauchy stress, tension positive (Voigt)
   std::vector<double> Z;         // coordination number
   std::vector<Vec6> fabric;      // fabric deviator A - tr(A)/3 I (Voigt)
+  std::string preparation = "lattice";  // the DEM packing the run started from
+  /// Start the law from the first sample (stress, Z, fabric) instead of its rest state: a
+  /// prepared jammed packing starts under pressure with a network.
+  bool measured_start = false;
 };
 
 /// The model along a run's protocol at the run's times: stress, zeta and fabric (zeta = 1,
@@ -49,19 +64,10 @@ struct StructureIntegration {
   bool streaming_start = true;
 };
 
+/// `scale` maps the measured Z(0) to zeta(0) for a measured start.
 StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,
-                                 const StructureIntegration& integration = {});
+                                 const StructureIntegration& integration = {}, const NetworkScale& scale = {});
 
-/// How the law's network density maps to the DEM's coordination number:
-/// Z = Z_offset + zeta (Z_ss - Z_offset). Z_offset is the coordination number of a packing
-/// that carries no stress (the contacts of a flowing, unjammed packing: collisions and
-/// rattlers); 0 makes zeta = Z / Z_ss.
-struct NetworkScale {
-  double Z_ss = 6.0;
-  double Z_offset = 0.0;
-  double Z(double zeta) const { return Z_offset + zeta * (Z_ss - Z_offset); }
-  double zeta(double Z) const { return (Z - Z_offset) / (Z_ss - Z_offset); }
-};
 
 /// Names of the parameters the fit can free: the structured_zr keys (fabric_rate,
 /// fabric_amplitude, network_build, network_break, network_exponent, network_rest,

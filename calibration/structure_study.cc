@@ -23,7 +23,8 @@ namespace {
 const std::vector<std::pair<std::string, std::string>> kStartKeys = {
     {"fabric_rate", "10"},    {"fabric_amplitude", "0.2"}, {"network_build", "1"},
     {"network_break", "10"},  {"network_exponent", "1"},   {"network_viscous", "0"},
-    {"network_alignment", "0"}, {"network_cooperative", "0"}};
+    {"network_alignment", "0"}, {"network_cooperative", "0"}, {"network_fabric_rate", "0"},
+    {"network_creation_alignment", "0"}};
 
 std::string real_text(double x) {
   char buf[64];
@@ -83,7 +84,9 @@ double window_std(const std::vector<double>& x, double t0, double t1, const std:
 }
 
 bool same_grid(const StructureRun& a, const StructureRun& b) {
-  if (a.t.size() != b.t.size() || a.switch_index != b.switch_index || a.protocol.kind != b.protocol.kind) return false;
+  if (a.t.size() != b.t.size() || a.switch_index != b.switch_index || a.protocol.kind != b.protocol.kind ||
+      a.preparation != b.preparation)
+    return false;
   for (std::size_t i = 0; i < a.t.size(); ++i)
     if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i]))) return false;
   return a.Z.size() == b.Z.size() && a.fabric.size() == b.fabric.size();
@@ -115,6 +118,8 @@ SectionSpec structure_section() {
        "parameters the fit frees: structured_zr keys and Z_ss, Z_offset (docs/structure.md)"},
       {"Z offset", "0", K::Double, 0, 1e300, "",
        "Z of a packing that carries no stress (Z = Z_offset + zeta (Z_ss - Z_offset)); the start value if freed"},
+      {"Fit reversal", "false", K::Bool, 0, 0, "",
+       "diagnostic: put the reversal runs into the objective too (the comparison is then in sample, not a prediction)"},
       {"Integrator", "cvode", K::Selection, 0, 0, "cvode|implicit",
        "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-7) or implicit (SDIRK2, fixed Time step)"},
       {"Time step", "0.05", K::Double, 1e-6, 1e300, "",
@@ -139,6 +144,7 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.Z_offset = v.real("Z offset");
   s.time_step = v.real("Time step");
   s.method = v.text("Integrator");
+  s.fit_reversal = v.boolean("Fit reversal");
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -161,7 +167,8 @@ StructureRun ensemble_mean(const std::vector<StructureRun>& runs) {
     if (!m.Z.empty()) m.Z[i] /= n;
     if (!m.fabric.empty()) m.fabric[i] /= n;
   }
-  m.label = runs.front().protocol.kind + " (mean of " + std::to_string(runs.size()) + " runs)";
+  m.label = runs.front().protocol.kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + " (mean of " +
+            std::to_string(runs.size()) + " runs)";
   return m;
 }
 
@@ -182,7 +189,7 @@ ComparisonSeries dem_series(const StructureRun& run) {
 
 ComparisonSeries model_series(const std::string& name, const Model& model, const StructureRun& run,
                               const NetworkScale& scale, const StructureIntegration& integration) {
-  const StructureSeries m = structure_series(model, run, integration);
+  const StructureSeries m = structure_series(model, run, integration, scale);
   const bool structured = model.state_size() >= StructuredZR::kFabric + 6;
   ComparisonSeries s;
   s.name = name;
@@ -202,6 +209,15 @@ ComparisonSeries model_series(const std::string& name, const Model& model, const
 void compute_metrics(ReversalComparison& c, std::size_t k0) {
   const ComparisonSeries& dem = c.series.front();
   const double g = std::abs(c.shear_rate), ts = c.switch_time;
+  auto floor_of = [&](const std::vector<double>& x) -> double {
+    if (x.size() != c.t.size() || k0 == 0 || k0 >= x.size()) return NAN;
+    const std::vector<double> before(x.begin(), x.begin() + long(k0));
+    const std::vector<double> tb(c.t.begin(), c.t.begin() + long(k0));
+    double s2 = 0;
+    for (std::size_t i = k0; i < x.size(); ++i) s2 += x[i] * x[i];
+    return window_std(before, 0.8 * ts, ts, tb) / std::sqrt(s2 / double(x.size() - k0));
+  };
+  c.floor_sxy = floor_of(dem.sxy), c.floor_p = floor_of(dem.p), c.floor_Z = floor_of(dem.Z);
   for (auto& s : c.series) {
     ReversalMetrics& m = s.metrics;
     if (&s != &dem) {
@@ -247,6 +263,9 @@ std::string comparison_table(const ReversalComparison& c) {
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : c.series) {
     const auto& m = s.metrics;
+    if (&s == &c.series[1])
+      md << "| noise floor of the DEM series | " << pc(c.floor_sxy) << " | " << pc(c.floor_p) << " | " << pc(c.floor_Z)
+         << " | | | | | | | | | |\n";
     md << "| " << s.name << " | " << pc(m.nrms_sxy) << " | " << pc(m.nrms_p) << " | " << pc(m.nrms_Z) << " | "
        << f(m.zero_crossing_strain, 3) << " | " << f(m.p_min_ratio, 2) << " | " << f(m.p_min_strain, 3) << " | "
        << f(m.Z_min_ratio, 2) << " | " << f(m.Z_min_strain, 3) << " | " << f(m.p_rebuild90_strain, 2) << " | "
@@ -262,6 +281,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   std::vector<StructureRun> fit_runs, held_out;
   for (const auto& r : runs) {
     StructureRun s = structure_run_of(r, part);
+    s.measured_start = true;
     (s.protocol.kind == "reversal" ? held_out : fit_runs).push_back(std::move(s));
   }
   if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady or cessation run to fit");
@@ -270,6 +290,12 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   std::vector<StructureRun> objective = averaged(steady);
   for (auto& r : averaged(cessation)) objective.push_back(r);
   held_out = averaged(held_out);
+  if (settings.fit_reversal) {
+    for (const auto& r : held_out) objective.push_back(r);
+    study.in_sample = true;
+    study.notes.push_back("diagnostic: the reversal runs are in the objective (Structure/Fit reversal = true); the "
+                          "comparison below is in sample, not a prediction");
+  }
   for (const auto& r : objective) {
     if (r.Z.empty()) throw InputError("Structure/Fit: run '" + r.label + "' has no Z column (Statistics pressure)");
     if (r.fabric.empty()) study.notes.push_back("run '" + r.label + "' has no fabric columns: fitted on stress and Z");
@@ -280,7 +306,16 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   // measured on the (averaged) fit runs themselves.
   const StatePoint& st = cal.states.front();
   const double t0 = st.steady.t_begin, t1 = st.steady.t_end;
-  const StructureRun& ref = objective.front();
+  // The reference: the fit run with most samples in the window before its switch.
+  auto in_window = [&](const StructureRun& r) {
+    long n = 0;
+    for (std::size_t i = 0; i < r.t.size() && i < r.switch_index; ++i) n += r.t[i] >= t0 && r.t[i] <= t1;
+    return n;
+  };
+  const StructureRun* best = &objective.front();
+  for (const auto& r : objective)
+    if (in_window(r) > in_window(*best)) best = &r;
+  const StructureRun& ref = *best;
   std::vector<double> sxy, Z, axy;
   for (std::size_t i = 0; i < ref.t.size() && i < ref.switch_index; ++i) {
     sxy.push_back(ref.stress[i][3]);
@@ -319,7 +354,8 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
       << "  set Model = structured_zr\n";
   for (const auto& k : {"Coefficient law", "Calibration file", "Extrapolate", "Volume fraction", "fabric_rate",
                         "fabric_amplitude", "network_build", "network_break", "network_exponent", "network_rest",
-                        "network_viscous", "network_alignment", "network_cooperative"})
+                        "network_viscous", "network_alignment", "network_cooperative", "network_fabric_rate",
+                        "network_creation_alignment"})
     prm << "  set " << k << " = " << study.fit.material.text(k) << "\n";
   prm << "end\n";
   study.material_prm = prm.str();
@@ -375,7 +411,7 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   std::string plot_note;
   for (std::size_t b = 0; b < s.comparisons.size(); ++b) {
     const auto& c = s.comparisons[b];
-    md << "\n## " << c.label << " (held out)\n\nNRMS = RMS(model - DEM)/RMS(DEM) after the switch; minima and 90 % "
+    md << "\n## " << c.label << (s.in_sample ? " (IN THE FIT: diagnostic)" : " (held out)") << "\n\nNRMS = RMS(model - DEM)/RMS(DEM) after the switch; minima and 90 % "
           "rebuild on 5-sample running means, p_ss and Z_ss the means over the 5 % of the time before the switch; "
           "strains are reversed strains.\n\n"
        << comparison_table(c);

@@ -24,6 +24,7 @@ struct StructureStudySettings {
   ParameterValues start{"Material"};  // starting values of the structured_zr keys
   double Z_offset = 0;                // starting (or fixed) Z_offset
   std::string method = "cvode";
+  bool fit_reversal = false;  // diagnostic: reversal runs in the objective
   double time_step = 0.05;
 };
 StructureStudySettings structure_settings(const ParameterValues& section);
@@ -53,6 +54,10 @@ struct ReversalComparison {
   double switch_time = 0, shear_rate = 0;
   std::vector<double> t;
   std::vector<ComparisonSeries> series;  // DEM first
+  /// NRMS a perfect deterministic model would score against this (averaged) DEM series:
+  /// the per-sample standard deviation over the 20 % of the time before the switch over
+  /// the RMS after it (sigma_xy, p, Z).
+  double floor_sxy = NAN, floor_p = NAN, floor_Z = NAN;
 };
 
 /// A model along the DEM run's protocol, as ComparisonSeries (Z = scale.Z(zeta) where the
@@ -70,6 +75,7 @@ struct StructureStudy {
   std::vector<ReversalComparison> comparisons;
   std::string material_prm;  // subsection Material of the fitted structured_zr law
   std::vector<std::string> notes;
+  bool in_sample = false;  // the reversals were fitted (diagnostic)
 };
 
 /// The study on the runs of a calibration; parameters_json is the calibration's

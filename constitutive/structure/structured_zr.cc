@@ -40,11 +40,18 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   // in the shear plane, 0 = g q - beta g q1 and 0 = -g q1 - beta g (q + a_s/2), so
   // q = -a_s beta^2 / (2 (1 + beta^2)) and a:D' = q g: m = -q.
   m_ = p_.a_s * p_.beta * p_.beta / (2.0 * (1.0 + p_.beta * p_.beta));
+  if (!(p_.beta_network >= 0)) throw InputError("Material/network_fabric_rate must be non-negative");
+  if (!(p_.q_creation >= 0)) throw InputError("Material/network_creation_alignment must be non-negative");
+  const double bn = p_.beta_network;
+  m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
 
 std::vector<std::string> StructuredZR::state_names() const {
-  return {"sp_xx", "sp_yy", "sp_zz", "sp_xy", "sp_xz", "sp_yz", "phi",
-          "zeta",  "a_xx",  "a_yy",  "a_zz",  "a_xy",  "a_xz",  "a_yz"};
+  std::vector<std::string> n = {"sp_xx", "sp_yy", "sp_zz", "sp_xy", "sp_xz", "sp_yz", "phi",
+                                "zeta",  "a_xx",  "a_yy",  "a_zz",  "a_xy",  "a_xz",  "a_yz"};
+  if (p_.beta_network > 0)
+    for (const char* c : {"an_xx", "an_yy", "an_zz", "an_xy", "an_xz", "an_yz"}) n.push_back(c);
+  return n;
 }
 
 State StructuredZR::rest_state(double phi) const {
@@ -56,8 +63,15 @@ State StructuredZR::rest_state(double phi) const {
 
 double StructuredZR::misfit(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  const Mat3 a = from_voigt(y.segment<6>(kFabric));
-  return k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / m_;
+  const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
+  return k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / network_scale();
+}
+
+double StructuredZR::alignment(const State& y, const Mat3& L) const {
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 1.0;
+  const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
+  return -(a.array() * deviator(k.D).array()).sum() / (network_scale() * k.gamma_eq);
 }
 
 Mat3 StructuredZR::production(double phi, const Kinematics& k, const Coefficients& c) const {
@@ -79,14 +93,8 @@ Mat3 StructuredZR::c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldo
 
 double StructuredZR::viscous_factor(const State& y, const Mat3& L) const {
   double v = positive_power(y[kZeta], p_.n_viscous);
-  if (p_.q_alignment != 0) {
-    const Kinematics k(L);
-    // At rest D = 0 and the viscous part vanishes whatever v is.
-    if (k.gamma_eq > 0) {
-      const double s = -(from_voigt(y.segment<6>(kFabric)).array() * deviator(k.D).array()).sum() / (m_ * k.gamma_eq);
-      v *= positive_power(0.5 * (1 + s), p_.q_alignment);
-    }
-  }
+  // At rest D = 0 and the viscous part vanishes whatever v is (alignment() = 1 there).
+  if (p_.q_alignment != 0) v *= positive_power(0.5 * (1 + alignment(y, L)), p_.q_alignment);
   return v;
 }
 
@@ -102,10 +110,12 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const Mat3 S = from_voigt(y.head<6>());
   const Mat3 a = from_voigt(y.segment<6>(kFabric));
   const Mat3 Dd = deviator(k.D);
-  const double e = g + (a.array() * Dd.array()).sum() / m_;
+  const double e = misfit(y, L);
+  const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
-  ydot[kZeta] = p_.k_build * g * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) - p_.k_break * zeta * e;
+  ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
+                p_.k_break * zeta * e;
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
@@ -113,12 +123,16 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
                             positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
+  if (p_.beta_network > 0) {
+    const Mat3 an = from_voigt(y.segment<6>(kNetworkFabric));
+    ydot.segment<6>(kNetworkFabric) = to_voigt(spin_terms(an, k.W) - p_.beta_network * (g * an + p_.a_s * Dd));
+  }
 }
 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
   // v multiplies only the -(dc4/dt) D term, which vanishes when L is constant.
   const bool variable_viscous = (p_.n_viscous != 0 || p_.q_alignment != 0) && Ldot.squaredNorm() > 0;
-  if (law_->depends_on_phi() || variable_viscous) {
+  if (law_->depends_on_phi() || variable_viscous || p_.beta_network > 0 || p_.q_creation != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -140,11 +154,13 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
 }
 
-Mat3 StructuredZR::steady_fabric(const Mat3& L) const {
+Mat3 StructuredZR::steady_fabric(const Mat3& L) const { return steady_fabric(L, p_.beta); }
+
+Mat3 StructuredZR::steady_fabric(const Mat3& L, double beta) const {
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return Mat3::Zero();
-  const Eigen::Matrix<double, 6, 6> A = corotational_relaxation_operator(k.W, p_.beta * k.gamma_eq);
-  return from_voigt(A.fullPivLu().solve(to_voigt(p_.beta * p_.a_s * deviator(k.D))));
+  const Eigen::Matrix<double, 6, 6> A = corotational_relaxation_operator(k.W, beta * k.gamma_eq);
+  return from_voigt(A.fullPivLu().solve(to_voigt(beta * p_.a_s * deviator(k.D))));
 }
 
 State StructuredZR::steady_state(const Mat3& L, double phi) const {
@@ -153,11 +169,12 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
   State y = rest_state(phi);
   double zeta = p_.zeta_rest, e = 0;
   if (k.gamma_eq > 0) {
-    const Mat3 a = steady_fabric(L);
-    y.segment<6>(kFabric) = to_voigt(a);
+    y.segment<6>(kFabric) = to_voigt(steady_fabric(L));
+    if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric(L, p_.beta_network));
     e = misfit(y, L);
-    // k_b g (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
-    const double A = p_.k_build * k.gamma_eq, c = p_.cooperative, b = p_.k_break * e - A * (2 * c - 1);
+    const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
+    // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
+    const double A = p_.k_build * k.gamma_eq * creation, c = p_.cooperative, b = p_.k_break * e - A * (2 * c - 1);
     if (c > 0) {
       const double disc = b * b + 4 * A * c * A * (1 - c);
       // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
@@ -195,6 +212,8 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.n_viscous = v.real("network_viscous");
   p.cooperative = v.real("network_cooperative");
   p.q_alignment = v.real("network_alignment");
+  p.beta_network = v.real("network_fabric_rate");
+  p.q_creation = v.real("network_creation_alignment");
   return p;
 }
 
@@ -221,6 +240,11 @@ std::vector<ParameterSpec> structure_parameter_specs() {
       {"network_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q, viscous part zeta^m ((1 + s)/2)^q c4 D, s = fabric alignment with the compression (1 steady, -1 "
        "just after a reversal) [-]"},
+      {"network_fabric_rate", "0", K::Double, 0, 1e300, "",
+       "structured_zr: beta_n > 0 adds a load-bearing fabric of this rate that drives the alignment s (0: the measured "
+       "fabric does) [-]"},
+      {"network_creation_alignment", "0", K::Double, 0, 16, "",
+       "structured_zr: q_c, creation of contacts scales as ((1 + s)/2)^q_c (0: independent of the alignment) [-]"},
   };
 }
 }  // namespace

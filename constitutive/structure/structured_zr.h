@@ -8,8 +8,11 @@
 // With D' = dev D, g = gamma_eq = sqrt(2 D:D), r = 1/tau(phi, g), c_i = c_i(phi, g):
 //
 //   fabric   D_J a/Dt     = -beta (g a + a_s D')                      (Jaumann, relaxes to -a_s D'/g)
+//   (with network_fabric_rate beta_n > 0 a second fabric a_n, y[14..19], of the load-bearing
+//   contacts obeys the same equation with beta_n and drives s, e and the creation; the
+//   measured fabric a is then an observable only)
 //   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
-//   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) - k_d zeta e   (c = 0 by default)
+//   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
 // The viscous part v c4 D is carried by the network: v = zeta^m ((1 + s)/2)^q with s the
@@ -42,17 +45,20 @@ struct StructureParameters {
   double n_viscous = 0.0;  // viscous part zeta^m c4 D (0: the ZR c4 D, not network-borne) [-]
   double cooperative = 0.0;  // creation k_b g (1 - zeta) (1 - c + c zeta): c = 0 linear, 1 logistic [-]
   double q_alignment = 0.0;  // viscous part scales as ((1 + s)/2)^q, s the fabric alignment [-]
+  double beta_network = 0.0;  // > 0: a second, load-bearing fabric with this rate drives s (0: the measured one) [-]
+  double q_creation = 0.0;    // creation scales as ((1 + s)/2)^q_c [-]
 };
 
 class StructuredZR final : public Model {
  public:
   static constexpr int kZeta = 7;
   static constexpr int kFabric = 8;
+  static constexpr int kNetworkFabric = 14;  // present when network_fabric_rate > 0
 
   StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureParameters& p);
 
   std::string name() const override { return "structured_zr"; }
-  int state_size() const override { return 14; }
+  int state_size() const override { return p_.beta_network > 0 ? 20 : 14; }
   std::vector<std::string> state_names() const override;
   State rest_state(double phi) const override;
   State steady_state(const Mat3& L, double phi) const override;
@@ -65,8 +71,11 @@ class StructuredZR final : public Model {
   const StructureParameters& parameters() const { return p_; }
   /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
   double alignment_scale() const { return m_; }
-  /// The misfit e = g + a:D'/m at state y under L (0 in steady simple shear and at rest).
+  /// The misfit e = g (1 - s) at state y under L (0 in steady simple shear and at rest).
   double misfit(const State& y, const Mat3& L) const;
+  /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
+  /// network_fabric_rate > 0, else the measured one); 1 at rest.
+  double alignment(const State& y, const Mat3& L) const;
   /// v = zeta^m ((1 + s)/2)^q: the share of the ZR viscous part c4 D the network carries
   /// (1 in steady simple shear and whenever m = q = 0).
   double viscous_factor(const State& y, const Mat3& L) const;
@@ -77,9 +86,13 @@ class StructuredZR final : public Model {
   /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
   Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
+  /// The steady fabric of rate beta under L.
+  Mat3 steady_fabric(const Mat3& L, double beta) const;
+  int network_fabric_index() const { return p_.beta_network > 0 ? kNetworkFabric : kFabric; }
+  double network_scale() const { return p_.beta_network > 0 ? m_network_ : m_; }
   std::unique_ptr<CoefficientLaw> law_;
   StructureParameters p_;
-  double m_;
+  double m_, m_network_ = 0;
 };
 
 /// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "calibration/parameters_file.h"
+#include "common/parameters.h"
 
 namespace {
 
@@ -24,16 +25,20 @@ TEST(DemoCommand, TinyChainWritesConsistentReport) {
   const std::string dir = ::testing::TempDir() + "/demo_tiny_" + std::to_string(getpid());
   const std::string log = dir + ".log";
   // 108 spheres, strain 4 of steady shear at a high rate (enough for the calibration's steady
-  // window test) and 0.5 after the switch: seconds.
+  // window test) and 0.5 after the switch: seconds. The lattice start: 108 grains from the
+  // embedded unjammed packing fluctuate too much for the steady-window test at strain 4.
   const std::string cmd = std::string(GRAINFLOW_BINARY) +
                           " demo -o " + dir +
-                          " -s Particles/Number=108 -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=8'"
+                          " -s Particles/Number=108 -s Preparation/Protocol=lattice"
+                          " -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=8'"
                           " -s 'Demo/End time=9' -s Demo/Jobs=2 -s 'Run/Sample interval=0.02'"
                           " -s 'Continuum/Time step=0.02' -s Continuum/Cells=16 > " + log + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(log);
   for (const char* f : {"report.md", "calibration/parameters.json", "calibration/validation.csv",
                         "point_reversal/point.csv", "point_cessation/summary.json", "flow_planar_reversal/wall.csv",
-                        "flow_cylindrical_reversal/profiles.csv", "scenes/calibrate.prm", "scenes/dem.prm"})
+                        "flow_cylindrical_reversal/profiles.csv", "scenes/calibrate.prm", "scenes/dem.prm",
+                        "calibration/structure.md", "calibration/structure.prm", "calibration/structure_comparison.csv",
+                        "flow_planar_reversal_structured/wall.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
 
   // parameters.json read back reproduces the continuum curves: the material point's jump at
@@ -53,6 +58,20 @@ TEST(DemoCommand, TinyChainWritesConsistentReport) {
   const std::string report = slurp(dir + "/report.md");
   EXPECT_NE(report.find("| c4 |"), std::string::npos);
   EXPECT_NE(report.find("reversal"), std::string::npos);
+  // Both laws are in the report, and in steady shear they are the same law: the Couette flows
+  // start from the steady state, and the structured_zr wall stress equals the ZR one to the
+  // rounding of the two steady solves (6x6 LU, ~1e-14) and of the CSV (11 digits).
+  EXPECT_NE(report.find("Two laws on the held-out reversal"), std::string::npos);
+  EXPECT_NE(report.find("| structured_zr |"), std::string::npos);
+  const auto first_wall_stress = [&](const std::string& run) {
+    std::istringstream in(slurp(dir + "/" + run + "/wall.csv"));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return std::stod(grainflow::split_list(row)[2]);
+  };
+  const double zr = first_wall_stress("flow_planar_reversal"), szr = first_wall_stress("flow_planar_reversal_structured");
+  EXPECT_NEAR(szr, zr, 1e-9 * std::abs(zr));
 }
 
 }  // namespace
