@@ -75,8 +75,19 @@ subsection Fit
   set Rest shear rate = 1e-4
 end
 subsection Structure
-  # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md)
+  # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md).
+  # The keys only a reversal shows are fixed at the values the ensemble study calibrated on
+  # the reversals of seeds 7-12 (examples/structure/README.md, study B1); the demo's reversal
+  # (seed 1) is in no fit. The others are fitted here on the start-up and the cessation.
   set Fit = true
+  set Free parameters = fabric_rate, fabric_amplitude, network_build, network_break, network_break_exponent, Z_ss
+  set network_fabric_rate = 0.79
+  set network_creation_alignment = 1.65
+  set network_viscous = 5
+  set network_alignment = 0.24
+  set network_build = 150
+  set network_break = 6.4
+  set network_break_exponent = 2.3
 end
 )";
 }

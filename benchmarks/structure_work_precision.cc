@@ -26,7 +26,7 @@ namespace {
 
 // The synthetic material of tests/unit/constitutive/structure_helpers.h, c4 constant so that
 // the oscillatory path has no singular dc4/dt at the zero crossings of the rate.
-ParameterValues structured_material() {
+ParameterValues structured_material(bool full) {
   ParameterValues v("Material");
   for (const auto& e : material_section().entries) v.set(e.name, e.default_value);
   const std::pair<const char*, const char*> kv[] = {
@@ -35,6 +35,16 @@ ParameterValues structured_material() {
       {"fabric_rate", "20"}, {"fabric_amplitude", "0.2"}, {"network_build", "2"}, {"network_break", "20"},
       {"network_rest", "0.6"}};
   for (const auto& [k, val] : kv) v.set(k, val);
+  // The full law: load-bearing fabric (20 states), gated creation and viscous part, misfit
+  // exponent, at the values of the seed-003 study (examples/structure/README.md); its
+  // Jacobian is by central differences.
+  if (full) {
+    const std::pair<const char*, const char*> extra[] = {
+        {"network_build", "150"},           {"network_break", "6.4"},    {"network_break_exponent", "2.3"},
+        {"network_fabric_rate", "0.79"},    {"network_viscous", "5"},    {"network_alignment", "0.24"},
+        {"network_creation_alignment", "1.65"}};
+    for (const auto& [k, val] : extra) v.set(k, val);
+  }
   return v;
 }
 
@@ -42,9 +52,11 @@ ParameterValues structured_material() {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const auto model = create_model(structured_material());
   const double target = 1e-6;
-  std::printf("# work-precision, structured_zr (dense law, beta=20 a_s=0.2 k_b=2 k_d=20), g = 1.5, t in [0, 8]\n");
+  for (const bool full : {false, true}) {
+  const auto model = create_model(structured_material(full));
+  std::printf(full ? "\n# work-precision, structured_zr, full law (20 states, study values), g = 1.5, t in [0, 8]\n"
+                   : "# work-precision, structured_zr (dense law, beta=20 a_s=0.2 k_b=2 k_d=20), g = 1.5, t in [0, 8]\n");
   std::printf("# error = max_t |sigma - sigma_ref| / max_t |sigma_ref|, output every 0.1\n");
   for (const char* kind : {"startup", "reversal", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 3.0, 8.0};
@@ -81,6 +93,7 @@ int main(int argc, char** argv) {
       std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.2f\n", m.c_str(), target, t, m.c_str(),
                   t_cvode / t);
     }
+  }
   }
   return 0;
 }

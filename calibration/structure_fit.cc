@@ -28,6 +28,7 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break",    "network_exponent", "network_rest",
                                                  "network_viscous",  "network_cooperative", "network_alignment",
                                                  "network_fabric_rate", "network_creation_alignment",
+                                                 "network_break_exponent",
                                                  "Z_ss",             "Z_offset"};
   return names;
 }
@@ -116,7 +117,7 @@ struct Bounds {
 Bounds bounds_of(const std::string& name) {
   if (name == "fabric_rate") return {0.05, 500, 10};
   if (name == "fabric_amplitude") return {1e-4, 10, 0.1};
-  if (name == "network_build") return {1e-3, 100, 1};
+  if (name == "network_build") return {1e-3, 1000, 1};
   if (name == "network_break") return {0, 1000, 10};
   if (name == "network_exponent") return {0, 8, 1};
   if (name == "network_rest") return {0, 2, 1};
@@ -125,6 +126,7 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_alignment") return {0, 16, 1};
   if (name == "network_fabric_rate") return {0.1, 500, 5};
   if (name == "network_creation_alignment") return {0, 16, 1};
+  if (name == "network_break_exponent") return {1, 8, 1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

@@ -42,6 +42,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   m_ = p_.a_s * p_.beta * p_.beta / (2.0 * (1.0 + p_.beta * p_.beta));
   if (!(p_.beta_network >= 0)) throw InputError("Material/network_fabric_rate must be non-negative");
   if (!(p_.q_creation >= 0)) throw InputError("Material/network_creation_alignment must be non-negative");
+  if (!(p_.r_break >= 1)) throw InputError("Material/network_break_exponent must be at least 1");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
@@ -64,7 +65,10 @@ State StructuredZR::rest_state(double phi) const {
 double StructuredZR::misfit(const State& y, const Mat3& L) const {
   const Kinematics k(L);
   const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
-  return k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / network_scale();
+  const double e1 = k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / network_scale();  // g (1 - s)
+  if (p_.r_break == 1 || !(k.gamma_eq > 0)) return e1;
+  const double x = 0.5 * e1 / k.gamma_eq;  // (1 - s)/2
+  return 2 * k.gamma_eq * std::copysign(std::pow(std::abs(x), p_.r_break), x);
 }
 
 double StructuredZR::alignment(const State& y, const Mat3& L) const {
@@ -130,28 +134,47 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
 }
 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
-  // v multiplies only the -(dc4/dt) D term, which vanishes when L is constant.
-  const bool variable_viscous = (p_.n_viscous != 0 || p_.q_alignment != 0) && Ldot.squaredNorm() > 0;
-  if (law_->depends_on_phi() || variable_viscous || p_.beta_network > 0 || p_.q_creation != 0) {
+  if (law_->depends_on_phi()) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
+  // Everything that depends on the fabric b driving the network goes through the alignment
+  // s(b): d/db = d/ds * ds/db, ds/db = -grad(b:D')/(m_b g).
   const Kinematics k(L);
   const double phi = y[kPhi], zeta = y[kZeta], g = k.gamma_eq;
   const Coefficients c = law_->evaluate(phi, g);
-  const Mat3 a = from_voigt(y.segment<6>(kFabric));
   const Mat3 Dd = deviator(k.D);
-  const double e = g + (a.array() * Dd.array()).sum() / m_;
-  const Eigen::Matrix<double, 1, 6> de_da = contraction_gradient(Dd) / m_;
+  const int bi = network_fabric_index();
+  const double s = alignment(y, L), e = misfit(y, L);
+  const Eigen::Matrix<double, 1, 6> ds_db =
+      g > 0 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale() * g))
+            : Eigen::Matrix<double, 1, 6>::Zero();
+  const double x = 0.5 * (1 - s);
+  const double de_ds = p_.r_break == 1 ? -g : -g * p_.r_break * std::pow(std::abs(x), p_.r_break - 1);
+  const double hp = 0.5 * (1 + s);
+  const double h_c = p_.q_creation != 0 ? positive_power(hp, p_.q_creation) : 1.0;
+  const double dh_c = p_.q_creation != 0 ? 0.5 * positive_power_derivative(hp, p_.q_creation) : 0.0;
+  const double G = (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta);
+  const double dG = 2 * p_.cooperative - 1 - 2 * p_.cooperative * zeta;
+  // v = zeta^m ((1 + s)/2)^q multiplies the -(dc4/dt) D term T.
+  const bool variable_viscous = p_.n_viscous != 0 || p_.q_alignment != 0;
+  const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot));
+  const double h_v = p_.q_alignment != 0 ? positive_power(hp, p_.q_alignment) : 1.0;
+  const double dv_dzeta = variable_viscous ? positive_power_derivative(zeta, p_.n_viscous) * h_v : 0.0;
+  const double dv_ds = variable_viscous && p_.q_alignment != 0
+                           ? positive_power(zeta, p_.n_viscous) * 0.5 * positive_power_derivative(hp, p_.q_alignment)
+                           : 0.0;
   const Vec6 S = y.head<6>();
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
   J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + p_.k_break * e);
-  J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c));
-  J.block<6, 6>(0, kFabric) = -p_.k_break * S * de_da;
+  J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c)) + dv_dzeta * T;
+  J.block<6, 6>(0, bi) += (-p_.k_break * de_ds * S + dv_ds * T) * ds_db;
   J(kPhi, kPhi) = -k.D.trace();
-  J(kZeta, kZeta) = p_.k_build * g * (2 * p_.cooperative - 1 - 2 * p_.cooperative * zeta) - p_.k_break * e;
-  J.block<1, 6>(kZeta, kFabric) = -p_.k_break * zeta * de_da;
+  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - p_.k_break * e;
+  J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - p_.k_break * zeta * de_ds) * ds_db;
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
+  if (p_.beta_network > 0)
+    J.block<6, 6>(kNetworkFabric, kNetworkFabric) = corotational_relaxation_operator(k.W, p_.beta_network * g);
 }
 
 Mat3 StructuredZR::steady_fabric(const Mat3& L) const { return steady_fabric(L, p_.beta); }
@@ -214,6 +237,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.q_alignment = v.real("network_alignment");
   p.beta_network = v.real("network_fabric_rate");
   p.q_creation = v.real("network_creation_alignment");
+  p.r_break = v.real("network_break_exponent");
   return p;
 }
 
@@ -245,6 +269,9 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "fabric does) [-]"},
       {"network_creation_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_c, creation of contacts scales as ((1 + s)/2)^q_c (0: independent of the alignment) [-]"},
+      {"network_break_exponent", "1", K::Double, 1, 8, "",
+       "structured_zr: r, misfit e = 2 g ((1 - s)/2)^r that destroys contacts (1: g (1 - s); larger r spares an "
+       "isotropic network and destroys an anti-aligned one) [-]"},
   };
 }
 }  // namespace

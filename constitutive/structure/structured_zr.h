@@ -47,6 +47,7 @@ struct StructureParameters {
   double q_alignment = 0.0;  // viscous part scales as ((1 + s)/2)^q, s the fabric alignment [-]
   double beta_network = 0.0;  // > 0: a second, load-bearing fabric with this rate drives s (0: the measured one) [-]
   double q_creation = 0.0;    // creation scales as ((1 + s)/2)^q_c [-]
+  double r_break = 1.0;       // misfit e = 2 g ((1 - s)/2)^r: r > 1 spares an isotropic network (s = 0) [-]
 };
 
 class StructuredZR final : public Model {
@@ -71,7 +72,8 @@ class StructuredZR final : public Model {
   const StructureParameters& parameters() const { return p_; }
   /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
   double alignment_scale() const { return m_; }
-  /// The misfit e = g (1 - s) at state y under L (0 in steady simple shear and at rest).
+  /// The misfit e = 2 g ((1 - s)/2)^r (sign kept for s > 1; r = 1: g (1 - s)) at state y
+  /// under L (0 in steady simple shear and at rest).
   double misfit(const State& y, const Mat3& L) const;
   /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
   /// network_fabric_rate > 0, else the measured one); 1 at rest.

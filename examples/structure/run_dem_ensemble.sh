@@ -1,8 +1,8 @@
 #!/bin/sh
 # DEM data set of the structure-law study: for seeds 1..NSEEDS, from an unjammed packing at
 # rest, a shear reversal (gamma_dot = 0.1, reversed at t = 40, to t = 70) and a cessation
-# (stopped at t = 40, to t = 60); for seed 1 also a steady start-up to t = 20 from a jammed
-# packing. Scene: examples/structure/dem_base.prm (seed-003 dry case, N = 864 by default).
+# (stopped at t = 40, to t = 60); for seeds 1..6 also a steady start-up to t = 40 from a
+# jammed packing (long enough for the steady-window test of the ZR calibration). Scene: examples/structure/dem_base.prm (seed-003 dry case, N = 864 by default).
 #
 #   examples/structure/run_dem_ensemble.sh BUILD_DIR OUT_DIR NSEEDS [N]
 #
@@ -37,7 +37,6 @@ run() {
   "$bin" dem "$base" -s "Particles/Number=$n" -s "Run/Seed=$seed" "$@" -o "$dir" --resume --no-progress
 }
 
-run jammed_steady_s1 1 -s "Preparation/Protocol=jammed" -s "Shear/Protocol=steady" -s "Shear/End time=20"
 seed=1
 while [ "$seed" -le "$nseeds" ]; do
   tag=$(printf 's%02d' "$seed")
@@ -45,6 +44,9 @@ while [ "$seed" -le "$nseeds" ]; do
     -s "Shear/Switch time=40" -s "Shear/End time=70"
   run "cessation_$tag" "$seed" -s "Preparation/Protocol=unjammed" -s "Shear/Protocol=cessation" \
     -s "Shear/Switch time=40" -s "Shear/End time=60"
+  if [ "$seed" -le 6 ]; then
+    run "jammed_steady_s$seed" "$seed" -s "Preparation/Protocol=jammed" -s "Shear/Protocol=steady" -s "Shear/End time=40"
+  fi
   seed=$((seed + 1))
 done
 echo "done: $out"

@@ -12,9 +12,13 @@ namespace {
 TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
   for (const char* m : {"0", "1", "2.5"}) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
+  // m = 2.5 also with the load-bearing fabric and alignment-gated creation.
+  const bool all = std::string(m) == "2.5";
   auto s = structured({{"network_viscous", m},
                        {"network_cooperative", std::string(m) == "1" ? "0.7" : "0"},
-                       {"network_alignment", std::string(m) == "0" ? "0" : "3"}});
+                       {"network_alignment", std::string(m) == "0" ? "0" : "3"},
+                       {"network_fabric_rate", all ? "4" : "0"},
+                       {"network_creation_alignment", all ? "2" : "0"}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -180,7 +184,8 @@ class RotatedShear final : public LoadingPath {
 };
 
 TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
-  auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}, {"network_alignment", "2"}});
+  auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}, {"network_alignment", "2"},
+                       {"network_fabric_rate", "4"}, {"network_creation_alignment", "1"}});
   const double w = 2.3;
   ShearProtocol p{"reversal", 1.5, 1.0, 3.0};
   const auto plain = run_point(*s, *make_shear_path(p), InitialState::rest, 0.6, method("cvode", 1e-2, 1e-12), 0.1);
@@ -192,6 +197,8 @@ TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
     const Mat3 q = RotatedShear::Q(w * plain.samples[i].t);
     es = std::max(es, (rot.samples[i].sigma - q * plain.samples[i].sigma * q.transpose()).norm());
     ea = std::max(ea, (fabric(rot.samples[i].y) - q * fabric(plain.samples[i].y) * q.transpose()).norm());
+    const auto an = [](const State& y) { return from_voigt(y.segment<6>(StructuredZR::kNetworkFabric)); };
+    ea = std::max(ea, (an(rot.samples[i].y) - q * an(plain.samples[i].y) * q.transpose()).norm());
     ez = std::max(ez, std::abs(rot.samples[i].y[StructuredZR::kZeta] - plain.samples[i].y[StructuredZR::kZeta]));
     // The evolution is traceless (dev D, spin terms): the fabric stays a deviator.
     EXPECT_LT(std::abs(fabric(rot.samples[i].y).trace()), 1e-14);
@@ -205,33 +212,54 @@ TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
 }
 
 TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
-  auto s = structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
-  Mat3 L = simple_shear(0.8);
-  L(1, 0) = -0.3;
-  L(0, 0) = 0.2;
-  L(2, 2) = -0.1;
-  State y = s->steady_state(simple_shear(1.0), 0.6);
-  y[StructuredZR::kZeta] = 0.4;
-  y.segment<6>(StructuredZR::kFabric) *= -0.5;
-  Eigen::MatrixXd J, Jfd;
-  s->rate_jacobian(y, L, Mat3::Zero(), J);
-  s->Model::rate_jacobian(y, L, Mat3::Zero(), Jfd);
-  // Central differences with h = 1e-7 max(1,|y|): truncation ~1e-14, rounding ~1e-9.
-  EXPECT_LT((J - Jfd).norm(), 1e-7 * J.norm());
+  // The one-fabric law, and the full law (load-bearing fabric, gated creation and viscous
+  // part, misfit exponent) under a changing L (the -v (dc4/dt) D term depends on the state).
+  Mat3 Ldot = Mat3::Zero();
+  Ldot(0, 1) = 0.7;
+  Ldot(1, 1) = 0.2;
+  Ldot(2, 2) = -0.2;
+  for (const bool full : {false, true}) {
+    SCOPED_TRACE(full ? "full law" : "one-fabric law");
+    auto s = full ? structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"},
+                                {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
+                                {"network_viscous", "5"}, {"network_alignment", "0.3"},
+                                {"network_break_exponent", "2.3"}})
+                  : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
+    Mat3 L = simple_shear(0.8);
+    L(1, 0) = -0.3;
+    L(0, 0) = 0.2;
+    L(2, 2) = -0.1;
+    State y = s->steady_state(simple_shear(1.0), 0.6);
+    y[StructuredZR::kZeta] = 0.4;
+    y.segment<6>(StructuredZR::kFabric) *= -0.5;
+    if (full) y.segment<6>(StructuredZR::kNetworkFabric) *= -0.3;
+    for (const Mat3& ld : {Mat3(Mat3::Zero()), Ldot}) {
+      Eigen::MatrixXd J, Jfd;
+      s->rate_jacobian(y, L, ld, J);
+      s->Model::rate_jacobian(y, L, ld, Jfd);
+      // Central differences with h = 1e-7 max(1,|y|): truncation ~1e-14, rounding ~1e-9.
+      EXPECT_LT((J - Jfd).norm(), 1e-7 * J.norm());
+    }
+  }
 }
 
 // The stage Jacobians of the tangent are taken at the converged stage values (this law's J
 // depends on zeta and a, unlike the ZR law's).
 TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
-  auto model = structured();
-  Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-1.0);
-  L1(1, 0) = 0.3;
-  L1(0, 0) = 0.1;
-  L1(1, 1) = -0.1;
-  const State y0 = model->steady_state(L0, 0.6);
-  const double dt = 0.02;
-  // As for the ZR law (methods_test.cc): differences of h = 1e-5 on both sides, 1e-7 relative.
-  EXPECT_LT(tangent_fd_error(*model, y0, L0, L1, dt), 1e-7);
+  for (const bool full : {false, true}) {
+    auto model = full ? structured({{"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
+                                    {"network_viscous", "5"}, {"network_alignment", "0.3"},
+                                    {"network_break_exponent", "2.3"}})
+                      : structured();
+    Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-1.0);
+    L1(1, 0) = 0.3;
+    L1(0, 0) = 0.1;
+    L1(1, 1) = -0.1;
+    const State y0 = model->steady_state(L0, 0.6);
+    const double dt = 0.02;
+    // As for the ZR law (methods_test.cc): differences of h = 1e-5 on both sides, 1e-7 relative.
+    EXPECT_LT(tangent_fd_error(*model, y0, L0, L1, dt), 1e-7) << (full ? "full law" : "one-fabric law");
+  }
 }
 
 struct ReversalNumbers {
@@ -294,7 +322,9 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
   SCOPED_TRACE(std::string("network_viscous = ") + m);
   auto s = structured({{"network_rest", "0.5"}, {"c4", "0.02"}, {"n4", "0"}, {"network_viscous", m},
                        {"network_cooperative", std::string(m) == "1" ? "0.8" : "0"},
-                       {"network_alignment", std::string(m) == "1" ? "2" : "0"}});
+                       {"network_alignment", std::string(m) == "1" ? "2" : "0"},
+                       {"network_fabric_rate", std::string(m) == "1" ? "5" : "0"},
+                       {"network_creation_alignment", std::string(m) == "1" ? "1" : "0"}});
   for (const char* kind : {"startup", "reversal", "cessation", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 1.3, 4.0};
     p.amplitude = 2.0;
@@ -307,7 +337,8 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
     for (std::size_t i = 0; i < imp.samples.size(); ++i) {
       scale = std::max(scale, cvo.samples[i].sigma.norm());
       es = std::max(es, (imp.samples[i].sigma - cvo.samples[i].sigma).norm());
-      ez = std::max(ez, (imp.samples[i].y.tail(7) - cvo.samples[i].y.tail(7)).norm());
+      const auto n = imp.samples[i].y.size() - 6;  // phi, zeta and the fabrics
+      ez = std::max(ez, (imp.samples[i].y.tail(n) - cvo.samples[i].y.tail(n)).norm());
     }
     std::printf("%s: stress %.2e internal %.2e\n", kind, es / scale, ez);
     // SDIRK2 at h = 5e-4 with rates up to beta g ~ 60 (h beta g ~ 0.03): error ~ (h r)^2/...,
