@@ -81,10 +81,10 @@ subsection Structure
   # (seed 1) is in no fit. The others are fitted here on the start-up and the cessation.
   set Fit = true
   set Free parameters = fabric_rate, fabric_amplitude, network_build, network_break, network_break_exponent, Z_ss
-  set network_fabric_rate = 0.79
-  set network_creation_alignment = 1.65
-  set network_viscous = 5
-  set network_alignment = 0.24
+  set network_fabric_rate = 0.8
+  set network_creation_alignment = 1.67
+  set network_viscous = 5.5
+  set network_alignment = 0.2
   set network_build = 150
   set network_break = 6.4
   set network_break_exponent = 2.3

@@ -222,7 +222,15 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   };
 
   StructureFitResult out;
-  out.least_squares = solve_least_squares(q, p0, settings.options);
+  if (settings.starts < 1 || settings.starts > 3) throw InputError("structure fit: starts must be 1, 2 or 3");
+  for (int k = 0; k < settings.starts; ++k) {
+    Eigen::VectorXd start = p0;
+    const double f = k == 0 ? 1.0 : k == 1 ? 0.5 : 2.0;
+    for (int j = 0; j < n; ++j) start[j] = std::min(std::max(f * p0[j], q.lower[j]), q.upper[j]);
+    LeastSquaresResult r = solve_least_squares(q, start, settings.options);
+    if (k == 0 || (r.converged && (!out.least_squares.converged || r.rss < out.least_squares.rss)))
+      out.least_squares = std::move(r);
+  }
   out.names = settings.free;
   out.value = out.least_squares.p;
   out.sigma = out.least_squares.sigma;

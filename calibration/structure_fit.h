@@ -87,6 +87,10 @@ struct StructureFitSettings {
   double fabric_noise = 1.0;
   StructureIntegration integration;
   LeastSquaresOptions options;
+  /// Starts of the least-squares search: the given values, then all free values halved, then
+  /// doubled (clamped to the bounds); the smallest residual sum wins. The objective of a few
+  /// averaged series has several minima of similar depth.
+  int starts = 1;
 };
 
 struct StructureFitResult {

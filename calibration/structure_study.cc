@@ -120,8 +120,10 @@ SectionSpec structure_section() {
        "Z of a packing that carries no stress (Z = Z_offset + zeta (Z_ss - Z_offset)); the start value if freed"},
       {"Fit reversal", "false", K::Bool, 0, 0, "",
        "diagnostic: put the reversal runs into the objective too (the comparison is then in sample, not a prediction)"},
+      {"Starts", "3", K::Integer, 1, 3, "",
+       "least-squares starts: the start values, then the free ones halved, then doubled; the best fit wins"},
       {"Integrator", "cvode", K::Selection, 0, 0, "cvode|implicit",
-       "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-7) or implicit (SDIRK2, fixed Time step)"},
+       "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-9) or implicit (SDIRK2, fixed Time step)"},
       {"Time step", "0.05", K::Double, 1e-6, 1e300, "",
        "step of the implicit integrator inside the fit; the first step of cvode [time]"}};
   for (const auto& [k, v] : kStartKeys)
@@ -145,6 +147,7 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.time_step = v.real("Time step");
   s.method = v.text("Integrator");
   s.fit_reversal = v.boolean("Fit reversal");
+  s.starts = int(v.integer("Starts"));
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -341,7 +344,8 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
                      "' has too few samples to measure the noise");
   fs.integration.method = settings.method;
   fs.integration.time_step = settings.time_step;
-  fs.integration.tolerance = 1e-7;
+  fs.integration.tolerance = 1e-9;
+  fs.starts = settings.starts;
   fs.free = settings.free;
   study.fit = fit_structure(objective, fs);
   study.settings = fs;

@@ -25,6 +25,7 @@ struct StructureStudySettings {
   double Z_offset = 0;                // starting (or fixed) Z_offset
   std::string method = "cvode";
   bool fit_reversal = false;  // diagnostic: reversal runs in the objective
+  int starts = 3;             // least-squares starts (StructureFitSettings::starts)
   double time_step = 0.05;
 };
 StructureStudySettings structure_settings(const ParameterValues& section);

@@ -111,3 +111,74 @@ TEST(StructureFit, RejectsRunsWithSeriesOfDifferentLengths) {
 
 }  // namespace
 }  // namespace grainflow::calibration
+
+namespace grainflow::calibration {
+namespace {
+
+// The keys that act mostly while the fabric is anti-aligned with the compression (the
+// load-bearing fabric's rate, gated creation, gated viscous part, misfit exponent) are
+// recovered when a reversal is in the objective; start-up and cessation alone determine the
+// load-bearing fabric and the misfit exponent ~10 times and the gated creation ~2.5 times
+// less well (examples/structure/, studies B1 and A2, on the DEM).
+TEST(StructureFit, ReversalKeysNeedAReversalInTheObjective) {
+  ParameterValues truth = truth_material();
+  const std::map<std::string, double> reversal_keys = {{"network_fabric_rate", 2.0},
+                                                       {"network_creation_alignment", 1.5},
+                                                       {"network_viscous", 2.0},
+                                                       {"network_alignment", 1.0},
+                                                       {"network_break_exponent", 2.0}};
+  for (const auto& [k, v] : reversal_keys) truth.set(k, std::to_string(v));
+  // A viscous part of the DEM's weight (c4 g / 2 a large share of sigma_xy), so that its
+  // gating keys matter.
+  truth.set("c4", "0.5");
+  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
+  const auto model = structured_model(truth);
+  std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 5.0, Z_ss, ns, nz, na, 21),
+                                    synthetic(*model, "cessation", 4.0, 5.0, Z_ss, ns, nz, na, 22)};
+  const StructureRun reversal = synthetic(*model, "reversal", 4.0, 7.0, Z_ss, ns, nz, na, 23);
+  StructureFitSettings settings;
+  settings.material = truth;
+  settings.network.Z_ss = Z_ss;
+  settings.stress_noise = ns;
+  settings.Z_noise = nz;
+  settings.fabric_noise = na;
+  settings.free = {"fabric_rate", "network_build", "network_break"};
+  // Start 25-40 % away from the truth.
+  settings.material.set("network_fabric_rate", "2.8");
+  settings.material.set("network_creation_alignment", "1");
+  settings.material.set("network_viscous", "1.4");
+  settings.material.set("network_alignment", "0.6");
+  settings.material.set("network_break_exponent", "1.5");
+  settings.material.set("network_build", "2");
+  for (const auto& [k, v] : reversal_keys) settings.free.push_back(k);
+
+  auto sigma_of = [](const StructureFitResult& f, const std::string& name) -> double {
+    for (std::size_t j = 0; j < f.names.size(); ++j)
+      if (f.names[j] == name) return f.sigma[j];
+    return NAN;
+  };
+  const StructureFitResult without = fit_structure(runs, settings);
+  runs.push_back(reversal);
+  const StructureFitResult with = fit_structure(runs, settings);
+  ASSERT_TRUE(with.least_squares.converged) << with.least_squares.message;
+  for (std::size_t j = 0; j < with.names.size(); ++j) {
+    const std::string& n = with.names[j];
+    const double v = with.value[j], s = with.sigma[j], e = n == "fabric_rate" ? 15.0
+                                                          : n == "network_build" ? 1.5
+                                                          : n == "network_break" ? 12.0
+                                                                                 : reversal_keys.at(n);
+    std::printf("%-27s with reversal %.4g +- %.2g (true %.4g); without: %.4g +- %.2g\n", n.c_str(), v, s, e,
+                without.value[j], sigma_of(without, n));
+    // Gaussian noise, correct model: 4 sigma fails once in 1.6e4 per key.
+    EXPECT_LT(std::abs(v - e), 4 * s) << n;
+    // Measured: 0.4-15 % (the viscous alignment exponent the least determined).
+    EXPECT_LT(s, 0.2 * e) << n;
+  }
+  // Measured ratios of the uncertainties without / with the reversal: 8, 10 and 2.5.
+  EXPECT_GT(sigma_of(without, "network_fabric_rate"), 5 * sigma_of(with, "network_fabric_rate"));
+  EXPECT_GT(sigma_of(without, "network_break_exponent"), 5 * sigma_of(with, "network_break_exponent"));
+  EXPECT_GT(sigma_of(without, "network_creation_alignment"), 2 * sigma_of(with, "network_creation_alignment"));
+}
+
+}  // namespace
+}  // namespace grainflow::calibration
