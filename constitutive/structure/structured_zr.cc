@@ -43,6 +43,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.beta_network >= 0)) throw InputError("Material/network_fabric_rate must be non-negative");
   if (!(p_.q_creation >= 0)) throw InputError("Material/network_creation_alignment must be non-negative");
   if (!(p_.r_break >= 1)) throw InputError("Material/network_break_exponent must be at least 1");
+  if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/network_viscous_floor must be in [0, 1)");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
@@ -99,7 +100,7 @@ double StructuredZR::viscous_factor(const State& y, const Mat3& L) const {
   double v = positive_power(y[kZeta], p_.n_viscous);
   // At rest D = 0 and the viscous part vanishes whatever v is (alignment() = 1 there).
   if (p_.q_alignment != 0) v *= positive_power(0.5 * (1 + alignment(y, L)), p_.q_alignment);
-  return v;
+  return p_.v_floor + (1 - p_.v_floor) * v;
 }
 
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
@@ -160,9 +161,10 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const bool variable_viscous = p_.n_viscous != 0 || p_.q_alignment != 0;
   const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot));
   const double h_v = p_.q_alignment != 0 ? positive_power(hp, p_.q_alignment) : 1.0;
-  const double dv_dzeta = variable_viscous ? positive_power_derivative(zeta, p_.n_viscous) * h_v : 0.0;
+  const double w = 1 - p_.v_floor;  // v = v0 + w zeta^m h_v
+  const double dv_dzeta = variable_viscous ? w * positive_power_derivative(zeta, p_.n_viscous) * h_v : 0.0;
   const double dv_ds = variable_viscous && p_.q_alignment != 0
-                           ? positive_power(zeta, p_.n_viscous) * 0.5 * positive_power_derivative(hp, p_.q_alignment)
+                           ? w * positive_power(zeta, p_.n_viscous) * 0.5 * positive_power_derivative(hp, p_.q_alignment)
                            : 0.0;
   const Vec6 S = y.head<6>();
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
@@ -238,6 +240,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.beta_network = v.real("network_fabric_rate");
   p.q_creation = v.real("network_creation_alignment");
   p.r_break = v.real("network_break_exponent");
+  p.v_floor = v.real("network_viscous_floor");
   return p;
 }
 
@@ -269,6 +272,9 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "fabric does) [-]"},
       {"network_creation_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_c, creation of contacts scales as ((1 + s)/2)^q_c (0: independent of the alignment) [-]"},
+      {"network_viscous_floor", "0", K::Double, 0, 0.999, "",
+       "structured_zr: v0, share of the viscous part c4 D left when the network is gone, v = v0 + (1 - v0) zeta^m "
+       "((1 + s)/2)^q (keeps Couette flows well posed after a reversal) [-]"},
       {"network_break_exponent", "1", K::Double, 1, 8, "",
        "structured_zr: r, misfit e = 2 g ((1 - s)/2)^r that destroys contacts (1: g (1 - s); larger r spares an "
        "isotropic network and destroys an anti-aligned one) [-]"},

@@ -47,6 +47,7 @@ struct StructureParameters {
   double q_alignment = 0.0;  // viscous part scales as ((1 + s)/2)^q, s the fabric alignment [-]
   double beta_network = 0.0;  // > 0: a second, load-bearing fabric with this rate drives s (0: the measured one) [-]
   double q_creation = 0.0;    // creation scales as ((1 + s)/2)^q_c [-]
+  double v_floor = 0.0;       // viscous share left when the network is gone: v = v0 + (1 - v0) zeta^m h^q [-]
   double r_break = 1.0;       // misfit e = 2 g ((1 - s)/2)^r: r > 1 spares an isotropic network (s = 0) [-]
 };
 
@@ -78,8 +79,9 @@ class StructuredZR final : public Model {
   /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
   /// network_fabric_rate > 0, else the measured one); 1 at rest.
   double alignment(const State& y, const Mat3& L) const;
-  /// v = zeta^m ((1 + s)/2)^q: the share of the ZR viscous part c4 D the network carries
-  /// (1 in steady simple shear and whenever m = q = 0).
+  /// v = v0 + (1 - v0) zeta^m ((1 + s)/2)^q: the share of the ZR viscous part c4 D (1 in
+  /// steady simple shear and whenever m = q = 0). v0 > 0 keeps the flow problem well posed
+  /// when the network is gone (without it the shear stress stops depending on the rate).
   double viscous_factor(const State& y, const Mat3& L) const;
   /// The steady fabric under L (zero at rest).
   Mat3 steady_fabric(const Mat3& L) const;

@@ -79,7 +79,9 @@ echo "== A: calibration protocol alone, all $nseeds reversals held out"
 "$bin" calibrate "$(scene A "$jammed, $all_c, $(runs reversal 1 "$nseeds")" "$base")" -o "$out/A" --quiet
 
 full="$base, network_break_exponent, network_fabric_rate, network_creation_alignment, network_viscous, network_alignment"
-start="network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1"
+# network_viscous_floor: 5 % of the viscous part stays when the network is gone, set a
+# priori (without it a Couette flow loses all rate dependence after a reversal and localizes).
+start="network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 network_viscous_floor=0.05"
 echo "== A2: calibration protocol alone, every key free, all reversals held out"
 # shellcheck disable=SC2086
 "$bin" calibrate "$(scene A2 "$jammed, $all_c, $(runs reversal 1 "$nseeds")" "$full" $start)" -o "$out/A2" --quiet
@@ -96,7 +98,8 @@ echo "== B2: reversal keys from B1, the rest refitted; reversals 1..$half held o
   "network_break_exponent=$(value network_break_exponent "$p")" \
   "network_fabric_rate=$(value network_fabric_rate "$p")" \
   "network_creation_alignment=$(value network_creation_alignment "$p")" \
-  "network_viscous=$(value network_viscous "$p")" "network_alignment=$(value network_alignment "$p")")" \
+  "network_viscous=$(value network_viscous "$p")" "network_alignment=$(value network_alignment "$p")" \
+  "network_viscous_floor=$(value network_viscous_floor "$p")")" \
   -o "$out/B2" --quiet
 
 for s in A A2 B1 B2; do

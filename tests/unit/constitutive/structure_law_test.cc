@@ -18,7 +18,8 @@ TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
                        {"network_cooperative", std::string(m) == "1" ? "0.7" : "0"},
                        {"network_alignment", std::string(m) == "0" ? "0" : "3"},
                        {"network_fabric_rate", all ? "4" : "0"},
-                       {"network_creation_alignment", all ? "2" : "0"}});
+                       {"network_creation_alignment", all ? "2" : "0"},
+                       {"network_viscous_floor", all ? "0.1" : "0"}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -223,7 +224,7 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
     auto s = full ? structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"},
                                 {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
-                                {"network_break_exponent", "2.3"}})
+                                {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -249,7 +250,7 @@ TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
   for (const bool full : {false, true}) {
     auto model = full ? structured({{"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                     {"network_viscous", "5"}, {"network_alignment", "0.3"},
-                                    {"network_break_exponent", "2.3"}})
+                                    {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"}})
                       : structured();
     Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-1.0);
     L1(1, 0) = 0.3;
