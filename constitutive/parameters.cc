@@ -28,7 +28,7 @@ SectionSpec integration_section() {
   std::string methods = IntegratorRegistry::instance().names("|");
   return {"Integration",
           {{"Method", "auto", K::Selection, 0, 0, methods,
-            "auto (exact where the rate is affine, else implicit) | exact | implicit | cvode"},
+            "auto (exact where the rate is affine, else cvode) | exact | implicit | cvode"},
            {"Time step", "0.01", K::Double, 1e-300, 1e300, "", "implicit step / Magnus step where L varies [time]"},
            {"Tolerance", "1e-8", K::Double, 1e-300, 1, "", "cvode relative tolerance [-]"}}};
 }

@@ -1,5 +1,7 @@
 // `auto` (the default): `exact` wherever the model's rate is affine in the state for the
-// current velocity gradient, `implicit` elsewhere.
+// current velocity gradient, `cvode` elsewhere (benchmarks/structure_work_precision: on the
+// non-affine structured_zr law CVODE reaches a stress error of 1e-6 12-100 times faster than
+// fixed SDIRK2 steps).
 #include "constitutive/integrators/integrator.h"
 
 namespace grainflow::constitutive {
@@ -9,7 +11,7 @@ class AutoIntegrator final : public Integrator {
  public:
   explicit AutoIntegrator(const ParameterValues& v)
       : exact_(IntegratorRegistry::instance().create("exact", v)),
-        implicit_(IntegratorRegistry::instance().create("implicit", v)) {}
+        implicit_(IntegratorRegistry::instance().create("cvode", v)) {}
   std::string name() const override { return "auto"; }
   void advance(const Model& model, State& y, double t0, double t1, const LoadingPath& path) override {
     Eigen::MatrixXd A;
@@ -30,12 +32,12 @@ class AutoIntegrator final : public Integrator {
   }
 
  private:
-  std::unique_ptr<Integrator> exact_, implicit_;
+  std::unique_ptr<Integrator> exact_, implicit_;  // implicit_: the non-affine integrator (cvode)
 };
 
 }  // namespace
 
-GRAINFLOW_REGISTER(Integrator, "auto", "exact where the rate is affine in the state, implicit elsewhere", {},
+GRAINFLOW_REGISTER(Integrator, "auto", "exact where the rate is affine in the state, cvode elsewhere", {},
                    [](const ParameterValues& v) { return std::unique_ptr<Integrator>(new AutoIntegrator(v)); })
 
 }  // namespace grainflow::constitutive

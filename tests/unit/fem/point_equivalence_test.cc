@@ -31,7 +31,8 @@ std::vector<Case> cases() {
 
 // Largest difference of the wall stresses (both walls) and of the normal stresses of the
 // final profile from the point driver, relative to the largest |sigma_xy| of the run.
-double max_relative_difference(const Case& c, const std::string& protocol, const std::string& initial) {
+double max_relative_difference(const Case& c, const std::string& protocol, const std::string& initial,
+                               double dt = 0.005) {
   Overrides o = c.material;
   o["Material/Density"] = "1e-9";
   o["Boundary/Protocol"] = protocol;
@@ -43,7 +44,7 @@ double max_relative_difference(const Case& c, const std::string& protocol, const
   o["Output/Profiles at"] = "2";
   o["Discretization/Cells"] = "4";
   o["Discretization/Degree"] = "1";
-  o["Discretization/Time step"] = "0.005";
+  o["Discretization/Time step"] = std::to_string(dt);
   auto scene = make_scene(o);
   const auto flow = run_couette(scene.settings, *scene.model);
 
@@ -54,7 +55,8 @@ double max_relative_difference(const Case& c, const std::string& protocol, const
   p.end_time = 2.0;
   const auto path = constitutive::make_shear_path(p);
   constitutive::IntegrationSettings is;
-  is.method = "auto";  // exact (matrix exponential) for these affine laws
+  is.method = "auto";  // exact (matrix exponential) for the affine laws
+  if (scene.model->state_size() > 8) is.method = "cvode", is.tolerance = 1e-11;  // structured_zr: a reference
   const auto point = constitutive::run_point(
       *scene.model, *path, initial == "steady" ? constitutive::InitialState::steady : constitutive::InitialState::rest,
       0.6, is, 0.125);
@@ -95,6 +97,38 @@ TEST(PlanarCouette, NegligibleDensityReproducesPointDriverOnEveryProtocol) {
                     protocol.c_str(), initial.c_str(), d);
         EXPECT_LT(d, 1e-5) << c.law << " " << protocol << " " << initial;
       }
+}
+
+// structured_zr (full law: load-bearing fabric, gated creation and viscous part with its
+// floor, misfit exponent) through a reversal and a cessation from the steady state: the
+// flow's SDIRK2 step converges to the point driver (CVODE at 1e-11) at second order in dt
+// through the reversal, and meets it after the cessation.
+TEST(PlanarCouette, StructuredLawConvergesToPointDriverAtSecondOrder) {
+  const Case c{"structured",
+               {{"Material/Model", "structured_zr"}, {"Material/Coefficient law", "dense"}, {"Material/c1", "-1"},
+                {"Material/c2", "1"}, {"Material/c3", "0.05"}, {"Material/c4", "0.1"}, {"Material/kappa", "0.5"},
+                {"Material/tau_f", "inf"}, {"Material/gamma_min", "1e-6"}, {"Material/fabric_rate", "5"},
+                {"Material/fabric_amplitude", "0.1"}, {"Material/network_build", "5"}, {"Material/network_break", "5"},
+                {"Material/network_break_exponent", "2"}, {"Material/network_fabric_rate", "1"},
+                {"Material/network_creation_alignment", "1.5"}, {"Material/network_viscous", "2"},
+                {"Material/network_alignment", "0.5"}, {"Material/network_viscous_floor", "0.05"}}};
+  for (const std::string protocol : {"reversal", "cessation"}) {
+    const double d1 = max_relative_difference(c, protocol, "steady", 0.01);
+    const double d2 = max_relative_difference(c, protocol, "steady", 0.005);
+    std::printf("structured %-9s: difference to the point driver %.2e (dt 0.01), %.2e (dt 0.005), ratio %.2f\n",
+                protocol.c_str(), d1, d2, d1 / d2);
+    if (protocol == "reversal") {
+      // Measured 1.7e-4 -> 4.4e-5: second order, halving dt divides the error by 4 (3..5
+      // allows for the higher-order terms).
+      EXPECT_LT(d2, 1e-4);
+      EXPECT_GT(d1 / d2, 3.0);
+      EXPECT_LT(d1 / d2, 5.0);
+    } else {
+      // After a cessation the rates vanish and the state freezes: what is left (1.5e-6) is the
+      // first step after the jump, as for the other laws (bound 1e-5 there).
+      EXPECT_LT(d2, 1e-5);
+    }
+  }
 }
 
 }  // namespace
