@@ -366,7 +366,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
 
   // Both laws on the held-out reversals, from the streaming state as the DEM starts; CVODE
   // at a tight tolerance, so that the comparison carries no integration error (fixed
-  // SDIRK2 steps can overshoot a fast network collapse: R(z) < 0 for h k_d g > 3.4).
+  // SDIRK2 steps overshoot a fast network collapse: R(z) < 0 for h k_d e > 2.41).
   const auto szr = structured_model(study.fit.material);
   const auto zr = table_model(cal.primary(), true);
   StructureIntegration integ;
