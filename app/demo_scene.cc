@@ -76,25 +76,27 @@ subsection Fit
 end
 subsection Structure
   # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md).
-  # The keys only a reversal shows (the last four) are fixed at the values the ensemble study
-  # calibrated on the reversals of seeds 7-12 (examples/structure/README.md, study B1), and so
-  # are the destruction and its exponent, which need a jammed start-up the demo does not run,
-  # and the fabric rate, whose turn (strain ~0.03) the demo's samples (every strain 0.02) do
-  # not resolve; the demo's reversal (seed 1) is in no fit. The fabric amplitude, the creation
-  # and Z_ss are fitted here on the start-up and the cessation.
+  # The keys only a reversal shows (network_fabric_rate, network_creation_alignment,
+  # network_viscous, network_alignment) are fixed at the values the ensemble study calibrated
+  # on the reversals of seeds 7-12 (examples/structure/README.md, study B1); so are the
+  # destruction and its exponent, which need a jammed start-up the demo does not run, and the
+  # fabric rate and renewal, whose turn (strain ~0.03) the demo's samples (every strain 0.02)
+  # do not resolve. The demo's reversal (seed 1) is in no fit. The fabric amplitude, the
+  # creation and Z_ss are fitted here on the start-up and the cessation.
   set Fit = true
   set Free parameters = fabric_amplitude, network_build, Z_ss
-  set fabric_rate = 28.5
-  set network_build = 128
-  set network_break = 6.48
-  set network_break_exponent = 2.28
-  set network_fabric_rate = 0.8
-  set network_creation_alignment = 1.69
+  set fabric_rate = 18.6
+  set network_build = 111
+  set network_break = 7.6
+  set network_break_exponent = 2.44
+  set network_fabric_rate = 0.78
+  set network_creation_alignment = 1.48
   set network_viscous = 5.6
-  set network_alignment = 0.23
+  set network_alignment = 0.21
   # 5 % of the viscous part stays when the network is gone (a priori): keeps the Couette
   # flows well posed after the reversal
   set network_viscous_floor = 0.05
+  set fabric_renewal = 0.189
 end
 )";
 }

@@ -28,7 +28,7 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break",    "network_exponent", "network_rest",
                                                  "network_viscous",  "network_cooperative", "network_alignment",
                                                  "network_fabric_rate", "network_creation_alignment",
-                                                 "network_break_exponent", "network_viscous_floor",
+                                                 "network_break_exponent", "network_viscous_floor", "fabric_renewal",
                                                  "Z_ss",             "Z_offset"};
   return names;
 }
@@ -128,6 +128,7 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_creation_alignment") return {0, 16, 1};
   if (name == "network_break_exponent") return {1, 8, 1};
   if (name == "network_viscous_floor") return {0, 0.999, 0.05};
+  if (name == "fabric_renewal") return {0, 10, 0.1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

@@ -24,7 +24,8 @@ const std::vector<std::pair<std::string, std::string>> kStartKeys = {
     {"fabric_rate", "10"},    {"fabric_amplitude", "0.2"}, {"network_build", "1"},
     {"network_break", "10"},  {"network_exponent", "1"},   {"network_viscous", "0"},
     {"network_alignment", "0"}, {"network_cooperative", "0"}, {"network_fabric_rate", "0"},
-    {"network_creation_alignment", "0"}, {"network_break_exponent", "1"}, {"network_viscous_floor", "0"}};
+    {"network_creation_alignment", "0"}, {"network_break_exponent", "1"}, {"network_viscous_floor", "0"},
+    {"fabric_renewal", "0"}};
 
 std::string real_text(double x) {
   char buf[64];
@@ -359,7 +360,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   for (const auto& k : {"Coefficient law", "Calibration file", "Extrapolate", "Volume fraction", "fabric_rate",
                         "fabric_amplitude", "network_build", "network_break", "network_exponent", "network_rest",
                         "network_viscous", "network_alignment", "network_cooperative", "network_fabric_rate",
-                        "network_creation_alignment", "network_break_exponent", "network_viscous_floor"})
+                        "network_creation_alignment", "network_break_exponent", "network_viscous_floor", "fabric_renewal"})
     prm << "  set " << k << " = " << study.fit.material.text(k) << "\n";
   prm << "end\n";
   study.material_prm = prm.str();

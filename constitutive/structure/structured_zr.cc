@@ -43,6 +43,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.beta_network >= 0)) throw InputError("Material/network_fabric_rate must be non-negative");
   if (!(p_.q_creation >= 0)) throw InputError("Material/network_creation_alignment must be non-negative");
   if (!(p_.r_break >= 1)) throw InputError("Material/network_break_exponent must be at least 1");
+  if (!(p_.a_renewal >= 0)) throw InputError("Material/fabric_renewal must be non-negative");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/network_viscous_floor must be in [0, 1)");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
@@ -128,6 +129,13 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
                             positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
+  if (p_.a_renewal > 0 && g > 0) {
+    // The measured fabric is a contact average: contacts created at the rate C join it with
+    // the fabric of new contacts, -a_c D'/g, as a share C / zeta of the network per unit time.
+    const double C = std::max(0.0, p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta));
+    const double rho = C / std::max(zeta, kRenewalFloor);
+    ydot.segment<6>(kFabric) += to_voigt(rho * (-p_.a_renewal / g * Dd - a));
+  }
   if (p_.beta_network > 0) {
     const Mat3 an = from_voigt(y.segment<6>(kNetworkFabric));
     ydot.segment<6>(kNetworkFabric) = to_voigt(spin_terms(an, k.W) - p_.beta_network * (g * an + p_.a_s * Dd));
@@ -175,6 +183,16 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   J(kZeta, kZeta) = p_.k_build * g * h_c * dG - p_.k_break * e;
   J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - p_.k_break * zeta * de_ds) * ds_db;
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
+  const double C = p_.k_build * g * h_c * G;
+  if (p_.a_renewal > 0 && g > 0 && C > 0) {
+    const double zh = std::max(zeta, kRenewalFloor), rho = C / zh;
+    const Vec6 target = to_voigt(-p_.a_renewal / g * Dd) - y.segment<6>(kFabric);  // a_new - a
+    const double drho_dzeta = p_.k_build * g * h_c * dG / zh - (zeta > kRenewalFloor ? C / (zh * zh) : 0.0);
+    const double drho_ds = p_.k_build * g * G * dh_c / zh;
+    J.block<6, 6>(kFabric, kFabric) -= rho * Eigen::Matrix<double, 6, 6>::Identity();
+    J.block<6, 1>(kFabric, kZeta) += drho_dzeta * target;
+    J.block<6, 6>(kFabric, bi) += drho_ds * target * ds_db;
+  }
   if (p_.beta_network > 0)
     J.block<6, 6>(kNetworkFabric, kNetworkFabric) = corotational_relaxation_operator(k.W, p_.beta_network * g);
 }
@@ -194,19 +212,31 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
   State y = rest_state(phi);
   double zeta = p_.zeta_rest, e = 0;
   if (k.gamma_eq > 0) {
+    const double g = k.gamma_eq;
+    const Mat3 Dd = deviator(k.D);
     y.segment<6>(kFabric) = to_voigt(steady_fabric(L));
     if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric(L, p_.beta_network));
-    e = misfit(y, L);
-    const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
-    // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
-    const double A = p_.k_build * k.gamma_eq * creation, c = p_.cooperative, b = p_.k_break * e - A * (2 * c - 1);
-    if (c > 0) {
-      const double disc = b * b + 4 * A * c * A * (1 - c);
-      // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
-      // equation is A z^2 + b z = 0.
-      zeta = c < 1 ? 2 * A * (1 - c) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * c));
-    } else {
-      zeta = A / (A + p_.k_break * e);
+    // With fabric renewal the measured fabric depends on the creation rate, hence on zeta:
+    // a fixed point (in simple shear zeta = 1, nothing is created and one pass is exact).
+    for (int it = 0; it < (p_.a_renewal > 0 ? 200 : 1); ++it) {
+      e = misfit(y, L);
+      const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
+      // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
+      const double A = p_.k_build * g * creation, cc = p_.cooperative, b = p_.k_break * e - A * (2 * cc - 1);
+      const double previous = zeta;
+      if (cc > 0) {
+        const double disc = b * b + 4 * A * cc * A * (1 - cc);
+        // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
+        // equation is A z^2 + b z = 0.
+        zeta = cc < 1 ? 2 * A * (1 - cc) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * cc));
+      } else {
+        zeta = A / (A + p_.k_break * e);
+      }
+      if (p_.a_renewal == 0 || (it > 0 && std::abs(zeta - previous) < 1e-15)) break;
+      const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
+      const double rho = C / std::max(zeta, kRenewalFloor);
+      const Eigen::Matrix<double, 6, 6> M = corotational_relaxation_operator(k.W, p_.beta * g + rho);
+      y.segment<6>(kFabric) = M.fullPivLu().solve(to_voigt((p_.beta * p_.a_s + rho * p_.a_renewal / g) * Dd));
     }
   }
   y[kZeta] = zeta;
@@ -241,6 +271,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.q_creation = v.real("network_creation_alignment");
   p.r_break = v.real("network_break_exponent");
   p.v_floor = v.real("network_viscous_floor");
+  p.a_renewal = v.real("fabric_renewal");
   return p;
 }
 
@@ -272,6 +303,9 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "fabric does) [-]"},
       {"network_creation_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_c, creation of contacts scales as ((1 + s)/2)^q_c (0: independent of the alignment) [-]"},
+      {"fabric_renewal", "0", K::Double, 0, 1e300, "",
+       "structured_zr: a_c > 0, contacts created at rate C join the measured fabric with -a_c dev(D)/gamma_eq at the "
+       "rate C / zeta (its overshoot after a reversal, when few contacts are left) [-]"},
       {"network_viscous_floor", "0", K::Double, 0, 0.999, "",
        "structured_zr: v0, share of the viscous part c4 D left when the network is gone, v = v0 + (1 - v0) zeta^m "
        "((1 + s)/2)^q (keeps Couette flows well posed after a reversal) [-]"},

@@ -8,6 +8,7 @@
 // With D' = dev D, g = gamma_eq = sqrt(2 D:D), r = 1/tau(phi, g), c_i = c_i(phi, g):
 //
 //   fabric   D_J a/Dt     = -beta (g a + a_s D')                      (Jaumann, relaxes to -a_s D'/g)
+//            + rho (-a_c D'/g - a),  rho = creation / max(zeta, 0.01)   (fabric_renewal a_c, 0 = off)
 //   (with network_fabric_rate beta_n > 0 a second fabric a_n, y[14..19], of the load-bearing
 //   contacts obeys the same equation with beta_n and drives s, e and the creation; the
 //   measured fabric a is then an observable only)
@@ -47,6 +48,7 @@ struct StructureParameters {
   double q_alignment = 0.0;  // viscous part scales as ((1 + s)/2)^q, s the fabric alignment [-]
   double beta_network = 0.0;  // > 0: a second, load-bearing fabric with this rate drives s (0: the measured one) [-]
   double q_creation = 0.0;    // creation scales as ((1 + s)/2)^q_c [-]
+  double a_renewal = 0.0;     // > 0: new contacts bring the fabric -a_c D'/g at the creation rate / zeta [-]
   double v_floor = 0.0;       // viscous share left when the network is gone: v = v0 + (1 - v0) zeta^m h^q [-]
   double r_break = 1.0;       // misfit e = 2 g ((1 - s)/2)^r: r > 1 spares an isotropic network (s = 0) [-]
 };
@@ -56,6 +58,7 @@ class StructuredZR final : public Model {
   static constexpr int kZeta = 7;
   static constexpr int kFabric = 8;
   static constexpr int kNetworkFabric = 14;  // present when network_fabric_rate > 0
+  static constexpr double kRenewalFloor = 0.01;  // zeta below which new contacts make the whole fabric
 
   StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureParameters& p);
 

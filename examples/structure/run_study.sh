@@ -78,10 +78,10 @@ all_c=$(runs cessation 1 "$nseeds")
 echo "== A: calibration protocol alone, all $nseeds reversals held out"
 "$bin" calibrate "$(scene A "$jammed, $all_c, $(runs reversal 1 "$nseeds")" "$base")" -o "$out/A" --quiet
 
-full="$base, network_break_exponent, network_fabric_rate, network_creation_alignment, network_viscous, network_alignment"
+full="$base, network_break_exponent, fabric_renewal, network_fabric_rate, network_creation_alignment, network_viscous, network_alignment"
 # network_viscous_floor: 5 % of the viscous part stays when the network is gone, set a
 # priori (without it a Couette flow loses all rate dependence after a reversal and localizes).
-start="network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 network_viscous_floor=0.05"
+start="network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 network_viscous_floor=0.05 fabric_renewal=0.1"
 echo "== A2: calibration protocol alone, every key free, all reversals held out"
 # shellcheck disable=SC2086
 "$bin" calibrate "$(scene A2 "$jammed, $all_c, $(runs reversal 1 "$nseeds")" "$full" $start)" -o "$out/A2" --quiet
@@ -93,7 +93,8 @@ echo "== B1: every key free, reversals $((half + 1))..$nseeds in the fit (diagno
 p=$out/B1/structure.prm
 echo "== B2: reversal keys from B1, the rest refitted; reversals 1..$half held out"
 "$bin" calibrate "$(scene B2 "$jammed, $all_c, $(runs reversal 1 "$half")" \
-  "$base, network_break_exponent" \
+  "$base, network_break_exponent, fabric_renewal" \
+  "fabric_renewal=$(value fabric_renewal "$p")" \
   "network_build=$(value network_build "$p")" "network_break=$(value network_break "$p")" \
   "network_break_exponent=$(value network_break_exponent "$p")" \
   "network_fabric_rate=$(value network_fabric_rate "$p")" \

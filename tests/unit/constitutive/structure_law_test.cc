@@ -19,7 +19,8 @@ TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
                        {"network_alignment", std::string(m) == "0" ? "0" : "3"},
                        {"network_fabric_rate", all ? "4" : "0"},
                        {"network_creation_alignment", all ? "2" : "0"},
-                       {"network_viscous_floor", all ? "0.1" : "0"}});
+                       {"network_viscous_floor", all ? "0.1" : "0"},
+                       {"fabric_renewal", all ? "0.3" : "0"}});
   auto z = zr_dense();
   const auto& law = dynamic_cast<const StructuredZR&>(*s);
   for (double g : {-3.0, -0.1, 1e-4, 1e-2, 0.1, 1.0, 10.0, 300.0}) {
@@ -47,7 +48,8 @@ TEST(StructuredZR, SteadyStateOfAGeneralFlowIsAFixedPointOfTheRate) {
   L(0, 0) = 0.4;
   L(1, 1) = -0.4;
   for (const char* c : {"0", "0.5", "1"}) {
-    auto s = structured({{"network_cooperative", c}});
+    // With c = 0.5 also fabric renewal (the steady fabric is then a fixed point in zeta).
+    auto s = structured({{"network_cooperative", c}, {"fabric_renewal", std::string(c) == "0.5" ? "0.3" : "0"}});
     const State y = s->steady_state(L, 0.6);
     State f;
     s->rate(y, L, Mat3::Zero(), f);
@@ -186,7 +188,7 @@ class RotatedShear final : public LoadingPath {
 
 TEST(StructuredZR, SuperposedRotationRotatesStressAndFabricOnly) {
   auto s = structured({{"network_rest", "0.7"}, {"network_viscous", "1"}, {"network_alignment", "2"},
-                       {"network_fabric_rate", "4"}, {"network_creation_alignment", "1"}});
+                       {"network_fabric_rate", "4"}, {"network_creation_alignment", "1"}, {"fabric_renewal", "0.3"}});
   const double w = 2.3;
   ShearProtocol p{"reversal", 1.5, 1.0, 3.0};
   const auto plain = run_point(*s, *make_shear_path(p), InitialState::rest, 0.6, method("cvode", 1e-2, 1e-12), 0.1);
@@ -224,7 +226,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
     auto s = full ? structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"},
                                 {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
-                                {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"}})
+                                {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
+                                {"fabric_renewal", "0.3"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -250,7 +253,8 @@ TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
   for (const bool full : {false, true}) {
     auto model = full ? structured({{"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                     {"network_viscous", "5"}, {"network_alignment", "0.3"},
-                                    {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"}})
+                                    {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
+                                    {"fabric_renewal", "0.3"}})
                       : structured();
     Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-1.0);
     L1(1, 0) = 0.3;
@@ -325,7 +329,8 @@ TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
                        {"network_cooperative", std::string(m) == "1" ? "0.8" : "0"},
                        {"network_alignment", std::string(m) == "1" ? "2" : "0"},
                        {"network_fabric_rate", std::string(m) == "1" ? "5" : "0"},
-                       {"network_creation_alignment", std::string(m) == "1" ? "1" : "0"}});
+                       {"network_creation_alignment", std::string(m) == "1" ? "1" : "0"},
+                       {"fabric_renewal", std::string(m) == "1" ? "0.3" : "0"}});
   for (const char* kind : {"startup", "reversal", "cessation", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 1.3, 4.0};
     p.amplitude = 2.0;
