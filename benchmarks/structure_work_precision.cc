@@ -36,13 +36,13 @@ ParameterValues structured_material(bool full) {
       {"network_rest", "0.6"}};
   for (const auto& [k, val] : kv) v.set(k, val);
   // The full law: load-bearing fabric (20 states), gated creation and viscous part, misfit
-  // exponent, at the values of the seed-003 study (examples/structure/README.md); its
-  // Jacobian is by central differences.
+  // exponent, fabric renewal and viscous floor, at the values of the seed-003 study
+  // (examples/structure/README.md, B1).
   if (full) {
     const std::pair<const char*, const char*> extra[] = {
-        {"network_build", "150"},           {"network_break", "6.4"},    {"network_break_exponent", "2.3"},
-        {"network_fabric_rate", "0.79"},    {"network_viscous", "5"},    {"network_alignment", "0.24"},
-        {"network_creation_alignment", "1.65"}};
+        {"network_build", "111"},           {"network_break", "7.6"},    {"network_break_exponent", "2.44"},
+        {"network_fabric_rate", "0.78"},    {"network_viscous", "5.6"},  {"network_alignment", "0.21"},
+        {"network_creation_alignment", "1.48"}, {"fabric_renewal", "0.19"}, {"network_viscous_floor", "0.05"}};
     for (const auto& [k, val] : extra) v.set(k, val);
   }
   return v;
