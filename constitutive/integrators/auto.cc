@@ -1,6 +1,6 @@
 // `auto` (the default): `exact` wherever the model's rate is affine in the state for the
 // current velocity gradient, `cvode` elsewhere (benchmarks/structure_work_precision: on the
-// non-affine structured_zr law CVODE reaches a stress error of 1e-6 12-100 times faster than
+// non-affine structured_zr law CVODE reaches a stress error of 1e-6 12-110 times faster than
 // fixed SDIRK2 steps).
 #include "constitutive/integrators/integrator.h"
 
