@@ -18,8 +18,8 @@
 using namespace grainflow;
 using namespace grainflow::constitutive;
 using grainflow::benchmarks::Point;
-using grainflow::benchmarks::measure;
-using grainflow::benchmarks::time_at;
+using grainflow::benchmarks::print_ratios;
+using grainflow::benchmarks::sweep;
 
 namespace {
 
@@ -56,29 +56,14 @@ int main(int argc, char** argv) {
     std::printf("\n## %s\n%-10s %-12s %-12s %-12s\n", kind, "method", "setting", "error", "seconds");
     std::vector<std::pair<std::string, std::vector<Point>>> curves;
     for (const char* m : {"exact", "implicit", "cvode"}) {
-      std::vector<Point> curve;
       std::vector<double> settings;
       if (std::string(m) == "cvode") settings = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
       else if (std::string(m) == "implicit") settings = {1e-1, 1e-2, 1e-3, 1e-4};
       else settings = {0.2, 0.1, 0.05, 0.02, 0.01};
       if (quick) settings.resize(2);
-      for (double v : settings) {
-        IntegrationSettings s;
-        s.method = m;
-        s.time_step = std::string(m) == "cvode" ? 1e-2 : v;
-        s.tolerance = std::string(m) == "cvode" ? v : 1e-8;
-        const Point pt = measure(*model, *path, InitialState::rest, s, ref);
-        curve.push_back(pt);
-        std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", m, v, pt.error, pt.seconds);
-      }
-      curves.push_back({m, curve});
+      curves.push_back({m, sweep(*model, *path, InitialState::rest, m, settings, ref)});
     }
-    const double t_cvode = time_at(curves[2].second, target);
-    for (const auto& [m, c] : curves) {
-      const double t = time_at(c, target);
-      std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.1f\n", m.c_str(), target, t, m.c_str(),
-                  t_cvode / t);
-    }
+    print_ratios(curves, "cvode", target, 1);
   }
   return 0;
 }

@@ -19,8 +19,8 @@
 using namespace grainflow;
 using namespace grainflow::constitutive;
 using grainflow::benchmarks::Point;
-using grainflow::benchmarks::measure;
-using grainflow::benchmarks::time_at;
+using grainflow::benchmarks::print_ratios;
+using grainflow::benchmarks::sweep;
 
 namespace {
 
@@ -48,16 +48,8 @@ ParameterValues structured_material(bool full) {
   return v;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const double target = 1e-6;
-  for (const bool full : {false, true}) {
-  const auto model = create_model(structured_material(full));
-  std::printf(full ? "\n# work-precision, structured_zr, full law (20 states, study values), g = 1.5, t in [0, 8]\n"
-                   : "# work-precision, structured_zr (dense law, beta=20 a_s=0.2 k_b=2 k_d=20), g = 1.5, t in [0, 8]\n");
-  std::printf("# error = max_t |sigma - sigma_ref| / max_t |sigma_ref|, output every 0.1\n");
+// The three protocols for one material: a table per protocol and its ratio lines.
+void run_law(const Model& model, bool quick, double target) {
   for (const char* kind : {"startup", "reversal", "oscillatory"}) {
     ShearProtocol p{kind, 1.5, 3.0, 8.0};
     p.amplitude = 2.0;
@@ -67,33 +59,31 @@ int main(int argc, char** argv) {
     IntegrationSettings rs;
     rs.method = "cvode";
     rs.tolerance = 1e-13;
-    const PointRun ref = run_point(*model, *path, init, 0.6, rs, 0.1);
+    const PointRun ref = run_point(model, *path, init, 0.6, rs, 0.1);
     std::printf("\n## %s\n%-10s %-12s %-12s %-12s\n", kind, "method", "setting", "error", "seconds");
     std::vector<std::pair<std::string, std::vector<Point>>> curves;
     for (const char* m : {"implicit", "cvode"}) {
-      std::vector<Point> curve;
       std::vector<double> settings;
       if (std::string(m) == "cvode") settings = {1e-4, 1e-6, 1e-8, 1e-10};
       else settings = {4e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
       if (quick) settings.resize(2);
-      for (double v : settings) {
-        IntegrationSettings s;
-        s.method = m;
-        s.time_step = std::string(m) == "cvode" ? 1e-2 : v;
-        s.tolerance = std::string(m) == "cvode" ? v : 1e-8;
-        const Point pt = measure(*model, *path, init, s, ref);
-        curve.push_back(pt);
-        std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", m, v, pt.error, pt.seconds);
-      }
-      curves.push_back({m, curve});
+      curves.push_back({m, sweep(model, *path, init, m, settings, ref)});
     }
-    const double t_cvode = time_at(curves[1].second, target);
-    for (const auto& [m, c] : curves) {
-      const double t = time_at(c, target);
-      std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.2f\n", m.c_str(), target, t, m.c_str(),
-                  t_cvode / t);
-    }
+    print_ratios(curves, "cvode", target, 2);
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const double target = 1e-6;
+  for (const bool full : {false, true}) {
+    const auto model = create_model(structured_material(full));
+    std::printf(full ? "\n# work-precision, structured_zr, full law (20 states, study values), g = 1.5, t in [0, 8]\n"
+                     : "# work-precision, structured_zr (dense law, beta=20 a_s=0.2 k_b=2 k_d=20), g = 1.5, t in [0, 8]\n");
+    std::printf("# error = max_t |sigma - sigma_ref| / max_t |sigma_ref|, output every 0.1\n");
+    run_law(*model, quick, target);
   }
   return 0;
 }

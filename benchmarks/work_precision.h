@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "common/io.h"
@@ -51,6 +54,37 @@ inline double time_at(std::vector<Point> c, double target) {
   for (const auto& p : c)
     if (p.error <= target) best = std::isnan(best) ? p.seconds : std::min(best, p.seconds);
   return best;
+}
+
+/// One method's curve: a run per setting (time step, or the relative tolerance for cvode),
+/// each printed as a table row.
+inline std::vector<Point> sweep(const constitutive::Model& m, const constitutive::LoadingPath& path,
+                                constitutive::InitialState init, const std::string& method,
+                                const std::vector<double>& settings, const constitutive::PointRun& ref) {
+  std::vector<Point> curve;
+  for (double v : settings) {
+    constitutive::IntegrationSettings s;
+    s.method = method;
+    s.time_step = method == "cvode" ? 1e-2 : v;
+    s.tolerance = method == "cvode" ? v : 1e-8;
+    const Point pt = measure(m, path, init, s, ref);
+    curve.push_back(pt);
+    std::printf("%-10s %-12.3g %-12.3e %-12.3e\n", method.c_str(), v, pt.error, pt.seconds);
+  }
+  return curve;
+}
+
+/// The ratio lines: run time of `reference` over each method's, at error `target`.
+inline void print_ratios(const std::vector<std::pair<std::string, std::vector<Point>>>& curves,
+                         const std::string& reference, double target, int digits) {
+  double t_ref = NAN;
+  for (const auto& [m, c] : curves)
+    if (m == reference) t_ref = time_at(c, target);
+  for (const auto& [m, c] : curves) {
+    const double t = time_at(c, target);
+    std::printf("ratio  %-8s run time at error %.0e: %.3e s, CVODE/%s = %.*f\n", m.c_str(), target, t, m.c_str(),
+                digits, t_ref / t);
+  }
 }
 
 }  // namespace grainflow::benchmarks
