@@ -82,6 +82,8 @@ int run_point_command(const std::vector<std::string>& args) {
   j["method"] = settings.method;
   j["shear_rate"] = protocol.shear_rate;
   j["switch_time"] = protocol.switch_time;
+  if (protocol.kind == "rotation") j["rotation_angle"] = protocol.rotation_angle;  // degrees
+  if (protocol.kind == "rate_step") j["rate_factor"] = protocol.rate_factor;
   j["steady"] = {{"sxy", json_number(sum.steady_sxy)}, {"syy", json_number(sum.steady_syy)},
                  {"pressure", json_number(sum.steady_pressure)}};
   j["jump_sxy"] = json_number(sum.jump_sxy);

@@ -49,7 +49,8 @@ SectionSpec sweep_section() {
            {"Volume fractions", "", K::DoubleList, 0, 1, "", "volume fractions of the sweep"},
            {"Shear rates", "", K::DoubleList, 1e-300, 1e300, "", "shear rates of the sweep [1/time]"},
            {"Protocols", "steady, cessation, reversal", K::TextList, 0, 0, "",
-            "protocols to run: steady (= start-up), cessation, reversal (reversal is held out of every fit)"},
+            "protocols to run: steady (= start-up), cessation, reversal, rate_step, rotation (the DEM scene's Rate "
+            "factor and Rotation angle; reversal, rate_step and rotation are held out of every fit)"},
            {"Seeds", "1", K::Integer, 1, 1000, "", "independent replicas of every run"},
            {"Jobs", "1", K::Integer, 1, 1024, "", "DEM runs at the same time"},
            {"Switch time", "0", K::Double, 0, 1e300, "",
@@ -162,6 +163,7 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
     if (r.protocol.kind == "steady") it->steady_runs.push_back(&r);
     if (r.protocol.kind == "cessation") it->cessation_runs.push_back(&r);
     if (r.protocol.kind == "reversal") it->reversal_runs.push_back(&r);
+    if (r.protocol.kind == "rate_step" || r.protocol.kind == "rotation") it->other_runs.push_back(&r);
   }
   std::sort(res.states.begin(), res.states.end(), [](const StatePoint& a, const StatePoint& b) {
     return a.phi != b.phi ? a.phi < b.phi : a.gamma_dot < b.gamma_dot;
@@ -314,6 +316,7 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
     auto run_all = [&](const ParametersFile& f, const std::string& mode) {
       const auto model = table_model(f, true);
       for (const DemRun* r : st.reversal_runs) res.validations.push_back(validate(*r, *model, settings.part, mode, true));
+      for (const DemRun* r : st.other_runs) res.validations.push_back(validate(*r, *model, settings.part, mode, true));
       for (const DemRun* r : st.cessation_runs)
         res.validations.push_back(validate(*r, *model, settings.part, mode, mode == "steady"));
     };

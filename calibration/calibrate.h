@@ -43,6 +43,7 @@ FitSettings fit_settings(const ParameterValues& fit, const ParameterValues& swee
 struct StatePoint {
   double phi = NAN, gamma_dot = NAN;
   std::vector<const DemRun*> steady_runs, cessation_runs, reversal_runs;
+  std::vector<const DemRun*> other_runs;  // rate_step, rotation: held out, validated
   std::vector<SteadyAverage> windows;  // one per run used for the steady average
   SteadyAverage steady;                // pooled over runs
   Vec6 noise_std = Vec6::Zero();

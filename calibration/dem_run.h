@@ -39,20 +39,25 @@ struct AgeHistogram {
 struct RunSummary {
   double shear_rate = NAN;
   double volume_fraction = NAN;
-  std::string protocol;          // steady | startup | reversal | cessation ("" if not stated)
-  double switch_time = NAN;      // reversal / cessation time if stated
+  std::string protocol;          // a kind of common/shear_history.h ("" if not stated)
+  double switch_time = NAN;      // time of the switch if stated
+  double rotation_angle = NAN;   // rotation: theta after the switch [degrees] if stated
+  double rate_factor = NAN;      // rate_step: factor if stated
   std::string contact_law;       // parallel | serial | ... ("" if not stated)
   std::map<std::string, double> contact_parameters;  // e.g. K, R, kn, mu, e
   long seed = -1;
   std::string preparation = "lattice";  // the packing the run started from (DEM Preparation/Protocol)
 };
 
-/// The protocol as read from the gamma_dot column (and the summary where it says more).
+/// The protocol as read from the gamma_dot column (and the summary where it says more);
+/// kinds as in common/shear_history.h.
 struct RunProtocol {
-  std::string kind;                // steady (constant rate from t = 0) | reversal | cessation
+  std::string kind;                // steady (constant rate from t = 0) | reversal | cessation | rate_step | rotation
   double shear_rate = NAN;         // rate before the switch
   double switch_time = INFINITY;   // inf for steady
   std::size_t switch_index = 0;    // first sample at or after the switch (size() if none)
+  double rotation_angle = 180;     // rotation: theta after the switch [degrees] (from the summary)
+  double rate_factor = 1;          // rate_step: rate after / rate before
 };
 
 struct DemRun {
@@ -72,7 +77,9 @@ StressSeries read_stress_csv(const std::string& path);
 AgeHistogram read_ages_csv(const std::string& path);
 RunSummary read_run_summary(const std::string& path);
 /// Finds the switch in the gamma_dot column (a change by more than 1e-6 of the initial
-/// rate) and classifies it; the summary's protocol and switch time take precedence if given.
+/// rate) and classifies it (reversal, cessation, rate_step); the summary's protocol and
+/// switch time take precedence if given. A rotation keeps gamma_dot: its switch time and
+/// angle must come from the summary.
 RunProtocol detect_protocol(const StressSeries& s, const RunSummary& summary, const std::string& where);
 
 }  // namespace grainflow::calibration

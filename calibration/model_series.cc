@@ -18,7 +18,20 @@ ProtocolSpec protocol_of(const DemRun& run) {
   p.switch_time = run.protocol.switch_time;
   p.t0 = run.stress.t.front();
   p.end_time = run.stress.t.back();
+  p.rotation_angle = run.protocol.rotation_angle;
+  p.rate_factor = run.protocol.rate_factor;
   return p;
+}
+
+ShearHistory point_history(const ProtocolSpec& p) {
+  ShearHistory h;
+  h.kind = p.kind;
+  h.shear_rate = p.shear_rate;
+  h.end_time = p.end_time - p.t0;
+  h.switch_time = std::isfinite(p.switch_time) ? p.switch_time - p.t0 : h.end_time;
+  h.rotation_angle = p.rotation_angle;
+  h.rate_factor = p.rate_factor;
+  return h;
 }
 
 std::unique_ptr<Model> table_model(const ParametersFile& file, bool extrapolate) {
@@ -34,11 +47,7 @@ std::unique_ptr<Model> point_model(const CalibrationPoint& point, double gamma_m
 
 std::vector<Vec6> model_series(const Model& model, const ProtocolSpec& p, double phi, const std::vector<double>& t,
                                std::size_t switch_index) {
-  ShearProtocol sp;
-  sp.kind = p.kind == "steady" ? "startup" : p.kind;
-  sp.shear_rate = p.shear_rate;
-  sp.end_time = p.end_time - p.t0;
-  sp.switch_time = std::isfinite(p.switch_time) ? p.switch_time - p.t0 : sp.end_time;
+  const ShearProtocol sp = point_history(p);
   const auto path = make_shear_path(sp);
   // Sample at least as finely as the DEM output.
   double dt = sp.end_time;

@@ -7,20 +7,27 @@
 
 #include "calibration/dem_run.h"
 #include "calibration/parameters_file.h"
+#include "common/shear_history.h"
 #include "constitutive/model.h"
 
 namespace grainflow::calibration {
 
 /// The protocol of a DEM run as the point driver sees it (starts from rest at t = t0 of the
-/// run; the DEM start-up is a start from rest too).
+/// run; the DEM start-up is a start from rest too). Kinds and their meaning are those of
+/// common/shear_history.h.
 struct ProtocolSpec {
-  std::string kind = "steady";  // steady | reversal | cessation
+  std::string kind = "steady";  // steady | reversal | cessation | rate_step | rotation
   double shear_rate = 1;
   double switch_time = INFINITY;
   double t0 = 0;        // first DEM time (the model starts from rest there)
   double end_time = 1;  // last DEM time
+  double rotation_angle = 180;  // rotation [degrees]
+  double rate_factor = 1;       // rate_step
 };
 ProtocolSpec protocol_of(const DemRun& run);
+/// The shear history the point driver runs for `p`: times from t0, a run without a switch
+/// (steady, or a switch at infinity) shears at the constant rate to the end.
+ShearHistory point_history(const ProtocolSpec& p);
 
 /// The Zhang-Rauenzahn model with the `table` law built from `file` in memory.
 std::unique_ptr<constitutive::Model> table_model(const ParametersFile& file, bool extrapolate);

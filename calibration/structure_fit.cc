@@ -45,11 +45,7 @@ std::unique_ptr<Model> structured_model(const ParameterValues& material) {
 StructureSeries structure_series(const Model& model, const StructureRun& run, const StructureIntegration& integration,
                                  const NetworkScale& scale) {
   const ProtocolSpec& p = run.protocol;
-  ShearProtocol sp;
-  sp.kind = p.kind == "steady" ? "startup" : p.kind;
-  sp.shear_rate = p.shear_rate;
-  sp.end_time = p.end_time - p.t0;
-  sp.switch_time = std::isfinite(p.switch_time) ? p.switch_time - p.t0 : sp.end_time;
+  const ShearProtocol sp = point_history(p);
   const auto path = make_shear_path(sp);
   IntegrationSettings settings;
   settings.method = integration.method;
@@ -80,7 +76,7 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   out.zeta.resize(run.t.size());
   out.fabric.resize(run.t.size());
   const double ts = sp.switch_time;
-  const bool has_switch = sp.kind != "startup" && std::isfinite(p.switch_time);
+  const bool has_switch = grainflow::has_switch(sp) && std::isfinite(p.switch_time);
   bool switched = false;
   double t = 0;
   for (std::size_t i = 0; i < run.t.size(); ++i) {

@@ -24,8 +24,8 @@ SweepPlan sweep_plan(const ParameterValues& s) {
   p.switch_time = s.real("Switch time");
   p.end_time = s.real("End time");
   for (const auto& k : p.protocols)
-    if (k != "steady" && k != "cessation" && k != "reversal" && k != "startup")
-      throw InputError("Sweep/Protocols: '" + k + "' is not steady, startup, cessation or reversal");
+    if (k != "steady" && k != "cessation" && k != "reversal" && k != "startup" && k != "rate_step" && k != "rotation")
+      throw InputError("Sweep/Protocols: '" + k + "' is not steady, startup, cessation, reversal, rate_step or rotation");
   if (p.shear_rates.empty()) throw InputError("Sweep/Shear rates: empty (give at least one rate, or Runs = ...)");
   if (p.protocols.empty()) throw InputError("Sweep/Protocols: empty");
   return p;

@@ -7,6 +7,8 @@
 #include "calibration/dem_run.h"
 #include "calibration/model_series.h"
 #include "common/io.h"
+#include "common/run_format.h"
+#include "common/shear_history.h"
 
 namespace grainflow::calibration {
 
@@ -28,14 +30,18 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
   p.switch_time = spec.protocol == "steady" ? INFINITY : spec.switch_time;
   p.t0 = 0;
   p.end_time = spec.end_time;
+  p.rotation_angle = spec.rotation_angle;
+  p.rate_factor = spec.rate_factor;
   const auto sigma = model_series(model, p, spec.phi, t, switch_index);
+  // The history's own gamma_dot column: the rate along the current direction (a rotation
+  // keeps it; the direction is in summary.json).
+  const ShearHistory history = point_history(p);
   {
-    CsvWriter csv(dir + "/stress.csv", {"t", "gamma_dot", "sxx", "syy", "szz", "sxy", "sxz", "syz", "kxx", "kyy", "kzz",
-                                        "kxy", "kxz", "kyz", "Z", "pressure"},
-                  15);
+    std::vector<std::string> columns = run_format::stress_required_columns();
+    columns.push_back("p");
+    CsvWriter csv(dir + "/" + run_format::kStressFile, columns, 15);
     for (long i = 0; i < n; ++i) {
-      const double g = std::size_t(i) < switch_index ? spec.gamma_dot
-                                                     : (spec.protocol == "reversal" ? -spec.gamma_dot : 0.0);
+      const double g = std::size_t(i) < switch_index ? spec.gamma_dot : shear_rate_at(history, history.end_time);
       Vec6 k = spec.kinetic_fraction * sigma[i];
       Vec6 c = sigma[i] - k;
       for (int j = 0; j < 6; ++j) c[j] += spec.noise * normal(rng);
@@ -48,7 +54,8 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
   {
     // Live-contact ages: expected counts of a two-exponential mixture, Poisson sampled;
     // ended lifetimes the same shape with independent counts.
-    CsvWriter csv(dir + "/ages.csv", {"age_lo", "age_hi", "live", "ended"}, 15);
+    const auto& ac = run_format::ages_columns();
+    CsvWriter csv(dir + "/" + run_format::kAgesFile, {ac[0], ac[1], ac[2], ac[3]}, 15);
     for (int b = 0; b < spec.bins; ++b) {
       const double lo = b * spec.bin_width, hi = (b + 1) * spec.bin_width;
       auto mass = [&](double tau) { return std::exp(-lo / tau) - std::exp(-hi / tau); };
@@ -59,15 +66,18 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
     csv.close();
   }
   nlohmann::json j;
+  j[run_format::kVersionKey] = run_format::kVersion;
   j["shear_rate"] = spec.gamma_dot;
   j["volume_fraction"] = spec.phi;
   j["protocol"] = {{"kind", spec.protocol}, {"switch_time", spec.protocol == "steady" ? nlohmann::json(nullptr) : nlohmann::json(spec.switch_time)}};
+  if (spec.protocol == "rotation") j["protocol"]["rotation_angle"] = spec.rotation_angle;
+  if (spec.protocol == "rate_step") j["protocol"]["rate_factor"] = spec.rate_factor;
   nlohmann::json cl = {{"name", spec.contact_law}};
   for (const auto& [k, v] : spec.contact_parameters) cl[k] = v;
   j["contact_law"] = cl;
   j["seed"] = spec.seed;
   j["synthetic"] = true;
-  write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
+  write_file_atomic(dir + "/" + run_format::kSummaryFile, j.dump(2) + "\n");
 }
 
 }  // namespace grainflow::calibration

@@ -1,6 +1,7 @@
-// Synthetic DEM output: the constitutive model's series plus noise, written in the DEM
-// output format (stress.csv, ages.csv, summary.json). For the round-trip tests and demos
-// of the calibration: calibrating these must give back the parameters that made them.
+// Synthetic DEM output: the constitutive model's series plus noise, written in the DEM run
+// format (common/run_format.h: stress.csv, ages.csv, summary.json). For the round-trip tests
+// and demos of the calibration: calibrating these must give back the parameters that made
+// them.
 #pragma once
 
 #include <map>
@@ -11,7 +12,9 @@
 namespace grainflow::calibration {
 
 struct SyntheticRun {
-  std::string protocol = "steady";  // steady | reversal | cessation
+  std::string protocol = "steady";  // steady | reversal | cessation | rate_step | rotation
+  double rotation_angle = 180;      // rotation [degrees]
+  double rate_factor = 1;           // rate_step
   double phi = 0.6;
   double gamma_dot = 0.1;
   double switch_time = 50;

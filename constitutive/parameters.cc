@@ -34,31 +34,14 @@ SectionSpec integration_section() {
 }
 
 SectionSpec loading_section() {
-  using K = PatternKind;
-  return {"Loading",
-          {{"Protocol", "startup", K::Selection, 0, 0, "startup|steady|reversal|cessation|oscillatory|file",
-            "history of the velocity gradient (simple shear u_x = gamma_dot(t) y except for file)"},
-           {"Shear rate", "1", K::Double, -1e300, 1e300, "", "gamma_dot before the switch [1/time]"},
-           {"Switch time", "1", K::Double, 0, 1e300, "", "time of the reversal or cessation [time]"},
-           {"End time", "2", K::Double, 0, 1e300, "", "end of the run [time]"},
-           {"Initial state", "rest", K::Selection, 0, 0, "rest|steady",
-            "rest: zero stress, L = 0 before t = 0; steady: steady state under L(0)"},
-           {"Amplitude", "1", K::Double, -1e300, 1e300, "", "oscillatory: gamma_dot = Amplitude sin(2 pi Frequency t) [1/time]"},
-           {"Frequency", "1", K::Double, 0, 1e300, "", "oscillatory frequency [1/time]"},
-           {"History file", "", K::Text, 0, 0, "",
-            "file protocol: CSV with header, columns t and L row-major (Lxx,Lxy,...,Lzz); a repeated t is a jump"}}};
+  // The shear-history keys come from their one declaration (common/shear_history.h).
+  SectionSpec s{"Loading", shear_history_parameters(loading_keys())};
+  s.entries.push_back({"Initial state", "rest", PatternKind::Selection, 0, 0, "rest|steady",
+                       "rest: zero stress, L = 0 before t = 0; steady: steady state under L(0)"});
+  return s;
 }
 
-ShearProtocol shear_protocol(const ParameterValues& v) {
-  ShearProtocol p;
-  p.kind = v.text("Protocol");
-  p.shear_rate = v.real("Shear rate");
-  p.switch_time = v.real("Switch time");
-  p.end_time = v.real("End time");
-  p.amplitude = v.real("Amplitude");
-  p.frequency = v.real("Frequency");
-  return p;
-}
+ShearProtocol shear_protocol(const ParameterValues& v) { return parse_shear_history(v, loading_keys()); }
 
 InitialState initial_state(const ParameterValues& v) {
   return v.text("Initial state") == "steady" ? InitialState::steady : InitialState::rest;

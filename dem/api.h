@@ -33,15 +33,18 @@ struct ContactConfig {
   double friction = 0.3;              // Coulomb mu (parallel only)
 };
 
-/// subsection Shear: gamma_dot(t) of the imposed simple shear u_x = gamma_dot * y.
+/// subsection Shear: gamma_dot(t) and theta(t) of the imposed simple shear
+/// u = gamma_dot y (cos theta e_x + sin theta e_z) (common/shear_history.h).
 struct ShearConfig {
-  std::string protocol = "steady";  // steady | reversal | cessation | oscillatory | file
+  std::string protocol = "steady";  // steady | reversal | cessation | rate_step | rotation | oscillatory | file
   double shear_rate = 0.1;          // gamma_dot before the switch (steady/reversal/cessation)
   double switch_time = 100.0;       // reversal / cessation time
   double end_time = 200.0;
   double amplitude = 0.1;  // oscillatory: gamma_dot = Amplitude sin(2 pi Frequency t)
   double frequency = 0.05;
   std::string history_file;  // file: two columns t, gamma_dot (linear interpolation)
+  double rotation_angle = 180.0;  // rotation: theta after the switch [degrees]
+  double rate_factor = 1.0;       // rate_step: gamma_dot = rate_factor * shear_rate after the switch
 };
 
 /// subsection Run.

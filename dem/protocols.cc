@@ -8,38 +8,18 @@
 namespace grainflow::dem {
 namespace {
 
-class Steady : public Protocol {
+/// Every kind but file: gamma_dot(t), theta(t) and the switch from the one definition
+/// (common/shear_history.h).
+class History : public Protocol {
  public:
-  explicit Steady(const ParameterValues& v) : g_(v.real("Shear rate")) {}
-  std::string name() const override { return "steady"; }
-  double shear_rate(double) const override { return g_; }
+  explicit History(const ParameterValues& v) : h_(parse_shear_history(v, shear_keys())) {}
+  std::string name() const override { return h_.kind; }
+  double shear_rate(double t) const override { return shear_rate_at(h_, t); }
+  double shear_angle(double t) const override { return shear_angle_at(h_, t); }
+  double switch_time() const override { return switch_time_of(h_); }
 
  private:
-  double g_;
-};
-
-/// gamma_dot = g before the switch, `after_factor` * g from the switch time on.
-class Switch : public Protocol {
- public:
-  Switch(const ParameterValues& v, std::string name, double after_factor)
-      : name_(std::move(name)), g_(v.real("Shear rate")), ts_(v.real("Switch time")), factor_(after_factor) {}
-  std::string name() const override { return name_; }
-  double shear_rate(double t) const override { return t < ts_ ? g_ : factor_ * g_; }
-  double switch_time() const override { return ts_; }
-
- private:
-  std::string name_;
-  double g_, ts_, factor_;
-};
-
-class Oscillatory : public Protocol {
- public:
-  explicit Oscillatory(const ParameterValues& v) : a_(v.real("Amplitude")), f_(v.real("Frequency")) {}
-  std::string name() const override { return "oscillatory"; }
-  double shear_rate(double t) const override { return a_ * std::sin(2 * M_PI * f_ * t); }
-
- private:
-  double a_, f_;
+  ShearHistory h_;
 };
 
 /// Table of (t, gamma_dot), linear interpolation, constant beyond the ends. Lines starting
@@ -86,16 +66,43 @@ class FromFile : public Protocol {
 
 }  // namespace
 
-GRAINFLOW_REGISTER(Protocol, "steady", "constant Shear rate", {},
-                   [](const ParameterValues& v) -> std::unique_ptr<Protocol> { return std::make_unique<Steady>(v); })
-GRAINFLOW_REGISTER(Protocol, "reversal", "Shear rate, then -Shear rate from Switch time", {},
-                   [](const ParameterValues& v) -> std::unique_ptr<Protocol> { return std::make_unique<Switch>(v, "reversal", -1.0); })
-GRAINFLOW_REGISTER(Protocol, "cessation", "Shear rate, then 0 from Switch time", {},
-                   [](const ParameterValues& v) -> std::unique_ptr<Protocol> { return std::make_unique<Switch>(v, "cessation", 0.0); })
-GRAINFLOW_REGISTER(Protocol, "oscillatory", "Amplitude sin(2 pi Frequency t)", {},
-                   [](const ParameterValues& v) -> std::unique_ptr<Protocol> { return std::make_unique<Oscillatory>(v); })
+namespace {
+std::unique_ptr<Protocol> history(const ParameterValues& v) { return std::make_unique<History>(v); }
+}  // namespace
+
+GRAINFLOW_REGISTER(Protocol, "steady", "constant Shear rate", {}, history)
+GRAINFLOW_REGISTER(Protocol, "reversal", "Shear rate, then -Shear rate from Switch time", {}, history)
+GRAINFLOW_REGISTER(Protocol, "cessation", "Shear rate, then 0 from Switch time", {}, history)
+GRAINFLOW_REGISTER(Protocol, "rate_step", "Shear rate, then Rate factor * Shear rate from Switch time", {}, history)
+GRAINFLOW_REGISTER(Protocol, "rotation",
+                   "Shear rate throughout; the shear direction turns by Rotation angle in the flow-vorticity plane at "
+                   "Switch time",
+                   {}, history)
+GRAINFLOW_REGISTER(Protocol, "oscillatory", "Amplitude sin(2 pi Frequency t)", {}, history)
 GRAINFLOW_REGISTER(Protocol, "file", "table t, gamma_dot from History file, linear interpolation", {},
                    [](const ParameterValues& v) -> std::unique_ptr<Protocol> { return std::make_unique<FromFile>(v); })
+
+const ShearHistoryKeys& shear_keys() {
+  static const ShearHistoryKeys k = [] {
+    ShearHistoryKeys k;
+    k.section = "Shear";
+    k.kinds = {"steady", "reversal", "cessation", "rate_step", "rotation", "oscillatory", "file"};
+    k.defaults.kind = "steady";
+    k.defaults.shear_rate = 0.1;
+    k.defaults.switch_time = 100;
+    k.defaults.end_time = 200;
+    k.defaults.amplitude = 0.1;
+    k.defaults.frequency = 0.05;
+    k.rate_doc = "gamma_dot (1/time) of u = gamma_dot y (cos theta e_x + sin theta e_z), before the switch";
+    k.protocol_doc =
+        "gamma_dot(t): steady | reversal | cessation | rate_step (at Switch time) | rotation (the direction theta turns "
+        "at Switch time) | oscillatory | file";
+    k.switch_doc = "time of the reversal, cessation, rate step or rotation";
+    k.file_doc = "file: table of t, gamma_dot (linear interpolation)";
+    return k;
+  }();
+  return k;
+}
 
 std::unique_ptr<Protocol> make_protocol(const ParameterValues& shear) {
   return ProtocolRegistry::instance().create(shear.text("Protocol"), shear);

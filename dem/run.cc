@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/io.h"
+#include "common/run_format.h"
 #include "dem/api.h"
 #include "dem/measure/block_average.h"
 #include "dem/scene.h"
@@ -28,7 +29,7 @@ json finite_or_string(double v) {
 }
 
 void write_stress(const Simulation& sim, const std::string& dir) {
-  CsvWriter csv(dir + "/stress.csv", sim.columns(), 15);
+  CsvWriter csv(dir + "/" + run_format::kStressFile, sim.columns(), 15);
   for (const auto& r : sim.rows()) csv.row(r);
   csv.close();
 }
@@ -36,8 +37,7 @@ void write_stress(const Simulation& sim, const std::string& dir) {
 void write_ages(const Simulation& sim, const std::string& dir) {
   const auto& live = sim.live_ages();
   const auto& ended = sim.lifetimes();
-  CsvWriter csv(dir + "/ages.csv",
-                {"age_lo", "age_hi", "live", "ended", "live_density", "ended_density", "mean_normal_force"}, 15);
+  CsvWriter csv(dir + "/" + run_format::kAgesFile, run_format::ages_columns(), 15);
   const auto& e = live.edges();
   const double nl = live.total(), ne = ended.total();
   for (std::size_t b = 0; b < e.size(); ++b) {
@@ -67,6 +67,7 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
   json j;
   j["schema"] = "grainflow.dem.summary";
   j["version"] = 1;
+  j[run_format::kVersionKey] = run_format::kVersion;
   j["shear_rate"] = sc.shear.protocol == "oscillatory" ? sc.shear.amplitude : sc.shear.shear_rate;
   j["volume_fraction"] = sc.particles.volume_fraction;
   j["seed"] = sc.run.seed;
@@ -74,6 +75,8 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
   if (sim.protocol().switch_time() >= 0) prot["switch_time"] = sim.protocol().switch_time();
   if (sc.shear.protocol == "oscillatory") prot["amplitude"] = sc.shear.amplitude, prot["frequency"] = sc.shear.frequency;
   if (sc.shear.protocol == "file") prot["history_file"] = sc.shear.history_file;
+  if (sc.shear.protocol == "rotation") prot["rotation_angle"] = sc.shear.rotation_angle;  // degrees
+  if (sc.shear.protocol == "rate_step") prot["rate_factor"] = sc.shear.rate_factor;
   j["protocol"] = prot;
   json params = json::object();
   for (const auto& [k, v] : sim.law().parameters()) params[k] = finite_or_string(v);
@@ -135,15 +138,8 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
   dim["tau_f_gamma_dot"] = finite_or_string(sim.law().tau_f() * g);
   j["dimensionless"] = dim;
 
-  if (!sim.live_ages().edges().empty()) {
-    const double start = std::max(10 * sim.contact_time(), g > 0 ? 0.2 / g : 0.0);
-    const auto tail = estimate_tail(sim.live_ages(), start);
-    j["tau_p_estimate"] = {{"tau_p", finite_or_string(tail.tau)}, {"sigma", finite_or_string(tail.sigma)},
-                           {"tail_start", start}, {"bins", tail.bins},
-                           {"kappa", finite_or_string(tail.tau * g)},
-                           {"source", "live-contact ages in the steady window; first estimate only (the calibration fits the tail)"}};
-    j["contacts_ended_in_window"] = sim.lifetimes().total();
-  }
+  // tau_p is fitted to ages.csv by the calibration (calibration/tail_fit.h), the one tail fit.
+  if (!sim.live_ages().edges().empty()) j["contacts_ended_in_window"] = sim.lifetimes().total();
   if (sim.prepared() && !sim.rows().empty()) {
     // The prepared packing as the shear finds it: the row at t = 0 (columns as in stress.csv).
     const auto& q = sc.preparation;
@@ -233,7 +229,7 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
   write_stress(sim, out_dir);
   if (!sim.live_ages().edges().empty()) write_ages(sim, out_dir);
   res.summary_json = make_summary(sim, res);
-  write_file_atomic(out_dir + "/summary.json", res.summary_json);
+  write_file_atomic(out_dir + "/" + run_format::kSummaryFile, res.summary_json);
   return res;
 }
 

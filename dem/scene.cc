@@ -52,15 +52,7 @@ std::vector<SectionSpec> declare_scene_sections() {
                  "binary-collision restitution e of two reference spheres; sets the dashpot (parallel) or tau_f = R/K (serial)"},
                 {"Tangential stiffness ratio", "0.285714285714", K::Double, 0, 1e6, "", "K_t / K_n (parallel)"},
                 {"Friction", "0.3", K::Double, 0, 1e6, "", "Coulomb friction coefficient mu (parallel; 0: no rotations)"}}});
-  s.push_back({"Shear",
-               {{"Protocol", "steady", K::Selection, 0, 0, ProtocolRegistry::instance().names("|"),
-                 "gamma_dot(t): steady | reversal | cessation (at Switch time) | oscillatory | file"},
-                {"Shear rate", "0.1", K::Double, -1e300, 1e300, "", "gamma_dot (1/time) of u_x = gamma_dot y"},
-                {"Switch time", "100", K::Double, 0, 1e300, "", "time of the reversal or cessation"},
-                {"End time", "200", K::Double, 0, 1e300, "", "simulated time"},
-                {"Amplitude", "0.1", K::Double, -1e300, 1e300, "", "oscillatory: gamma_dot amplitude (1/time)"},
-                {"Frequency", "0.05", K::Double, 0, 1e300, "", "oscillatory: frequency (1/time)"},
-                {"History file", "", K::Text, 0, 0, "", "file: table of t, gamma_dot (linear interpolation)"}}});
+  s.push_back({"Shear", shear_history_parameters(shear_keys())});
   s.push_back({"Run",
                {{"Time step", "auto", K::Text, 0, 0, "", "auto (= t_c/50 of the smallest pair) or a number <= t_c/10"},
                 {"Seed", "1", K::Integer, 0, 2147483647, "", "random seed of the initial state"},
@@ -114,14 +106,16 @@ SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>
   c.contact.restitution = k.real("Restitution");
   c.contact.tangential_ratio = k.real("Tangential stiffness ratio");
   c.contact.friction = k.real("Friction");
-  const auto s = section("Shear");
-  c.shear.protocol = trim(s.text("Protocol"));
-  c.shear.shear_rate = s.real("Shear rate");
-  c.shear.switch_time = s.real("Switch time");
-  c.shear.end_time = s.real("End time");
-  c.shear.amplitude = s.real("Amplitude");
-  c.shear.frequency = s.real("Frequency");
-  c.shear.history_file = trim(s.text("History file"));
+  const ShearHistory h = parse_shear_history(section("Shear"), shear_keys());
+  c.shear.protocol = h.kind;
+  c.shear.shear_rate = h.shear_rate;
+  c.shear.switch_time = h.switch_time;
+  c.shear.end_time = h.end_time;
+  c.shear.amplitude = h.amplitude;
+  c.shear.frequency = h.frequency;
+  c.shear.rotation_angle = h.rotation_angle;
+  c.shear.rate_factor = h.rate_factor;
+  c.shear.history_file = h.history_file;
   const auto r = section("Run");
   c.run.time_step = auto_or_real(r, "Time step", 0.0);
   if (trim(r.text("Time step")) != "auto" && !(c.run.time_step > 0))
@@ -158,17 +152,21 @@ ParameterValues contact_values(const ContactConfig& c) {
   return v;
 }
 
-ParameterValues shear_values(const ShearConfig& s) {
-  ParameterValues v("Shear");
-  v.set("Protocol", s.protocol);
-  v.set("Shear rate", num(s.shear_rate));
-  v.set("Switch time", num(s.switch_time));
-  v.set("End time", num(s.end_time));
-  v.set("Amplitude", num(s.amplitude));
-  v.set("Frequency", num(s.frequency));
-  v.set("History file", s.history_file);
-  return v;
+ShearHistory shear_history(const ShearConfig& s) {
+  ShearHistory h;
+  h.kind = s.protocol;
+  h.shear_rate = s.shear_rate;
+  h.switch_time = s.switch_time;
+  h.end_time = s.end_time;
+  h.amplitude = s.amplitude;
+  h.frequency = s.frequency;
+  h.rotation_angle = s.rotation_angle;
+  h.rate_factor = s.rate_factor;
+  h.history_file = s.history_file;
+  return h;
 }
+
+ParameterValues shear_values(const ShearConfig& s) { return shear_history_values(shear_history(s), shear_keys()); }
 
 double min_diameter(const ParticlesConfig& p) { return 2 * p.radius * (1 - p.polydispersity); }
 double max_diameter(const ParticlesConfig& p) { return 2 * p.radius * (1 + p.polydispersity); }
@@ -224,6 +222,9 @@ void validate(const SceneConfig& s) {
   if (!(s.shear.end_time > 0)) throw InputError("Shear/End time must be positive");
   if (s.shear.protocol == "file" && s.shear.history_file.empty())
     throw InputError("Shear/History file must name a file for Protocol = file");
+  // The kinds added with the shared definition are checked by it (switch inside the run,
+  // Rate factor and Rotation angle admissible); the older ones keep their looser checks.
+  if (s.shear.protocol == "rate_step" || s.shear.protocol == "rotation") check_shear_history(shear_history(s.shear), "Shear");
   // Run.
   for (const auto& st : s.run.statistics) {
     bool ok = false;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "common/shear_history.h"
 #include "dem/api.h"
 
 namespace grainflow::dem {
@@ -16,6 +17,8 @@ constexpr double kRandomClosePacking = 0.64;
 /// The values of the Contact / Shear sections as the registries' factories read them.
 ParameterValues contact_values(const ContactConfig& c);
 ParameterValues shear_values(const ShearConfig& s);
+/// The Shear section as the one definition of a shear history (common/shear_history.h).
+ShearHistory shear_history(const ShearConfig& s);
 
 /// The statistics a scene may ask for.
 const std::vector<std::string>& known_statistics();

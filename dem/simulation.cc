@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "common/run_format.h"
 #include "dem/checkpoint.h"
 #include "dem/initial_state.h"
 #include "dem/measure/groups.h"
@@ -46,12 +47,7 @@ Simulation::Simulation(const SceneConfig& scene) : scene_(scene) {
     live_ages_ = AgeStatistics(edges);
     lifetimes_ = AgeStatistics(edges);
   }
-  columns_ = {"t", "gamma_dot", "sxx", "syy", "szz", "sxy", "sxz", "syz", "kxx", "kyy", "kzz",
-              "kxy", "kxz", "kyz", "Z", "strain", "sxy_skew"};
-  if (want_pressure_) columns_.insert(columns_.end(), {"p", "p_contact", "p_kinetic"});
-  if (want_fabric_) columns_.insert(columns_.end(), {"Axx", "Ayy", "Azz", "Axy", "Axz", "Ayz", "A_dev", "A_angle"});
-  if (want_groups_) columns_.insert(columns_.end(), {"group_mean", "group_max"});
-  if (want_energy_) columns_.insert(columns_.end(), {"E_kin", "E_el", "W_shear", "D_diss", "E_residual"});
+  columns_ = run_format::stress_columns(want_pressure_, want_fabric_, want_groups_, want_energy_);
   ctx_.particles = &p_;
   ctx_.box = &box_;
   ctx_.pairs = &nl_;

@@ -9,13 +9,32 @@
 
 namespace grainflow::constitutive {
 
-double protocol_shear_rate(const ShearProtocol& p, double t) {
-  const double g = p.shear_rate;
-  if (p.kind == "steady" || p.kind == "startup") return g;
-  if (p.kind == "reversal") return t < p.switch_time ? g : -g;
-  if (p.kind == "cessation") return t < p.switch_time ? g : 0.0;
-  if (p.kind == "oscillatory") return p.amplitude * std::sin(2 * M_PI * p.frequency * t);
-  throw InputError("unknown protocol '" + p.kind + "' (startup|steady|reversal|cessation|oscillatory|file)");
+const ShearHistoryKeys& loading_keys() {
+  static const ShearHistoryKeys k = [] {
+    ShearHistoryKeys k;
+    k.section = "Loading";
+    k.kinds = shear_history_kinds();
+    k.defaults = ShearHistory{};  // startup, gamma_dot 1, switch at 1, end at 2
+    k.protocol_doc =
+        "history of the velocity gradient: simple shear u = gamma_dot(t) y (cos theta e_x + sin theta e_z) "
+        "(docs/point.md), except for file";
+    k.switch_doc = "time of the reversal, cessation, rate step or rotation [time]";
+    k.file_doc = "file protocol: CSV with header, columns t and L row-major (Lxx,Lxy,...,Lzz); a repeated t is a jump";
+    return k;
+  }();
+  return k;
+}
+
+Mat3 shear_velocity_gradient(const ShearProtocol& p, double t, bool before) {
+  const double g = before ? shear_rate_before(p, t) : shear_rate_at(p, t);
+  if (p.kind != "rotation") return simple_shear(g);
+  const bool turned = before ? t > p.switch_time : t >= p.switch_time;
+  double c = 1, s = 0;
+  if (turned) direction_of(p.rotation_angle, c, s);
+  Mat3 L = Mat3::Zero();
+  L(0, 1) = g * c;
+  L(2, 1) = g * s;
+  return L;
 }
 
 namespace {
@@ -23,28 +42,25 @@ namespace {
 class ShearPath final : public LoadingPath {
  public:
   explicit ShearPath(const ShearProtocol& p) : p_(p) {
-    protocol_shear_rate(p_, 0.0);  // validates the name
-    if (!(p_.end_time > 0)) throw InputError("Loading/End time must be positive");
-    switches_ = p_.kind == "reversal" || p_.kind == "cessation";
+    if (p_.kind == "file") throw InputError("Loading/Protocol = file is read from the History file, not from the keys");
+    check_shear_history(p_, "Loading");
     oscillatory_ = p_.kind == "oscillatory";
-    after_ = p_.kind == "reversal" ? -p_.shear_rate : p_.kind == "cessation" ? 0.0 : p_.shear_rate;
-    if (switches_ && !(p_.switch_time > 0 && p_.switch_time < p_.end_time))
-      throw InputError("Loading/Switch time must lie inside (0, End time) for " + p_.kind);
+    // A switch that changes nothing (rate_step by 1, rotation by 0) is no jump.
+    switches_ = has_switch(p_) && shear_velocity_gradient(p_, p_.switch_time, true) != shear_velocity_gradient(p_, p_.switch_time);
+    before_ = shear_velocity_gradient(p_, 0.0);
+    after_ = has_switch(p_) ? shear_velocity_gradient(p_, p_.switch_time) : before_;
   }
-  // Same values as protocol_shear_rate, without comparing names on every call.
-  double rate(double t) const {
-    if (oscillatory_) return p_.amplitude * std::sin(2 * M_PI * p_.frequency * t);
-    return switches_ && t >= p_.switch_time ? after_ : p_.shear_rate;
+  Mat3 L(double t) const override {
+    if (oscillatory_) return simple_shear(shear_rate_at(p_, t));
+    return has_switch(p_) && t >= p_.switch_time ? after_ : before_;
   }
-  Mat3 L(double t) const override { return simple_shear(rate(t)); }
   Mat3 L_before(double t) const override {
-    if (switches_ && t == p_.switch_time) return simple_shear(p_.shear_rate);
+    if (switches_ && t == p_.switch_time) return before_;
     return L(t);
   }
   Mat3 Ldot(double t) const override {
     if (!oscillatory_) return Mat3::Zero();
-    const double w = 2 * M_PI * p_.frequency;
-    return simple_shear(p_.amplitude * w * std::cos(w * t));
+    return simple_shear(shear_rate_derivative(p_, t));
   }
   std::vector<double> jumps() const override {
     if (switches_) return {p_.switch_time};
@@ -56,7 +72,7 @@ class ShearPath final : public LoadingPath {
  private:
   ShearProtocol p_;
   bool switches_ = false, oscillatory_ = false;
-  double after_ = 0;
+  Mat3 before_, after_;
 };
 
 class TabulatedPath final : public LoadingPath {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/shear_history.h"
 #include "constitutive/tensor.h"
 
 namespace grainflow::constitutive {
@@ -29,19 +30,20 @@ class LoadingPath {
   virtual double end_time() const = 0;
 };
 
-/// Simple-shear protocols of MODEL.md: gamma_dot(t) in u_x = gamma_dot(t) * y.
-struct ShearProtocol {
-  std::string kind = "startup";  // startup | steady | reversal | cessation | oscillatory
-  double shear_rate = 1.0;       // [1/time]
-  double switch_time = 1.0;      // reversal / cessation time
-  double end_time = 2.0;
-  double amplitude = 1.0;        // oscillatory: gamma_dot = amplitude sin(2 pi frequency t)
-  double frequency = 1.0;
-};
+/// The simple-shear histories of common/shear_history.h (the one definition of the kinds,
+/// gamma_dot(t) and the shear direction theta(t)).
+using ShearProtocol = ShearHistory;
 
-/// Shear rate of a protocol just after t (the only place that defines the protocols).
-double protocol_shear_rate(const ShearProtocol& p, double t);
+/// How the point driver's `Loading` section spells a shear history (every kind; `file` is a
+/// table of the full velocity gradient, read by read_history_file).
+const ShearHistoryKeys& loading_keys();
 
+/// The velocity gradient of a shear history: L = gamma_dot (cos theta e_x (x) e_y +
+/// sin theta e_z (x) e_y), just after t (`before`: just before t).
+Mat3 shear_velocity_gradient(const ShearProtocol& p, double t, bool before = false);
+
+/// The loading path of a shear history (not `file`); L jumps at the switch where the rate or
+/// the direction changes.
 std::unique_ptr<LoadingPath> make_shear_path(const ShearProtocol& p);
 
 /// A CSV of t and the nine components of L (Lxx,Lxy,Lxz,Lyx,...,Lzz), linear between rows;

@@ -83,8 +83,7 @@ ProtocolSummary summarize(const std::vector<PointSample>& s, const ShearProtocol
   if (s.empty()) return out;
   auto pressure = [](const Mat3& m) { return -m.trace() / 3.0; };
   out.final_sxy = s.back().sigma(0, 1);
-  const bool switching = p.kind == "reversal" || p.kind == "cessation";
-  if (!switching) {
+  if (!has_switch(p)) {
     out.steady_sxy = s.back().sigma(0, 1);
     out.steady_syy = s.back().sigma(1, 1);
     out.steady_pressure = pressure(s.back().sigma);
@@ -104,7 +103,26 @@ ProtocolSummary summarize(const std::vector<PointSample>& s, const ShearProtocol
   out.jump_sxy = s[before + 1].sigma(0, 1) - s0;
   if (p.kind == "cessation") {
     out.residual_fraction = s0 != 0 ? out.final_sxy / s0 : NAN;
-  } else {
+  } else if (p.kind == "rotation") {
+    // The shear stress along the new direction x' = cos theta e_x + sin theta e_z; it changes
+    // sign after the turn only if the turn exceeds 90 degrees.
+    double c = 1, sn = 0;
+    direction_of(p.rotation_angle, c, sn);
+    auto along = [&](const Mat3& m) { return c * m(0, 1) + sn * m(2, 1); };
+    const double a0 = along(s[before].sigma);
+    for (std::size_t i = before + 1; c < 0 && i < s.size(); ++i) {
+      const double v = along(s[i].sigma);
+      if (v * a0 <= 0) {
+        double tc = s[i].t;
+        if (i > before + 1) {
+          const double u = along(s[i - 1].sigma);
+          tc = s[i - 1].t + (s[i].t - s[i - 1].t) * u / (u - v);
+        }
+        out.strain_to_zero_crossing = std::abs(p.shear_rate) * (tc - p.switch_time);
+        break;
+      }
+    }
+  } else if (p.kind == "reversal") {
     for (std::size_t i = before + 1; i < s.size(); ++i) {
       const double v = s[i].sigma(0, 1);
       if (v * s0 <= 0) {

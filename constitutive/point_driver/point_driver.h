@@ -34,7 +34,8 @@ PointRun run_point(const Model& model, const LoadingPath& path, InitialState ini
 struct ProtocolSummary {
   double steady_sxy = NAN, steady_syy = NAN, steady_pressure = NAN;  // just before the switch
   double jump_sxy = NAN;               // sigma_xy(switch+) - sigma_xy(switch-)
-  double strain_to_zero_crossing = NAN;  // |gamma_dot| (t0 - t_switch) after reversal
+  double strain_to_zero_crossing = NAN;  // |gamma_dot| (t0 - t_switch) after a reversal or a
+                                       // rotation by more than 90 degrees (stress along the new direction)
   double residual_fraction = NAN;      // sigma_xy(end) / sigma_xy(switch-) after cessation
   double final_sxy = NAN;
 };

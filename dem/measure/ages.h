@@ -42,12 +42,4 @@ class AgeStatistics {
   std::vector<double> count_, force_;
 };
 
-/// First estimate of tau_p from an exponential tail of a histogram: weighted least squares
-/// of log(density) against age over bins with age >= start and at least 10 counts.
-struct TailEstimate {
-  double tau = 0.0, sigma = 0.0, start = 0.0;
-  int bins = 0;
-};
-TailEstimate estimate_tail(const AgeStatistics& h, double start);
-
 }  // namespace grainflow::dem

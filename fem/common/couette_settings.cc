@@ -4,12 +4,31 @@
 
 namespace grainflow::fem {
 
-constitutive::ShearProtocol BoundarySettings::shape() const {
-  constitutive::ShearProtocol p;
+const ShearHistoryKeys& boundary_keys() {
+  static const ShearHistoryKeys k = [] {
+    ShearHistoryKeys k;
+    k.section = "Boundary";
+    k.kinds = {"startup", "reversal", "cessation", "rate_step"};
+    k.defaults = ShearHistory{};  // startup, switch at 1, end at 2
+    k.rate_key = "Wall speed";
+    k.rate_doc = "U: speed of the moving wall (planar: top plate in x; cylindrical: inner surface, along e_theta) "
+                 "[length/time]";
+    k.protocol_doc = "wall motion: startup (U for t > 0), reversal (U, then -U after Switch time), cessation (U, then 0), "
+                     "rate_step (U, then Rate factor * U)";
+    k.switch_doc = "time of the reversal, cessation or rate step [time]";
+    k.end_time_lower = 1e-300;
+    return k;
+  }();
+  return k;
+}
+
+ShearHistory BoundarySettings::shape() const {
+  ShearHistory p;
   p.kind = protocol;
   p.shear_rate = 1.0;
   p.switch_time = switch_time;
   p.end_time = end_time;
+  p.rate_factor = rate_factor;
   return p;
 }
 
@@ -23,17 +42,10 @@ std::vector<SectionSpec> couette_sections() {
                         {"Gap", "1", K::Double, 1e-300, inf, "", "planar gap H [length]"},
                         {"Inner radius", "1", K::Double, 1e-300, inf, "", "cylindrical: R_i, the moving wall [length]"},
                         {"Outer radius", "2", K::Double, 1e-300, inf, "", "cylindrical: R_o, fixed [length]"}}};
-  SectionSpec boundary{
-      "Boundary",
-      {{"Protocol", "startup", K::Selection, 0, 0, "startup|reversal|cessation",
-        "wall motion: startup (U for t > 0), reversal (U, then -U after Switch time), cessation (U, then 0)"},
-       {"Wall speed", "1", K::Double, -inf, inf, "", "U: speed of the moving wall (planar: top plate in x; "
-                                                      "cylindrical: inner surface, along e_theta) [length/time]"},
-       {"Switch time", "1", K::Double, 0, inf, "", "time of the reversal or cessation [time]"},
-       {"End time", "2", K::Double, 1e-300, inf, "", "end of the run [time]"},
-       {"Initial state", "rest", K::Selection, 0, 0, "rest|steady",
-        "rest: u = 0 and zero stress; steady: the steady flow at wall speed U (planar: homogeneous shear; "
-        "cylindrical: the semi-analytic steady profile)"}}};
+  SectionSpec boundary{"Boundary", shear_history_parameters(boundary_keys())};
+  boundary.entries.push_back({"Initial state", "rest", K::Selection, 0, 0, "rest|steady",
+                              "rest: u = 0 and zero stress; steady: the steady flow at wall speed U (planar: homogeneous "
+                              "shear; cylindrical: the semi-analytic steady profile)"});
 
   SectionSpec material = constitutive::material_section();
   material.entries.push_back({"Density", "1", K::Double, 0, inf, "", "mass density rho of the material [mass/length^3]"});
@@ -69,13 +81,14 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   if (s.geometry.type == CouetteGeometry::cylindrical && !(s.geometry.outer_radius > s.geometry.inner_radius))
     throw InputError("Geometry/Outer radius must exceed Geometry/Inner radius");
 
-  s.boundary.protocol = boundary.text("Protocol");
-  s.boundary.wall_speed = boundary.real("Wall speed");
-  s.boundary.switch_time = boundary.real("Switch time");
-  s.boundary.end_time = boundary.real("End time");
+  const ShearHistory wall = parse_shear_history(boundary, boundary_keys());
+  s.boundary.protocol = wall.kind;
+  s.boundary.wall_speed = wall.shear_rate;
+  s.boundary.switch_time = wall.switch_time;
+  s.boundary.end_time = wall.end_time;
+  s.boundary.rate_factor = wall.rate_factor;
   s.boundary.initial_steady = boundary.text("Initial state") == "steady";
-  if (s.boundary.protocol != "startup" && !(s.boundary.switch_time > 0 && s.boundary.switch_time < s.boundary.end_time))
-    throw InputError("Boundary/Switch time must lie in (0, End time) for protocol " + s.boundary.protocol);
+  check_shear_history(s.boundary.shape(), "Boundary");
 
   s.material.values = material;
   s.material.density = material.real("Density");

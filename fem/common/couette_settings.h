@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/parameters.h"
+#include "common/shear_history.h"
 #include "constitutive/point_driver/loading_path.h"
 
 namespace grainflow::fem {
@@ -23,14 +24,18 @@ struct GeometrySettings {
 };
 
 struct BoundarySettings {
-  std::string protocol = "startup";  // startup | reversal | cessation
+  std::string protocol = "startup";  // startup | reversal | cessation | rate_step
   double wall_speed = 1.0;           // U [length/time]
   double switch_time = 1.0;          // [time]
   double end_time = 2.0;             // [time]
+  double rate_factor = 1.0;          // rate_step: U, then rate_factor U
   bool initial_steady = false;       // false: rest; true: steady flow at U
-  /// The protocol with shear rate 1: U(t) = wall_speed * protocol_shear_rate(shape, t).
-  constitutive::ShearProtocol shape() const;
+  /// The history with shear rate 1: U(t) = wall_speed * shear_rate_at(shape, t).
+  ShearHistory shape() const;
 };
+
+/// How the Boundary section spells the wall's shear history (common/shear_history.h).
+const ShearHistoryKeys& boundary_keys();
 
 struct MaterialSettings {
   double density = 1.0;          // rho [mass/length^3]

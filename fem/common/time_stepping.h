@@ -24,7 +24,8 @@ struct BdfCoefficients {
   static constexpr double max_ratio = 2.4;
 };
 
-/// Speed of the moving wall, U(t) = Wall speed * protocol_shear_rate(shape, t).
+/// Speed of the moving wall, U(t) = Wall speed * gamma_dot(t) of the Boundary's shear history
+/// at unit rate (common/shear_history.h).
 class WallMotion {
  public:
   explicit WallMotion(const BoundarySettings& b);

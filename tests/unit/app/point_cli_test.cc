@@ -37,7 +37,8 @@ TEST(PointCommand, ReversalExampleWritesCsvAndSummary) {
 }
 
 TEST(PointCommand, EveryExampleRuns) {
-  for (const char* ex : {"startup", "steady", "reversal", "cessation", "oscillatory", "rotation"}) {
+  for (const char* ex :
+       {"startup", "steady", "reversal", "cessation", "oscillatory", "rotation", "shear_rotation", "rate_step"}) {
     const std::string dir = ::testing::TempDir() + "/point_" + ex;
     std::string out;
     EXPECT_EQ(run(std::string("point " GRAINFLOW_SOURCE_DIR "/examples/point/") + ex + ".prm -o " + dir, &out), 0)

@@ -46,7 +46,8 @@ TEST(DemCommand, RunWritesStressAgesSummaryWithDocumentedHeaders) {
   EXPECT_TRUE(j["steady"]["mean"].contains("sxy"));
   EXPECT_TRUE(j["steady"]["stderr"].contains("sxy"));
   EXPECT_TRUE(j["dimensionless"].contains("inertial_number"));
-  EXPECT_TRUE(j.contains("tau_p_estimate"));
+  EXPECT_EQ(j["run_format_version"], 2);
+  EXPECT_FALSE(j.contains("tau_p_estimate"));  // the calibration's tail fit is the one estimate
 }
 
 TEST(DemCommand, BadSceneIsAnInputErrorNamingTheKey) {
