@@ -27,7 +27,7 @@ double blend_coefficient(double x0, double y0, double x1, double y1, double x) {
 
 }  // namespace
 
-TableLaw::TableLaw(const calibration::ParametersFile& file, bool extrapolate, std::string where)
+TableLaw::TableLaw(const ParametersFile& file, bool extrapolate, std::string where)
     : extrapolate_(extrapolate), gamma_min_(file.gamma_min), where_(std::move(where)) {
   for (const auto& p : file.points) {
     if (!(p.gamma_dot > 0) || !(p.tau_p.value > 0) || !(p.tau_f_model > 0))
@@ -158,7 +158,7 @@ GRAINFLOW_REGISTER(CoefficientLaw, "table",
                    table_parameters(), [](const ParameterValues& v) {
                      const std::string file = v.text("Calibration file");
                      return std::unique_ptr<CoefficientLaw>(
-                         new TableLaw(calibration::read_parameters_file(file), v.boolean("Extrapolate"), file));
+                         new TableLaw(read_parameters_file(file), v.boolean("Extrapolate"), file));
                    })
 
 }  // namespace grainflow::constitutive

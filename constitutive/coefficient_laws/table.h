@@ -1,5 +1,5 @@
 // `table`: coefficients calibrated at a set of states (phi, gamma_dot) and read from a
-// parameters.json (calibration/parameters_file.h), interpolated between them.
+// parameters.json (table_file.h), interpolated between them.
 //
 // Interpolation in gamma_eq at each tabulated phi, between neighbouring rates g_a < g_b:
 //   tau_p:         ln tau_p linear in ln gamma_eq (piecewise power law; tau_p > 0);
@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/parameters_file.h"
+#include "constitutive/coefficient_laws/table_file.h"
 #include "constitutive/coefficient_law.h"
 
 namespace grainflow::constitutive {
@@ -29,7 +29,7 @@ namespace grainflow::constitutive {
 class TableLaw final : public CoefficientLaw {
  public:
   /// `where` names the source in error messages (the file path).
-  TableLaw(const calibration::ParametersFile& file, bool extrapolate, std::string where);
+  TableLaw(const ParametersFile& file, bool extrapolate, std::string where);
 
   Coefficients evaluate(double phi, double gamma_eq) const override;
   bool depends_on_phi() const override { return rows_.size() > 1; }

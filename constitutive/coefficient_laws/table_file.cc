@@ -1,4 +1,4 @@
-#include "calibration/parameters_file.h"
+#include "constitutive/coefficient_laws/table_file.h"
 
 #include <fstream>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "common/io.h"
 #include "common/parameters.h"
 
-namespace grainflow::calibration {
+namespace grainflow::constitutive {
 namespace {
 
 using json = nlohmann::json;
@@ -208,4 +208,4 @@ ParametersFile read_parameters_file(const std::string& path) {
   return parameters_from_json(ss.str(), path);
 }
 
-}  // namespace grainflow::calibration
+}  // namespace grainflow::constitutive

@@ -4,17 +4,15 @@
 #include <cmath>
 #include <filesystem>
 
-#include "calibration/parameters_file.h"
 #include "common/io.h"
 #include "common/parameters.h"
 #include "constitutive/coefficient_laws/table.h"
+#include "constitutive/coefficient_laws/table_file.h"
 #include "constitutive/model.h"
 #include "constitutive/steady_shear.h"
 
-namespace grainflow::calibration {
+namespace grainflow::constitutive {
 namespace {
-
-using constitutive::TableLaw;
 
 CalibrationPoint point(double phi, double g, double tau_p, double c1, double c2, double c3, double c4) {
   CalibrationPoint p;
@@ -50,7 +48,7 @@ ParametersFile two_rate_table() {
 }
 
 std::string temp_dir(const std::string& name) {
-  const std::string d = (std::filesystem::temp_directory_path() / ("grainflow_cal_" + name)).string();
+  const std::string d = (std::filesystem::temp_directory_path() / ("grainflow_table_" + name)).string();
   std::filesystem::remove_all(d);
   make_directories(d);
   return d;
@@ -133,8 +131,8 @@ TEST(TableLaw, RestIsTheLawAtGammaMin) {
 TEST(TableLaw, SteadyStressAtANodeIsTheInvertedStress) {
   // A table built by inverting a steady stress gives that stress back through the model.
   const double g = 0.1, tau_p = 5.0;
-  constitutive::SteadyShearStress s{-1.2, -1.5, -1.3, 0.4};
-  const auto k = constitutive::invert_steady_shear(s, g, tau_p, INFINITY);
+  SteadyShearStress s{-1.2, -1.5, -1.3, 0.4};
+  const auto k = invert_steady_shear(s, g, tau_p, INFINITY);
   ParametersFile f;
   f.gamma_min = g;
   f.points = {point(0.6, g, tau_p, k.c1, k.c2, k.c3, k.c4)};
@@ -145,8 +143,8 @@ TEST(TableLaw, SteadyStressAtANodeIsTheInvertedStress) {
   v.set("Coefficient law", "table");
   v.set("Calibration file", dir + "/parameters.json");
   v.set("Extrapolate", "false");
-  const auto model = constitutive::create_model(v);
-  const auto L = constitutive::simple_shear(g);
+  const auto model = create_model(v);
+  const auto L = simple_shear(g);
   const auto sigma = model->stress(model->steady_state(L, 0.6), L);
   EXPECT_NEAR(sigma(0, 0), s.sxx, 1e-12);
   EXPECT_NEAR(sigma(1, 1), s.syy, 1e-12);
@@ -170,4 +168,4 @@ TEST(TableLaw, SingleRateExtrapolatesWithTheDenseLaw) {
 }
 
 }  // namespace
-}  // namespace grainflow::calibration
+}  // namespace grainflow::constitutive
