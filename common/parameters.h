@@ -28,6 +28,10 @@ struct ParameterSpec {
   std::string choices;  // "a|b|c" for Selection
   std::string doc;      // meaning and units
   bool allow_inf = false;  // Double accepts "inf"
+  /// Non-empty for the keys of one implementation chosen by name (a law): scenes declare the
+  /// key in subsection <section>/<subsection>, named after the choice (app/scene_subsections.h);
+  /// the section's values hold it flat, as the implementation reads it.
+  std::string subsection = "";
 };
 
 struct SectionSpec {

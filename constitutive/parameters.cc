@@ -13,13 +13,18 @@ SectionSpec material_section() {
   s.entries.push_back({"Coefficient law", "constant", K::Selection, 0, 0,
                        CoefficientLawRegistry::instance().names("|"), "how tau_p, tau_f, c1..c4 depend on phi, gamma_eq"});
   s.entries.push_back({"Volume fraction", "0.6", K::Double, 0, 0.74048, "", "initial solid volume fraction phi [-]"});
-  for (const auto& p : CoefficientLawRegistry::instance().all_parameters()) s.entries.push_back(p);
-  // Models' own keys (e.g. structured_zr), skipping keys a coefficient law already declares.
-  for (const auto& p : ModelRegistry::instance().all_parameters()) {
-    bool seen = false;
-    for (const auto& q : s.entries) seen = seen || q.name == p.name;
-    if (!seen) s.entries.push_back(p);
-  }
+  // Each law's keys in the subsection named after it (Material/dense, Material/structured_zr):
+  // flat here, as the laws read them, with the subsection scenes declare them in. A key two
+  // laws share (c1 of constant and dense) has one default, so the flat list has one meaning.
+  auto add = [&](const auto& registry) {
+    for (const auto& [name, entry] : registry.entries())
+      for (ParameterSpec p : entry.parameters) {
+        p.subsection = name;
+        s.entries.push_back(p);
+      }
+  };
+  add(CoefficientLawRegistry::instance());
+  add(ModelRegistry::instance());
   return s;
 }
 

@@ -9,7 +9,8 @@
 
 namespace grainflow::constitutive {
 
-/// subsection Material: Model, Coefficient law, Volume fraction and every law's keys.
+/// subsection Material: Model, Coefficient law, Volume fraction, and every law's keys with
+/// ParameterSpec::subsection = the law's name (scenes read them from Material/<law>).
 SectionSpec material_section();
 /// subsection Integration: Method, Time step, Tolerance.
 SectionSpec integration_section();

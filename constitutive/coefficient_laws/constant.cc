@@ -18,7 +18,7 @@ class ConstantLaw final : public CoefficientLaw {
     k_.tau_p = v.real("tau_p");
     k_.tau_f = v.real("tau_f");
     if (!(k_.tau_p > 0) || !(k_.tau_f > 0))
-      throw InputError("Material/tau_p and Material/tau_f must be positive (inf allowed)");
+      throw InputError("Material/constant/tau_p and Material/constant/tau_f must be positive (inf allowed)");
   }
   Coefficients evaluate(double, double) const override { return k_; }
   Coefficients d_dgamma(double, double) const override { return {0, 0, 0, 0, 0, 0}; }

@@ -18,9 +18,9 @@ class DenseLaw final : public CoefficientLaw {
       A_[i] = v.real("c" + std::to_string(i + 1));
       n_[i] = v.real("n" + std::to_string(i + 1));
     }
-    if (!(kappa_ > 0)) throw InputError("Material/kappa must be positive");
-    if (!(gamma_min_ > 0)) throw InputError("Material/gamma_min must be positive for the dense law");
-    if (!(tau_f_ > 0)) throw InputError("Material/tau_f must be positive (inf allowed)");
+    if (!(kappa_ > 0)) throw InputError("Material/dense/kappa must be positive");
+    if (!(gamma_min_ > 0)) throw InputError("Material/dense/gamma_min must be positive");
+    if (!(tau_f_ > 0)) throw InputError("Material/dense/tau_f must be positive (inf allowed)");
   }
 
   Coefficients evaluate(double, double gamma_eq) const override {
@@ -53,13 +53,22 @@ class DenseLaw final : public CoefficientLaw {
 
 std::vector<ParameterSpec> dense_parameters() {
   using K = PatternKind;
-  auto p = coefficient_parameters();
+  // c1..c4 keep the names (and defaults) of the constant law: they are the prefactors A_i.
+  std::vector<ParameterSpec> p;
+  const char* units[4] = {"stress/time", "stress", "stress*time", "stress*time"};
+  const auto constant = coefficient_parameters();
+  for (int i = 1; i <= 4; ++i)
+    p.push_back({"c" + std::to_string(i), constant[i - 1].default_value, K::Double, -1e300, 1e300, "",
+                 "prefactor A" + std::to_string(i) + " of c" + std::to_string(i) + " = A" + std::to_string(i) +
+                     " gamma_eq^n" + std::to_string(i) + " [" + units[i - 1] + " at gamma_eq = 1]"});
+  for (int i = 1; i <= 4; ++i)
+    p.push_back({"n" + std::to_string(i), "0", K::Double, -10, 10, "",
+                 "exponent n" + std::to_string(i) + " of c" + std::to_string(i) + " = A" + std::to_string(i) +
+                     " gamma_eq^n" + std::to_string(i) + " [-]"});
   p.push_back({"kappa", "1", K::Double, 0, 1e300, "", "dense-flow constant kappa = tau_p * gamma_eq [-]"});
   p.push_back({"gamma_min", "1e-6", K::Double, 0, 1e300, "",
                "floor of gamma_eq where the law is evaluated (rest) [1/time]"});
-  for (int i = 1; i <= 4; ++i)
-    p.push_back({"n" + std::to_string(i), "0", K::Double, -10, 10, "",
-                 "exponent of c" + std::to_string(i) + " = A * gamma_eq^n (dense law) [-]"});
+  p.push_back(tau_f_parameter());
   return p;
 }
 
