@@ -5,11 +5,13 @@
 #include <iostream>
 
 #include "app/command.h"
+#include "app/run_budget.h"
 #include "app/scene.h"
 #include "calibration/calibrate.h"
 #include "calibration/structure_study.h"
 #include "calibration/sweep.h"
 #include "common/io.h"
+#include "common/output_set.h"
 
 namespace grainflow::app {
 namespace {
@@ -51,14 +53,28 @@ int run_calibrate_command(const std::vector<std::string>& args) {
   const FitSettings settings = fit_settings(fit, sweep);
   const StructureStudySettings structure = structure_settings(scene.section("Structure"));
   const std::string dir = cl.output_dir.empty() ? "out/calibrate" : cl.output_dir;
-  make_directories(dir);
+  const auto listed = sweep.texts("Runs");
+#ifdef GRAINFLOW_CALIBRATION_HAS_DEM
+  std::unique_ptr<dem::SceneConfig> base;
+  if (listed.empty() && !sweep.text("DEM scene").empty()) {
+    Scene dem_prm(dem::declare_scene_sections());
+    dem_prm.load(resolve(sweep.text("DEM scene"), cl.scene_file), {});
+    base = std::make_unique<dem::SceneConfig>(dem::parse_scene([&](const std::string& s) { return dem_prm.section(s); }));
+  }
+  RunEstimate estimate;
+  if (base) estimate = estimate_sweep(*base, sweep_plan(sweep));
+#else
+  RunEstimate estimate;
+#endif
+  estimate.output_files += 40;  // report, plots, tables
+  if (!guard_run(estimate, scene, cl)) return 0;
+  OutputSet outputs(dir, {"runs/"});  // finished sweep runs are reused
   write_file_atomic(dir + "/parameters.prm", scene.used_parameters());
 
   std::vector<std::string> run_dirs;
   std::map<std::string, std::string> provenance = {{"command", "grainflow calibrate"},
                                                    {"scene", cl.scene_file},
                                                    {"date", utc_now()}};
-  const auto listed = sweep.texts("Runs");
   if (!listed.empty()) {
     for (const auto& r : listed) run_dirs.push_back(resolve(r, cl.scene_file));
     provenance["runs"] = sweep.text("Runs");
@@ -66,10 +82,7 @@ int run_calibrate_command(const std::vector<std::string>& args) {
     const std::string dem_scene = resolve(sweep.text("DEM scene"), cl.scene_file);
     if (dem_scene.empty()) throw InputError("Sweep: give either Runs = dir1, dir2, ... or a DEM scene to run");
 #ifdef GRAINFLOW_CALIBRATION_HAS_DEM
-    Scene dem_prm(dem::declare_scene_sections());
-    dem_prm.load(dem_scene, {});
-    const dem::SceneConfig base = dem::parse_scene([&](const std::string& s) { return dem_prm.section(s); });
-    run_dirs = run_sweep(base, sweep_plan(sweep), dir, !cl.flags.count("quiet"));
+    run_dirs = run_sweep(*base, sweep_plan(sweep), dir, !cl.flags.count("quiet"));
     provenance["DEM scene"] = dem_scene;
 #else
     throw InputError("this build has no embedded DEM (dem/api.h): use Sweep/Runs = ...");
@@ -95,6 +108,7 @@ int run_calibrate_command(const std::vector<std::string>& args) {
     }
   }
 
+  outputs.finish();
   if (!cl.flags.count("quiet")) {
     const ParametersFile& p = result.primary();
     std::cout << "calibrated " << p.points.size() << " state(s) from " << runs.size() << " run(s) (" << settings.mode

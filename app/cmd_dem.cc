@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
+#include "app/run_budget.h"
 #include "app/scene.h"
+#include "common/output_set.h"
 #include "dem/api.h"
 
 namespace grainflow::app {
@@ -103,10 +105,13 @@ int run_dem(const std::vector<std::string>& args) {
     if (std::filesystem::exists(alt)) hf = alt.string();
   }
   const std::string dir = cl.output_dir.empty() ? "out/dem" : cl.output_dir;
+  if (!guard_run(estimate_dem(config), scene, cl)) return 0;  // docs/reliability.md, Budgets
   dem::RunOptions opt;
   opt.resume = cl.flags.count("resume") > 0;
   opt.progress = cl.flags.count("no-progress") == 0;
+  OutputSet outputs(dir, opt.resume ? std::vector<std::string>{"*"} : std::vector<std::string>{});
   const auto res = dem::run(config, dir, opt);
+  outputs.finish();
   std::cout << "grainflow dem: " << res.steps << " steps of " << res.particles << " particles, dt = " << res.time_step
             << ", " << res.us_per_particle_step << " us per particle-step; wrote " << dir
             << "/{stress.csv,ages.csv,summary.json}\n";

@@ -4,8 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
+#include "app/run_budget.h"
 #include "app/scene.h"
 #include "common/io.h"
+#include "common/output_set.h"
 #include "fem/couette.h"
 
 namespace grainflow::app {
@@ -30,8 +32,9 @@ int run_flow_command(const std::vector<std::string>& args) {
       fem::parse_couette_settings([&](const std::string& s) { return scene.section(s); });
   settings.output.directory = cl.output_dir.empty() ? "out/flow" : cl.output_dir;
   settings.output.progress = !cl.flags.count("quiet");
+  if (!guard_run(estimate_flow(settings), scene, cl)) return 0;  // docs/reliability.md, Budgets
   const auto model = constitutive::create_model(settings.material.values);
-  make_directories(settings.output.directory);
+  OutputSet outputs(settings.output.directory);  // replaces an earlier run's files as a set
   write_file_atomic(settings.output.directory + "/parameters.prm", scene.used_parameters());
 
   const fem::CouetteResult r = fem::run_couette(settings, *model);
@@ -51,6 +54,7 @@ int run_flow_command(const std::vector<std::string>& args) {
   j["step_cuts"] = r.stats.step_cuts;
   j["run_seconds"] = r.stats.run_seconds;
   write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");
+  outputs.finish();
   std::cout << j.dump(2) << "\n";
   return 0;
 }

@@ -4,8 +4,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
+#include "app/run_budget.h"
 #include "app/scene.h"
 #include "common/io.h"
+#include "common/json_output.h"
+#include "common/output_set.h"
 #include "constitutive/parameters.h"
 #include "constitutive/zhang_rauenzahn.h"
 
@@ -18,8 +21,6 @@ std::vector<SectionSpec> point_sections() {
   return {material_section(), loading_section(), integration_section(),
           {"Output", {{"Interval", "0.01", PatternKind::Double, 1e-300, 1e300, "", "sampling interval [time]"}}}};
 }
-
-double json_number(double v) { return std::isfinite(v) ? v : NAN; }
 
 int run_point_command(const std::vector<std::string>& args) {
   const CommandLine cl = parse_command_line(args);
@@ -56,10 +57,15 @@ int run_point_command(const std::vector<std::string>& args) {
   } catch (const std::exception&) {
   }
   const double interval = scene.section("Output").real("Interval");
+  const double fixed_step = settings.method == "implicit" ? settings.time_step : 0.0;
+  if (!guard_run(estimate_point(path->end_time(), interval, double(path->breakpoints().size()), fixed_step,
+                                model->state_names().size()),
+                 scene, cl))
+    return 0;
   const PointRun run = run_point(*model, *path, initial_state(loading), phi0, settings, interval);
 
   const std::string dir = cl.output_dir.empty() ? "out/point" : cl.output_dir;
-  make_directories(dir);
+  OutputSet outputs(dir);
   {
     std::vector<std::string> cols = {"t", "gamma_dot", "sxx", "syy", "szz", "sxy", "sxz", "syz",
                                      "pressure", "N1", "N2", "gamma_eq"};
@@ -80,8 +86,8 @@ int run_point_command(const std::vector<std::string>& args) {
   j["model"] = model->name();
   j["coefficient_law"] = material.text("Coefficient law");
   j["method"] = settings.method;
-  j["shear_rate"] = protocol.shear_rate;
-  j["switch_time"] = protocol.switch_time;
+  put_number(j, "shear_rate", protocol.shear_rate);
+  put_number(j, "switch_time", protocol.switch_time);
   if (protocol.kind == "rotation") j["rotation_angle"] = protocol.rotation_angle;  // degrees
   if (protocol.kind == "rate_step") j["rate_factor"] = protocol.rate_factor;
   j["steady"] = {{"sxy", json_number(sum.steady_sxy)}, {"syy", json_number(sum.steady_syy)},
@@ -96,6 +102,7 @@ int run_point_command(const std::vector<std::string>& args) {
   j["samples"] = run.samples.size();
   write_file_atomic(dir + "/summary.json", j.dump(2) + "\n");
   write_file_atomic(dir + "/parameters.prm", scene.used_parameters());
+  outputs.finish();
   std::cout << j.dump(2) << "\n";
   return 0;
 }

@@ -17,6 +17,10 @@ struct Command {
 std::map<std::string, Command>& commands();
 bool register_command(Command c);
 
+/// Runs `c`, turning every exception into one message on stderr (common/messages.h) and an
+/// exit code: 2 input error, 3 numerical failure, 4 output could not be written, 1 other.
+int run_reporting_errors(const Command& c, const std::vector<std::string>& args);
+
 }  // namespace grainflow::app
 
 #define GRAINFLOW_COMMAND(NAME, SUMMARY, FN) \

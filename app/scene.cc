@@ -2,9 +2,18 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
+#include <cctype>
+#include <mutex>
+#include <set>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "common/budget.h"
+#include "common/messages.h"
+#include "common/prm_scan.h"
 
 namespace grainflow::app {
 
@@ -62,14 +71,22 @@ std::unique_ptr<dealii::Patterns::PatternBase> make_pattern(const ParameterSpec&
 // (ParameterHandler's messages are long and do not accept "inf").
 void validate(const ParameterSpec& p, const std::string& where, const std::string& value) {
   auto check_range = [&](double v) {
-    if (v < p.lower || v > p.upper)
-      throw InputError(where + " = " + value + " is out of range [" + bound_text(p.lower) + ", " +
-                       bound_text(p.upper) + "]");
+    if (v >= p.lower && v <= p.upper) return;
+    std::string rule;
+    if (p.lower > 0 && p.lower <= 1e-299 && p.upper >= 1e299)
+      rule = "must be > 0";
+    else if (p.upper >= 1e299)
+      rule = "must be >= " + bound_text(p.lower);
+    else if (p.lower <= -1e299)
+      rule = "must be <= " + bound_text(p.upper);
+    else
+      rule = "must be in [" + bound_text(p.lower) + ", " + bound_text(p.upper) + "]";
+    throw InputError(where + " = " + elide(trim(value)) + ": " + rule);
   };
   switch (p.kind) {
     case PatternKind::Double: {
       const double v = parse_real(value, where);
-      if (std::isinf(v) && !p.allow_inf) throw InputError(where + " does not accept inf");
+      if (std::isinf(v) && !p.allow_inf) throw InputError(where + " = " + trim(value) + ": must be finite");
       if (!std::isinf(v)) check_range(v);
       break;
     }
@@ -77,19 +94,19 @@ void validate(const ParameterSpec& p, const std::string& where, const std::strin
       const std::string s = trim(value);
       char* end = nullptr;
       const long v = std::strtol(s.c_str(), &end, 10);
-      if (s.empty() || end != s.c_str() + s.size()) throw InputError(where + ": '" + s + "' is not an integer");
+      if (s.empty() || end != s.c_str() + s.size()) throw InputError(where + " = " + elide(s) + ": not an integer");
       check_range(double(v));
       break;
     }
     case PatternKind::Bool: {
       const std::string s = trim(value);
-      if (s != "true" && s != "false") throw InputError(where + ": '" + s + "' is not true or false");
+      if (s != "true" && s != "false") throw InputError(where + " = " + elide(s) + ": must be true or false");
       break;
     }
     case PatternKind::Selection: {
       bool ok = false;
       for (const auto& c : split_list(p.choices, '|')) ok = ok || c == trim(value);
-      if (!ok) throw InputError(where + ": '" + trim(value) + "' is not one of " + p.choices);
+      if (!ok) throw InputError(where + " = " + elide(trim(value)) + ": must be one of " + p.choices);
       break;
     }
     case PatternKind::DoubleList:
@@ -119,6 +136,8 @@ struct Scene::Impl {
 };
 
 Scene::Scene(std::vector<SectionSpec> specs) : impl_(std::make_unique<Impl>()), specs_(std::move(specs)) {
+  if (std::none_of(specs_.begin(), specs_.end(), [](const SectionSpec& s) { return s.path == "Budget"; }))
+    specs_.push_back(budget_section());
   for (const auto& s : specs_) {
     const auto parts = split_path(s.path);
     for (const auto& p : parts) impl_->prm.enter_subsection(p);
@@ -139,49 +158,159 @@ Scene::Scene(Scene&&) noexcept = default;
 void Scene::load(const std::string& file, const std::vector<std::string>& overrides) {
   std::string text;
   if (!file.empty()) {
-    std::ifstream in(file);
+    std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError("cannot read scene file " + file);
     std::stringstream ss;
     ss << in.rdbuf();
     text = ss.str();
   }
-  try {
-    load_text(text, overrides);
-  } catch (const InputError& e) {
-    throw InputError((file.empty() ? std::string() : file + ": ") + e.what());
-  }
+  load_from(text, file, overrides);
 }
 
 void Scene::load_text(const std::string& prm_text, const std::vector<std::string>& overrides) {
-  if (!trim(prm_text).empty()) {
-    try {
-      impl_->prm.parse_input_from_string(prm_text, "scene", false);
-    } catch (const std::exception& e) {
-      throw InputError(gist(e));
+  load_from(prm_text, "scene", overrides);
+}
+
+namespace {
+
+// Edit distance, for "did you mean" (keys are short).
+std::size_t distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
+      diag = up;
     }
+  }
+  return d[b.size()];
+}
+
+std::string suggestion(const std::string& name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, name.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t dd = distance(name, c);
+    if (dd < best_d) best_d = dd, best = c;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+}  // namespace
+
+const SectionSpec* Scene::find_section(const std::string& path) const {
+  for (const auto& s : specs_)
+    if (s.path == path) return &s;
+  return nullptr;
+}
+
+void Scene::check_and_set(const std::string& section, const std::string& key, const std::string& value,
+                          const std::string& at) {
+  const std::string path = section.empty() ? key : section + "/" + key;
+  const SectionSpec* sec = find_section(section);
+  const ParameterSpec* entry = nullptr;
+  if (sec)
+    for (const auto& e : sec->entries)
+      if (e.name == key) entry = &e;
+  if (!entry) {
+    std::vector<std::string> names;
+    if (sec)
+      for (const auto& e : sec->entries) names.push_back(e.name);
+    throw InputError(at + path + " is not a parameter" +
+                     (sec ? suggestion(key, names) : std::string(" (no section ") + elide(section) + ")"));
+  }
+  try {
+    validate(*entry, path, value);
+  } catch (const InputError& e) {
+    throw InputError(at + e.what());
+  }
+  const auto parts = split_path(section);
+  int entered = 0;
+  try {
+    for (const auto& p : parts) {
+      impl_->prm.enter_subsection(p);
+      ++entered;
+    }
+    impl_->prm.set(key, value);
+  } catch (const std::exception& e) {
+    for (int i = 0; i < entered; ++i) impl_->prm.leave_subsection();
+    throw InputError(at + path + " = " + elide(value) + ": " + elide(gist(e), 200));
+  }
+  for (int i = 0; i < entered; ++i) impl_->prm.leave_subsection();
+}
+
+void Scene::load_from(const std::string& prm_text, const std::string& where,
+                      const std::vector<std::string>& overrides) {
+  locations_.clear();
+  const std::string name = where.empty() ? "scene" : where;
+  const PrmScan scan = scan_prm(prm_text, name);
+  auto at = [&](int line) { return name + ":" + std::to_string(line) + ": "; };
+  std::vector<std::string> known;
+  for (const auto& s : specs_) known.push_back(s.path);
+  for (const auto& sec : scan.sections) {
+    bool ok = false;
+    for (const auto& k : known) ok = ok || k == sec.path || k.compare(0, sec.path.size() + 1, sec.path + "/") == 0;
+    if (!ok)
+      throw InputError(at(sec.line) + "unknown subsection " + elide(sec.path) + suggestion(sec.path, known));
+  }
+  for (const auto& a : scan.assignments) {
+    check_and_set(a.section, a.key, a.value, at(a.line));
+    locations_[a.path()] = name + ":" + std::to_string(a.line);
   }
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos) throw InputError("override '" + o + "' is not of the form Section/Key=value");
+    if (eq == std::string::npos)
+      throw InputError("-s " + elide(o) + ": not of the form Section/Key=value");
     const std::string path = trim(o.substr(0, eq)), value = trim(o.substr(eq + 1));
     auto parts = split_path(path);
-    if (parts.empty()) throw InputError("override '" + o + "' names no key");
+    if (parts.empty()) throw InputError("-s " + elide(o) + ": names no key");
     const std::string key = parts.back();
     parts.pop_back();
-    int entered = 0;
-    try {
-      for (const auto& p : parts) {
-        impl_->prm.enter_subsection(p);
-        ++entered;
-      }
-      impl_->prm.set(key, value);
-    } catch (const std::exception& e) {
-      for (int i = 0; i < entered; ++i) impl_->prm.leave_subsection();
-      throw InputError("override " + path + ": unknown key or invalid value '" + value + "' (" + gist(e) + ")");
-    }
-    for (int i = 0; i < entered; ++i) impl_->prm.leave_subsection();
+    std::string section;
+    for (const auto& p : parts) section += (section.empty() ? "" : "/") + p;
+    check_and_set(section, key, value, "-s ");
+    locations_[path] = "-s " + path;
   }
   finish_loading();
+  remember_locations(locations_);
+}
+
+std::string Scene::locate(const std::string& key_path) const {
+  const auto it = locations_.find(key_path);
+  return it == locations_.end() ? std::string() : it->second;
+}
+
+namespace {
+std::mutex& locations_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, std::string>& last_locations() {
+  static std::map<std::string, std::string> l;
+  return l;
+}
+}  // namespace
+
+void remember_locations(const std::map<std::string, std::string>& locations) {
+  std::lock_guard<std::mutex> lock(locations_mutex());
+  for (const auto& [k, v] : locations) last_locations()[k] = v;
+}
+
+std::string locate_in_message(const std::string& message) {
+  std::lock_guard<std::mutex> lock(locations_mutex());
+  // The earliest (longest at a tie) key path the message names, if it was set in a file.
+  std::size_t best = std::string::npos, best_len = 0;
+  std::string where;
+  for (const auto& [path, loc] : last_locations()) {
+    if (loc.rfind("-s ", 0) == 0) continue;
+    const auto pos = message.find(path);
+    if (pos == std::string::npos) continue;
+    if (pos < best || (pos == best && path.size() > best_len)) best = pos, best_len = path.size(), where = loc;
+  }
+  return where;
 }
 
 void Scene::finish_loading() {
@@ -230,6 +359,10 @@ CommandLine parse_command_line(const std::vector<std::string>& args, const std::
       c.help = true;
     } else if (a == "--print-parameters") {
       c.print_parameters = true;
+    } else if (a == "--yes") {
+      c.yes = true;
+    } else if (a == "--dry-run") {
+      c.dry_run = true;
     } else if (a == "-s" || a == "--set") {
       c.overrides.push_back(next("Section/Key=value"));
     } else if (a == "-o" || a == "--output") {
@@ -242,13 +375,13 @@ CommandLine parse_command_line(const std::vector<std::string>& args, const std::
         if (f == name) known = true;
         if (f == name + "=") known = takes_value = true;
       }
-      if (!known) throw InputError("unknown option " + a);
+      if (!known) throw InputError("unknown option " + elide(a));
       if (takes_value)
         c.flags[name] = eq == std::string::npos ? next("a value") : a.substr(eq + 1);
       else
         c.flags[name] = "true";
     } else if (a.size() > 1 && a[0] == '-') {
-      throw InputError("unknown option " + a);
+      throw InputError("unknown option " + elide(a));
     } else if (c.scene_file.empty() && a.size() > 4 && a.substr(a.size() - 4) == ".prm") {
       c.scene_file = a;
     } else {
@@ -271,6 +404,8 @@ std::string command_help(const std::string& usage, const std::string& descriptio
          "  -s, --set Section/Key=value   override one parameter (repeatable)\n"
          "  -o, --output DIR              output directory\n"
          "  --print-parameters            print every parameter with its default and meaning\n"
+         "  --dry-run                     print the run's estimate (steps, memory, files, time) and stop\n"
+         "  --yes                         run even if the estimate exceeds subsection Budget\n"
          "  -h, --help                    this text\n\n"
          "parameters (defaults):\n" +
          scene.reference();

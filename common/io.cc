@@ -1,46 +1,97 @@
 #include "common/io.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
+#include "common/output_set.h"
 #include "common/parameters.h"
 
 namespace grainflow {
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write " + tmp);
-    out << content;
-    out.flush();
-    if (!out) throw InputError("error while writing " + tmp);
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    const int error = errno;
+    throw OutputError("cannot write " + path_ + ": " + std::strerror(error));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError("cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+AtomicFile::~AtomicFile() { abandon(); }
+
+void AtomicFile::abandon() noexcept {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+}
+
+void AtomicFile::fail(const std::string& action, int error) {
+  abandon();
+  throw OutputError("cannot " + action + " " + path_ + ": " + std::strerror(error));
+}
+
+void AtomicFile::write(const char* data, std::size_t size) {
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": the file is already closed");
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write", errno);
+    }
+    data += n;
+    size -= std::size_t(n);
+  }
+}
+
+void AtomicFile::commit() {
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": the file is already closed");
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(tmp_.c_str());
+    throw OutputError("cannot write " + path_ + ": " + std::strerror(error));
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp_.c_str());
+    throw OutputError("cannot write " + path_ + " (rename of the temporary): " + std::strerror(error));
+  }
+  note_written(path_);
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  AtomicFile f(path);
+  f.write(content);
+  f.commit();
 }
 
 void make_directories(const std::string& dir) {
   if (dir.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create directory " + dir + ": " + ec.message());
+  if (ec) throw OutputError("cannot create directory " + dir + ": " + ec.message());
 }
 
+namespace {
+// Rows are formatted into memory and handed to the file in blocks of this size.
+constexpr std::size_t kCsvBlock = 1 << 20;
+}  // namespace
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, int precision)
-    : path_(path), out_(path + ".tmp", std::ios::trunc), n_columns_(columns.size()) {
-  if (!out_) throw InputError("cannot write " + path + ".tmp");
-  out_ << std::setprecision(precision);
-  for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
-  out_ << '\n';
+    : file_(path), columns_(columns), undefined_ok_(columns.size(), 0), infinite_ok_(columns.size(), 0) {
+  buffer_ << std::setprecision(precision);
+  for (std::size_t i = 0; i < columns.size(); ++i) buffer_ << (i ? "," : "") << columns[i];
+  buffer_ << '\n';
 }
 
 CsvWriter::~CsvWriter() {
@@ -50,27 +101,68 @@ CsvWriter::~CsvWriter() {
   }
 }
 
-void CsvWriter::row(const std::vector<double>& values) {
-  for (std::size_t i = 0; i < values.size(); ++i) out_ << (i ? "," : "") << values[i];
-  out_ << '\n';
+std::size_t CsvWriter::column_index(const std::string& column) const {
+  for (std::size_t i = 0; i < columns_.size(); ++i)
+    if (columns_[i] == column) return i;
+  throw std::logic_error("CsvWriter " + file_.path() + ": no column " + column);
 }
 
-void CsvWriter::flush() { out_.flush(); }
+void CsvWriter::allow_undefined(const std::string& column) { undefined_ok_[column_index(column)] = 1; }
+void CsvWriter::allow_infinite(const std::string& column) { infinite_ok_[column_index(column)] = 1; }
+
+void CsvWriter::refuse(std::size_t row, std::size_t column, double value, const std::vector<double>& values) {
+  std::ostringstream m;
+  m << "refusing to write " << file_.path() << ": column " << (column < columns_.size() ? columns_[column] : "?")
+    << " is " << value << " in data row " << row + 1;
+  if (!columns_.empty() && (columns_[0] == "t" || columns_[0] == "time") && column > 0 && !values.empty())
+    m << " (t = " << values[0] << ")";
+  closed_ = true;
+  file_.abandon();
+  throw OutputError(m.str());
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  if (closed_) throw OutputError("cannot write " + file_.path() + ": the file is already closed");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    const bool nan = std::isnan(v), inf = std::isinf(v);
+    if (nan && !(i < undefined_ok_.size() && undefined_ok_[i])) refuse(rows_, i, v, values);
+    if (inf && !(i < infinite_ok_.size() && infinite_ok_[i])) refuse(rows_, i, v, values);
+    if (i) buffer_ << ',';
+    if (nan) continue;  // undefined: empty cell
+    if (inf)
+      buffer_ << (v > 0 ? "inf" : "-inf");
+    else
+      buffer_ << v;
+  }
+  buffer_ << '\n';
+  ++rows_;
+  if (std::size_t(buffer_.tellp()) >= kCsvBlock) flush();
+}
+
+void CsvWriter::flush() {
+  if (closed_) return;
+  const std::string s = buffer_.str();
+  buffer_.str(std::string());
+  try {
+    file_.write(s);
+  } catch (...) {
+    closed_ = true;
+    throw;
+  }
+}
 
 void CsvWriter::close() {
   if (closed_) return;
+  flush();
   closed_ = true;
-  out_.close();
-  std::error_code ec;
-  std::filesystem::rename(path_ + ".tmp", path_, ec);
-  if (ec) throw InputError("cannot rename " + path_ + ".tmp: " + ec.message());
+  file_.commit();
 }
 
 double wall_seconds() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
-
 Progress::Progress(std::string label, double total, bool enabled)
     : label_(std::move(label)),
       total_(total),

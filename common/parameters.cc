@@ -1,5 +1,7 @@
 #include "common/parameters.h"
 
+#include "common/messages.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -33,12 +35,13 @@ double parse_real(const std::string& raw, const std::string& what) {
   const std::string s = trim(raw);
   if (s == "inf" || s == "+inf" || s == "infinity") return std::numeric_limits<double>::infinity();
   if (s == "-inf") return -std::numeric_limits<double>::infinity();
-  if (s.empty()) throw InputError(what + ": expected a number, got an empty value");
+  if (s.empty()) throw InputError(what + " is empty: expected a number");
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || std::isnan(v))
-    throw InputError(what + ": '" + s + "' is not a valid number");
+  const bool range = errno == ERANGE;
+  if (end != s.c_str() + s.size() || range || std::isnan(v))
+    throw InputError(what + " = " + elide(s) + (range ? ": out of the range of a double" : ": not a number"));
   return v;
 }
 
@@ -59,7 +62,7 @@ long ParameterValues::integer(const std::string& key) const {
   char* end = nullptr;
   const long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || end != s.c_str() + s.size())
-    throw InputError(where(key) + ": '" + s + "' is not an integer");
+    throw InputError(where(key) + " = " + elide(s) + ": not an integer");
   return v;
 }
 
@@ -67,7 +70,7 @@ bool ParameterValues::boolean(const std::string& key) const {
   const std::string s = trim(text(key));
   if (s == "true" || s == "yes" || s == "1") return true;
   if (s == "false" || s == "no" || s == "0") return false;
-  throw InputError(where(key) + ": '" + s + "' is not true or false");
+  throw InputError(where(key) + " = " + elide(s) + ": must be true or false");
 }
 
 std::vector<double> ParameterValues::reals(const std::string& key) const {

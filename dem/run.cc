@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/io.h"
+#include "common/json_output.h"
 #include "common/run_format.h"
 #include "dem/api.h"
 #include "dem/measure/block_average.h"
@@ -22,11 +23,8 @@ namespace {
 
 using nlohmann::json;
 
-json finite_or_string(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return "nan";
-  return v > 0 ? "inf" : "-inf";
-}
+// Non-finite values (K* at rest, unbounded tau_f) in the standard form (common/json_output.h).
+json finite_or_string(double v) { return json_number(v); }
 
 void write_stress(const Simulation& sim, const std::string& dir) {
   CsvWriter csv(dir + "/" + run_format::kStressFile, sim.columns(), 15);
@@ -38,6 +36,7 @@ void write_ages(const Simulation& sim, const std::string& dir) {
   const auto& live = sim.live_ages();
   const auto& ended = sim.lifetimes();
   CsvWriter csv(dir + "/" + run_format::kAgesFile, run_format::ages_columns(), 15);
+  csv.allow_infinite("age_hi");  // the overflow bin has no upper edge
   const auto& e = live.edges();
   const double nl = live.total(), ne = ended.total();
   for (std::size_t b = 0; b < e.size(); ++b) {
@@ -51,14 +50,9 @@ void write_ages(const Simulation& sim, const std::string& dir) {
 }
 
 void write_checkpoint(const Simulation& sim, const std::string& dir) {
-  const std::string path = dir + "/checkpoint.bin", tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError("cannot write " + tmp);
-    sim.save(out);
-    if (!out) throw InputError("error while writing " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  std::ostringstream out(std::ios::binary);  // checked, atomic write (common/io.h)
+  sim.save(out);
+  write_file_atomic(dir + "/checkpoint.bin", out.str());
 }
 
 std::string make_summary(const Simulation& sim, const RunResult& perf) {
@@ -88,7 +82,7 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
   j["box"] = {sim.box().L.x(), sim.box().L.y(), sim.box().L.z()};
   j["time_step"] = sim.dt();
   j["contact_time"] = sim.contact_time();
-  j["tau_f"] = finite_or_string(sim.law().tau_f());
+  put_number(j, "tau_f", sim.law().tau_f());
   j["statistics"] = sc.run.statistics;
 
   // Steady averages over the window, block averaging.

@@ -14,3 +14,23 @@ foreach(module constitutive dem calibration fem app)
                          PROPERTIES LABELS ${module})
   endif()
 endforeach()
+
+# Scene fuzzing (tests/fuzz/fuzz.py, docs/reliability.md): a short fixed-seed run; the long
+# run is scripts/fuzz_long.sh.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME fuzz_short
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.py --binary $<TARGET_FILE:grainflow>
+                   --seed 1 --count 40 --timeout 20 --jobs 2)
+  set_tests_properties(fuzz_short PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()
+
+# The installed tree: find_package(grainflow) from an external project that calls the point
+# driver. -DGRAINFLOW_TEST_INSTALL=OFF leaves it out (it configures and builds a project).
+option(GRAINFLOW_TEST_INSTALL "test cmake --install and find_package(grainflow)" ON)
+if(GRAINFLOW_TEST_INSTALL)
+  add_test(NAME install_find_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK=${PROJECT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
+  set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)
+endif()

@@ -23,7 +23,11 @@ PointRun run_point(const Model& model, const LoadingPath& path, InitialState ini
     y = model.steady_state(L_prev, phi0);
   }
   auto integrator = create_integrator(settings, model, path);
-  run.samples.reserve(std::size_t(path.end_time() / output_interval) + 8);
+  // Reserve what is expected, at most 65536 samples: the vector grows with what is written
+  // (Output/Interval = 1e-12 must not reserve 1e13 samples; the run's budget is checked
+  // before, docs/reliability.md).
+  const double expected_samples = path.end_time() / output_interval + 8;
+  run.samples.reserve(expected_samples < 65536 ? std::size_t(expected_samples) : 65536);
   auto sample = [&](double t, const Mat3& L) { run.samples.push_back({t, L, model.stress(y, L), y}); };
 
   sample(0.0, L_prev);

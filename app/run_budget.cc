@@ -1,0 +1,117 @@
+#include "app/run_budget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "calibration/sweep.h"
+#include "dem/api.h"
+#include "dem/scene.h"
+#include "fem/couette.h"
+
+namespace grainflow::app {
+
+namespace {
+
+// Measured speeds of a Release build on the 2-core reference machine (docs/reliability.md,
+// "Budgets"), rounded up: estimates should err on the long side.
+constexpr double kPointSecondsPerSample = 2e-6;     // one output row (cvode/exact between rows)
+constexpr double kPointSecondsPerStep = 2e-6;       // one step of a fixed-step integrator
+constexpr double kDemSecondsPerParticleStep = 4e-7; // docs/dem.md: 0.28 us wall at N = 864
+constexpr double kFlowSecondsPerCellStep = 2e-5;    // one time step per cell (Newton, SDIRK2 stress)
+
+// Bytes held per stored row and per object (measured sizes of the structures, rounded up).
+constexpr double kPointBytesPerSample = 200;        // t, L, sigma, state header
+constexpr double kDemBytesPerParticle = 2000;       // state, neighbour list, contacts, cells
+constexpr double kDemColumns = 40;                  // stress.csv columns with every statistic
+constexpr double kFlowBytesPerWallRow = 120;        // fem/couette.h WallSample
+constexpr double kFlowBytesPerDof = 2000;           // matrices, quadrature-point stresses
+
+std::string g3(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+RunEstimate estimate_point(double end_time, double interval, double breaks, double fixed_step, std::size_t state_size) {
+  RunEstimate e;
+  const double samples = end_time / interval + 2 * breaks + 2;
+  const double steps = fixed_step > 0 ? std::max(samples, end_time / fixed_step + breaks) : samples;
+  e.steps = steps;
+  // Samples in memory, the event list (time and flag), and one CSV block.
+  e.memory_bytes = samples * (kPointBytesPerSample + 8.0 * double(state_size) + 16) + (1 << 20);
+  e.output_files = 3;
+  e.seconds = samples * kPointSecondsPerSample + steps * kPointSecondsPerStep;
+  e.basis = g3(samples) + " output rows" + (fixed_step > 0 ? ", step " + g3(fixed_step) : "");
+  return e;
+}
+
+RunEstimate estimate_dem(const dem::SceneConfig& s) {
+  RunEstimate e;
+  const double n = double(s.particles.number);
+  const double dt = dem::time_step(s);
+  double steps = s.shear.end_time / dt;
+  if (s.preparation.protocol != "lattice") {
+    const double tc = dem::shortest_contact_time(s);
+    steps += (s.preparation.mixing_time + s.preparation.compression_time + s.preparation.relaxation_time) * tc / dt;
+  }
+  const double rows = s.shear.end_time / s.run.sample_interval + 1;
+  e.steps = steps;
+  e.memory_bytes = n * kDemBytesPerParticle + rows * kDemColumns * 8;
+  e.output_files = 5;  // stress.csv, ages.csv, summary.json, checkpoint.bin, parameters
+  e.seconds = steps * n * kDemSecondsPerParticleStep;
+  e.basis = g3(n) + " particles, dt = " + g3(dt);
+  return e;
+}
+
+RunEstimate estimate_flow(const fem::CouetteSettings& s) {
+  RunEstimate e;
+  const auto& d = s.discretization;
+  double cells = d.cells;
+  if (d.refinement == fem::Refinement::adaptive) cells *= std::pow(1.6, d.adaptive_cycles);
+  const double dofs = cells * d.degree + 1;
+  // Steps: the fixed step, plus the halved steps after each jump of the wall speed.
+  const double steps = s.boundary.end_time / d.time_step + 2.0 * (d.switch_substeps + 1);
+  const double interval = s.output.interval;
+  const double rows = interval > 0 ? s.boundary.end_time / interval + 1 : steps;
+  const double frames = interval > 0 && s.output.vtu ? s.boundary.end_time / interval + 1 : 0;
+  e.steps = steps;
+  e.memory_bytes = rows * kFlowBytesPerWallRow + dofs * kFlowBytesPerDof +
+                   double(s.output.profiles_at.size()) * dofs * 2 * 7 * 8;
+  e.output_files = 5 + frames;
+  e.seconds = steps * cells * d.degree * kFlowSecondsPerCellStep;
+  e.basis = g3(cells) + " cells of degree " + std::to_string(d.degree) + ", dt = " + g3(d.time_step);
+  return e;
+}
+
+RunEstimate estimate_sweep(const dem::SceneConfig& base, const calibration::SweepPlan& plan) {
+  RunEstimate total;
+  const double runs = double(std::max<std::size_t>(1, plan.volume_fractions.size())) *
+                      double(std::max<std::size_t>(1, plan.shear_rates.size())) *
+                      double(std::max<std::size_t>(1, plan.protocols.size())) * double(std::max(1, plan.seeds));
+  dem::SceneConfig one = base;
+  if (plan.end_time > 0) one.shear.end_time = plan.end_time;
+  if (!plan.shear_rates.empty()) one.shear.shear_rate = *std::min_element(plan.shear_rates.begin(), plan.shear_rates.end());
+  const RunEstimate e = estimate_dem(one);
+  const double jobs = std::max(1, plan.jobs);
+  total.steps = e.steps * runs;
+  total.memory_bytes = e.memory_bytes * std::min(jobs, runs);
+  total.output_files = e.output_files * runs + 20;
+  total.seconds = e.seconds * runs / std::min(jobs, runs);
+  total.basis = g3(runs) + " DEM runs of " + e.basis;
+  return total;
+}
+
+bool guard_run(const RunEstimate& estimate, const Scene& scene, const CommandLine& cl) {
+  const BudgetLimits limits = budget_limits(scene.section("Budget"));
+  const bool go = check_budget(estimate, limits, cl.yes, cl.dry_run, std::cout);
+  if (go && cl.yes && !exceeded(estimate, limits).empty())
+    std::cerr << "over the budget (--yes): " << exceeded(estimate, limits) << "\nestimate: " << describe(estimate) << "\n";
+  return go;
+}
+
+}  // namespace grainflow::app
