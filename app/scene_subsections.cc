@@ -84,4 +84,14 @@ std::vector<std::string> moved_key_homes(const std::vector<SectionSpec>& specs, 
   return homes;
 }
 
+std::vector<std::string> moved_keys(const std::vector<SectionSpec>& specs, const std::string& section) {
+  std::vector<std::string> keys;
+  for (const auto& parent : specs)
+    if (parent.path == section)
+      for (const auto& sub : specs)
+        if (is_choice_subsection(parent, sub.path))
+          for (const auto& e : sub.entries) keys.push_back(e.name);
+  return keys;
+}
+
 }  // namespace grainflow::app

@@ -32,4 +32,8 @@ void merge_selected_subsections(const std::vector<SectionSpec>& specs, std::map<
 std::vector<std::string> moved_key_homes(const std::vector<SectionSpec>& specs, const std::string& section,
                                          const std::string& key);
 
+/// The keys of the subsections of `section` named after a choice (candidates for "did you
+/// mean" of a misspelt flat key).
+std::vector<std::string> moved_keys(const std::vector<SectionSpec>& specs, const std::string& section);
+
 }  // namespace grainflow::app
