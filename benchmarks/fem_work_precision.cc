@@ -12,7 +12,7 @@
 // Richardson (second order: |ref - ref(2 dt)| / 3), its space error by the change from 64
 // cells; both are printed.
 //
-// Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick]
+// Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick | --newton]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,9 +32,10 @@ namespace {
 struct Run {
   std::vector<double> t, s;
   double seconds = 0;
+  long newton_iterations = 0, stress_updates = 0;
 };
 
-Run run(const Overrides& o) {
+Run run(const Overrides& o, bool difference_tangent = false) {
   std::map<std::string, ParameterValues> sec;
   for (const auto& spec : fem::couette_sections()) {
     ParameterValues v(spec.path);
@@ -43,12 +44,15 @@ Run run(const Overrides& o) {
   }
   for (const auto& [k, v] : o) sec[k.substr(0, k.find('/'))].set(k.substr(k.find('/') + 1), v);
   auto settings = fem::parse_couette_settings_from(sec["Geometry"], sec["Boundary"], sec["Material"],
-                                                   sec["Discretization"], sec["Output"]);
+                                                   sec["Discretization"], sec["Integration"], sec["Output"]);
   settings.output.progress = false;
+  settings.discretization.difference_tangent = difference_tangent;
   const auto model = constitutive::create_model(sec["Material"]);
   const auto r = fem::run_couette(settings, *model);
   Run out;
   out.seconds = r.stats.run_seconds;
+  out.newton_iterations = r.stats.newton_iterations;
+  out.stress_updates = r.stats.stress_updates;
   for (const auto& w : r.wall)
     if (w.t > 0 && std::abs(w.t / 0.125 - std::round(w.t / 0.125)) < 1e-9) {
       out.t.push_back(w.t);
@@ -89,10 +93,34 @@ double time_at(const std::vector<Point>& ladder, double target) {
   return NAN;
 }
 
+// The Newton matrix: the consistent tangent the integration step returns with the stress
+// against one extra stress update per point (the one-sided difference in gamma_dot), on one
+// rung of the reduced ladder, alternating, medians of the repeats.
+void newton_matrix_line(const std::string& type, const Overrides& o, int repeats) {
+  std::vector<double> ta, td;
+  Run a, d;
+  for (int k = 0; k < repeats; ++k) {
+    a = run(o);
+    d = run(o, true);
+    ta.push_back(a.seconds);
+    td.push_back(d.seconds);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("%s Newton matrix (Q2, 20 graded, dt 0.005, median of %d): analytic tangent %.3f s, %ld Newton "
+              "iterations, %ld stress updates; one extra update %.3f s, %ld iterations, %ld updates; ratio %.2f; "
+              "wall stresses differ by %.1e\n",
+              type.c_str(), repeats, median(ta), a.newton_iterations, a.stress_updates, median(td), d.newton_iterations,
+              d.stress_updates, median(td) / median(ta), error(a, d));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
   const Overrides material = {{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"},
                               {"Material/c2", "2"}, {"Material/c3", "0.1"}, {"Material/c4", "0.2"},
                               {"Material/tau_p", "1"}, {"Material/tau_f", "inf"}, {"Material/Density", "1"},
@@ -111,6 +139,10 @@ int main(int argc, char** argv) {
       o["Discretization/Time step"] = num(dt);
       return o;
     };
+    if (newton_only) {
+      newton_matrix_line(type, reduced(0.005, 20), 7);
+      continue;
+    }
     const std::vector<double> dts = quick ? std::vector<double>{0.04, 0.02, 0.01}
                                           : std::vector<double>{0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125};
     const double dt_ref = dts.back() / 4;
@@ -144,6 +176,7 @@ int main(int argc, char** argv) {
       std::printf("at relative error %.0e: reduced %.3f s, plain %.3f s, ratio plain/reduced %.1f\n", target, tr, tp,
                   tp / tr);
     }
+    newton_matrix_line(type, reduced(0.005, 20), quick ? 3 : 7);
   }
   return 0;
 }

@@ -17,6 +17,12 @@ State Model::rest_state(double phi) const {
   return y;
 }
 
+Mat3 Model::steady_shear_stress(double gamma_dot, double phi) const {
+  if (gamma_dot == 0) return Mat3::Zero();
+  const Mat3 L = simple_shear(gamma_dot);
+  return stress(steady_state(L, phi), L);
+}
+
 void Model::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
   const int n = state_size();
   J.resize(n, n);

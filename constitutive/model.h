@@ -51,6 +51,13 @@ class Model {
   /// The state just after a jump of the velocity gradient from L_before to L_after.
   virtual void jump(State& y, const Mat3& L_before, const Mat3& L_after) const = 0;
 
+  /// Steady Cauchy stress in simple shear u_x = gamma_dot y at volume fraction phi (the flow
+  /// curve; zero at gamma_dot = 0). The default is stress(steady_state) under that shear.
+  virtual Mat3 steady_shear_stress(double gamma_dot, double phi) const;
+  /// Shear rate where the flow curve has a kink (a coefficient law's gamma_min floor), 0 if
+  /// none: quadratures of the flow curve split there.
+  virtual double flow_curve_kink_rate() const { return 0.0; }
+
   /// If dy/dt = A y + b with A, b independent of y for this L (and Ldot), fill them and return
   /// true: the `exact` integrator then needs no iteration.
   virtual bool affine_rate(double phi, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& A,

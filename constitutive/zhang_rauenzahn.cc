@@ -1,6 +1,7 @@
 #include "constitutive/zhang_rauenzahn.h"
 
 #include "constitutive/jaumann.h"
+#include "constitutive/steady_shear.h"
 
 namespace grainflow::constitutive {
 
@@ -83,6 +84,11 @@ State ZhangRauenzahn::steady_state(const Mat3& L, double phi) const {
   State y = rest_state(phi);
   y.head<6>() = A6.fullPivLu().solve(-to_voigt(production(phi, k, c, Mat3::Zero())));
   return y;
+}
+
+Mat3 ZhangRauenzahn::steady_shear_stress(double gamma_dot, double phi) const {
+  if (gamma_dot == 0) return Mat3::Zero();
+  return constitutive::steady_shear_stress(law_->evaluate(phi, std::abs(gamma_dot)), gamma_dot).tensor();
 }
 
 void ZhangRauenzahn::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {

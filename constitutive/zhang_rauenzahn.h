@@ -22,6 +22,9 @@ class ZhangRauenzahn final : public Model {
   void rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const override;
   void rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const override;
   void jump(State& y, const Mat3& L_before, const Mat3& L_after) const override;
+  /// The closed form of constitutive/steady_shear.h.
+  Mat3 steady_shear_stress(double gamma_dot, double phi) const override;
+  double flow_curve_kink_rate() const override { return law_->gamma_min(); }
   bool affine_rate(double phi, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& A,
                    Eigen::VectorXd& b) const override;
 

@@ -118,6 +118,7 @@ void CouetteSolver::setup_system() {
   qp_.g_trial.assign(np, 0.0);
   qp_.sigma.assign(np, Mat3::Zero());
   qp_.sigma_trial.assign(np, Mat3::Zero());
+  dsdg_.assign(np, 0.0);
   stats_.cells = int(triangulation_.n_active_cells());
   stats_.dofs = int(n);
 }
@@ -211,7 +212,8 @@ double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficien
       point_values(qp_, u_, p, u, g);
       point_values(qp_, history_, p, hist, dummy);
       qp_.g_trial[p] = g;
-      update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p]);
+      update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p],
+                   settings_.discretization.difference_tangent ? nullptr : &dsdg_[p]);
       const double s = qp_.sigma_trial[p](0, 1);
       const double ut = bdf.a0 * u + hist;
       const double f = mms_.body_force ? mms_.body_force(qp_.x[p], t1) : 0.0;
@@ -237,24 +239,30 @@ double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficien
   return norm;
 }
 
-// The stress update at point p to shear rate g over h (NumericalError names the point).
-void CouetteSolver::update_point(std::size_t p, double g, double h, constitutive::State& y, Mat3& sigma) {
-  try {
-    auto r = constitutive::update_stress(model_, qp_.y[p], simple_shear(qp_.g[p]), simple_shear(g), h, false);
-    y = std::move(r.y);
-    sigma = r.sigma;
-  } catch (const NumericalError& e) {
+// The integration step at point p to shear rate g over h, L linear in time over the step
+// (NumericalError names the point).
+void CouetteSolver::update_point(std::size_t p, double g, double h, constitutive::State& y, Mat3& sigma, double* dsdg) {
+  constitutive::Tangent tangent;
+  tangent.columns = constitutive::Tangent::shear_xy;
+  y = qp_.y[p];
+  const Mat3 L1 = simple_shear(g);
+  const auto r = constitutive::update_stress(*integrator_, model_, y, simple_shear(qp_.g[p]), L1, h,
+                                             dsdg ? &tangent : nullptr);
+  if (!r.ok) {
     std::ostringstream m;
-    m << e.what() << " (stress update at x = " << qp_.x[p] << ")";
+    m << r.message << " (stress update at x = " << qp_.x[p] << ")";
     throw NumericalError(m.str());
   }
+  sigma = model_.stress(y, L1);
+  if (dsdg) *dsdg = tangent.dsigma_dL(3, 1);  // Voigt xy row, L_xy column
   ++stats_.stress_updates;
 }
 
 // Jacobian of the residual: rho a0 M + integral (d s / d gamma_dot) gamma_dot(phi_i) gamma_dot(phi_j) w dx.
-// Only d sigma_xy / d L_xy of the consistent tangent enters; it is taken as a one-sided
-// difference of the stress update in gamma_dot (one extra update per point, instead of the
-// nine columns of the full tangent), accurate to ~1e-7 relative: Newton stays fast.
+// Only d sigma_xy / d L_xy of the consistent tangent enters: the column the integration step
+// returned with the trial stress. The baseline (difference_tangent) takes it as a one-sided
+// difference of the stress update in gamma_dot instead (one extra update per point, accurate
+// to ~1e-7 relative).
 void CouetteSolver::assemble_matrix(double h, const BdfCoefficients& bdf) {
   const double rho = settings_.material.density;
   const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
@@ -269,10 +277,13 @@ void CouetteSolver::assemble_matrix(double h, const BdfCoefficients& bdf) {
     for (unsigned int i = 0; i < nd; ++i) local[i] = qp_.dofs[c * nd + i];
     for (unsigned int q = 0; q < nq; ++q) {
       const std::size_t p = c * nq + q;
-      const double g = qp_.g_trial[p];
-      const double dg = 1e-7 * std::max({std::abs(g), std::abs(qp_.g[p]), gamma_scale_});
-      update_point(p, g + dg, h, y, sigma);
-      const double dsdg = (sigma(0, 1) - qp_.sigma_trial[p](0, 1)) / dg;
+      double dsdg = dsdg_[p];
+      if (settings_.discretization.difference_tangent) {
+        const double g = qp_.g_trial[p];
+        const double dg = 1e-7 * std::max({std::abs(g), std::abs(qp_.g[p]), gamma_scale_});
+        update_point(p, g + dg, h, y, sigma);
+        dsdg = (sigma(0, 1) - qp_.sigma_trial[p](0, 1)) / dg;
+      }
       const double wj = qp_.wJxW[p], k = qp_.k[p];
       const double* phi = &qp_.phi[p * nd];
       const double* dphi = &qp_.dphi[p * nd];
@@ -443,6 +454,16 @@ CouetteResult CouetteSolver::run() {
   set_initial_state();
   gamma_scale_ = std::max(std::abs(settings_.boundary.wall_speed) / (settings_.geometry.upper() - settings_.geometry.lower()),
                           1e-10);
+  {
+    // Absolute tolerances of cvode scale with the steady stress at the nominal shear rate.
+    constitutive::IntegrationSettings integration = settings_.integration;
+    try {
+      const double s = model_.steady_shear_stress(gamma_scale_, settings_.material.volume_fraction).norm();
+      if (s > 0 && std::isfinite(s)) integration.stress_scale = s;
+    } catch (const std::exception&) {  // no steady state (e.g. tau infinite): scale 1
+    }
+    integrator_ = constitutive::create_integrator(integration);
+  }
 
   const auto& b = settings_.boundary;
   const auto& out = settings_.output;

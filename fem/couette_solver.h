@@ -23,6 +23,7 @@
 
 #include <memory>
 
+#include "constitutive/integrators/integrator.h"
 #include "fem/common/quadrature_history.h"
 #include "fem/common/time_stepping.h"
 #include "fem/couette.h"
@@ -66,7 +67,10 @@ class CouetteSolver {
   double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale);
   /// Newton matrix at the trial state of the last assemble_residual.
   void assemble_matrix(double h, const BdfCoefficients& bdf);
-  void update_point(std::size_t p, double g, double h, constitutive::State& y, constitutive::Mat3& sigma);
+  /// The integration step at point p to shear rate g over h; with dsdg, d sigma_xy / d gamma_dot
+  /// from the consistent tangent. Throws NumericalError naming the point where it fails.
+  void update_point(std::size_t p, double g, double h, constitutive::State& y, constitutive::Mat3& sigma,
+                    double* dsdg = nullptr);
   void solve();
   void accept(double t, double h);
   void initial_reactions();
@@ -82,6 +86,8 @@ class CouetteSolver {
   dealii::Vector<double> u_, u_n_, u_nm1_, history_, residual_, du_;
   unsigned int lower_dof_ = 0, upper_dof_ = 0;
   QuadratureHistory qp_;
+  std::unique_ptr<constitutive::Integrator> integrator_;
+  std::vector<double> dsdg_;  // d sigma_xy / d gamma_dot at the trial state (the Newton matrix)
   double h_prev_ = 0;
   double gamma_scale_ = 1e-300;  // typical shear rate (difference step of the tangent)
   bool have_history_ = false;

@@ -13,22 +13,25 @@ class AutoIntegrator final : public Integrator {
       : exact_(IntegratorRegistry::instance().create("exact", v)),
         implicit_(IntegratorRegistry::instance().create("cvode", v)) {}
   std::string name() const override { return "auto"; }
-  void advance(const Model& model, State& y, double t0, double t1, const LoadingPath& path) override {
+  void reset() override {
+    exact_->reset();
+    implicit_->reset();
+  }
+
+ protected:
+  void step(const Model& model, State& y, double t0, double t1, const LoadingPath& path, Tangent* tangent) override {
     Eigen::MatrixXd A;
     Eigen::VectorXd b;
     const double mid = 0.5 * (t0 + t1);
     Integrator& use = model.affine_rate(y[Model::kPhi], path.L(mid), path.Ldot(mid), A, b) ? *exact_ : *implicit_;
-    use.advance(model, y, t0, t1, path);
+    const StepOutcome r = use.integrate(model, y, t0, t1, path, tangent);
+    if (!r.ok) throw NumericalError(r.message);
     const auto& e = exact_->stats();
     const auto& i = implicit_->stats();
     stats_.steps = e.steps + i.steps;
     stats_.rate_evaluations = e.rate_evaluations + i.rate_evaluations;
     stats_.jacobian_evaluations = e.jacobian_evaluations + i.jacobian_evaluations;
     stats_.factorizations = e.factorizations + i.factorizations;
-  }
-  void reset() override {
-    exact_->reset();
-    implicit_->reset();
   }
 
  private:

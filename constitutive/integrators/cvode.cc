@@ -79,7 +79,18 @@ class CvodeIntegrator final : public Integrator {
   std::string name() const override { return "cvode"; }
   void reset() override { started_ = false; }
 
-  void advance(const Model& model, State& y, double t0, double t1, const LoadingPath& path) override {
+ protected:
+  // The tangent: central differences of whole CVODE runs. Their error is the run's error
+  // (~Tolerance) over the increment plus the increment squared, so the increment is
+  // Tolerance^(1/3) relative (tangent error ~Tolerance^(2/3); Newton then converges linearly
+  // at that rate, which only costs iterations, never accuracy).
+  void step(const Model& model, State& y, double t0, double t1, const LoadingPath& path, Tangent* tangent) override {
+    if (tangent) tangent_by_differences(model, y, t0, t1, path, std::cbrt(tol_), *tangent);
+    run(model, y, t0, t1, path);
+  }
+
+ private:
+  void run(const Model& model, State& y, double t0, double t1, const LoadingPath& path) {
     if (t1 <= t0) return;
     const int n = model.state_size();
     data_.model = &model;
@@ -88,8 +99,10 @@ class CvodeIntegrator final : public Integrator {
     data_.t1 = t1;
     // CVODE's history is valid only on one smooth piece at constant... restart whenever the
     // caller does not continue the last call or the velocity gradient description changes.
+    // The caller continues the last call only if it hands back the state that call returned
+    // (a finite-element solver integrates many points from the same time).
     const bool continues = started_ && t0 == last_t_ && n == n_ && path.constant_on(t0, t1) == last_constant_ &&
-                           (!last_constant_ || path.L(0.5 * (t0 + t1)) == last_L_);
+                           (!last_constant_ || path.L(0.5 * (t0 + t1)) == last_L_) && y == last_y_;
     if (!continues) start(y, t0, n);
     last_constant_ = path.constant_on(t0, t1);
     last_L_ = path.L(0.5 * (t0 + t1));
@@ -102,6 +115,7 @@ class CvodeIntegrator final : public Integrator {
       throw NumericalError(msg.str());
     }
     y = Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_), n);
+    last_y_ = y;
     last_t_ = t1;
     long nst = 0, nfe = 0, nje = 0, nlu = 0;
     CVodeGetNumSteps(mem_, &nst);
@@ -114,7 +128,6 @@ class CvodeIntegrator final : public Integrator {
     stats_.factorizations = base_.factorizations + nlu;
   }
 
- private:
   void start(const State& y, double t0, int n) {
     base_ = stats_;
     release();
@@ -157,6 +170,7 @@ class CvodeIntegrator final : public Integrator {
   CvodeUserData data_{};
   bool started_ = false, last_constant_ = false;
   Mat3 last_L_ = Mat3::Zero();
+  State last_y_;
   double last_t_ = 0;
   int n_ = 0;
   IntegratorStats base_;

@@ -15,7 +15,19 @@ class ExactIntegrator final : public Integrator {
   explicit ExactIntegrator(const ParameterValues& v) : dt_(v.real("Time step")) {}
   std::string name() const override { return "exact"; }
 
-  void advance(const Model& model, State& y, double t0, double t1, const LoadingPath& path) override {
+ protected:
+  // The tangent: central differences of this step, which is a smooth function of L(t1) (a
+  // matrix exponential or a fixed number of Magnus steps); increment 1e-6 relative, so
+  // truncation and rounding are both ~1e-10 relative.
+  void step(const Model& model, State& y, double t0, double t1, const LoadingPath& path, Tangent* tangent) override {
+    if (tangent) {
+      tangent_by_differences(model, y, t0, t1, path, 1e-6, *tangent);
+    }
+    advance_exactly(model, y, t0, t1, path);
+  }
+
+ private:
+  void advance_exactly(const Model& model, State& y, double t0, double t1, const LoadingPath& path) {
     const double h = t1 - t0;
     if (h <= 0) return;
     const int n = model.state_size();
@@ -63,7 +75,6 @@ class ExactIntegrator final : public Integrator {
       magnus<Eigen::Dynamic>(model, y, t0, h / steps, steps, path);
   }
 
- private:
   template <int N>
   void magnus(const Model& model, State& y, double t0, double k, int steps, const LoadingPath& path) {
     using Mat = Eigen::Matrix<double, N, N>;

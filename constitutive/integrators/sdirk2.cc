@@ -34,7 +34,7 @@ void solve_stage(const Model& model, const State& base, double gh, const Mat3& L
       out.Y += dY;
       if (!dY.allFinite()) break;
       if (dY.norm() <= 1e-12 * (1.0 + out.Y.norm())) {
-        // The tangent of update_stress needs J and its LU at the converged stage value; the
+        // The consistent tangent needs J and its LU at the converged stage value; the
         // simplified Newton iteration above kept those of the first iterate.
         if (jacobian_at_solution) {
           model.rate_jacobian(out.Y, L, Ldot, out.J);

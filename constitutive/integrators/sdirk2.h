@@ -1,6 +1,6 @@
 // Alexander's two-stage SDIRK scheme (gamma = 1 - 1/sqrt 2): second order, L-stable and
 // stiffly accurate, so tau -> 0 gives the viscous limit instead of the oscillation a
-// trapezoidal rule would leave. Shared by the `implicit` integrator and update_stress.
+// trapezoidal rule would leave. Used by the `implicit` integrator (steps and consistent tangent).
 #pragma once
 
 #include <Eigen/Dense>

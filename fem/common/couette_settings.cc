@@ -1,5 +1,7 @@
 #include "fem/common/couette_settings.h"
 
+#include <limits>
+
 #include "constitutive/parameters.h"
 
 namespace grainflow::fem {
@@ -62,17 +64,34 @@ std::vector<SectionSpec> couette_sections() {
        {"Adaptive cycles", "3", K::Integer, 0, 20, "", "adaptive mesh: refinement cycles (30 % of cells each)"},
        {"Switch substeps", "20", K::Integer, 0, 40, "",
         "after a jump of the wall speed the first step is Time step / 2^n, then steps double"}}};
+  // The stress update of each coupled step: the point driver's Integration section without
+  // its Time step (the step is the coupled one) and with implicit as the default (SDIRK2 has
+  // the order and L-stability of the BDF2 momentum step and an analytic consistent tangent).
+  SectionSpec integration = constitutive::integration_section();
+  std::vector<ParameterSpec> integration_keys;
+  for (auto e : integration.entries) {
+    if (e.name == "Time step") continue;
+    if (e.name == "Method") {
+      e.default_value = "implicit";
+      e.doc =
+          "stress update over each coupled step: implicit (SDIRK2, analytic consistent tangent) | exact (matrix "
+          "exponential / 4th-order Magnus, affine laws) | cvode (to Tolerance) | auto (exact where the rate is "
+          "affine, else cvode); exact and cvode differentiate their step for the Newton matrix";
+    }
+    integration_keys.push_back(e);
+  }
+  integration.entries = integration_keys;
   SectionSpec output{
       "Output",
       {{"Interval", "0", K::Double, 0, inf, "", "time between rows of wall.csv and VTU frames (0: every step, no VTU)"},
        {"Profiles at", "", K::DoubleList, 0, inf, "", "times at which profiles.csv gets a profile (hit exactly)"},
        {"VTU", "true", K::Bool, 0, 0, "", "write a VTU/PVD series for ParaView every Interval"}}};
-  return {geometry, boundary, material, discretization, output};
+  return {geometry, boundary, material, discretization, integration, output};
 }
 
 CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, const ParameterValues& boundary,
                                             const ParameterValues& material, const ParameterValues& discretization,
-                                            const ParameterValues& output) {
+                                            const ParameterValues& integration, const ParameterValues& output) {
   CouetteSettings s;
   s.geometry.type = geometry.text("Type") == "cylindrical" ? CouetteGeometry::cylindrical : CouetteGeometry::planar;
   s.geometry.gap = geometry.real("Gap");
@@ -105,6 +124,13 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.grading = discretization.real("Grading");
   d.adaptive_cycles = int(discretization.integer("Adaptive cycles"));
   d.switch_substeps = int(discretization.integer("Switch substeps"));
+
+  s.integration.method = integration.text("Method");
+  s.integration.tolerance = integration.real("Tolerance");
+  if (!(s.integration.tolerance > 0 && s.integration.tolerance < 1))
+    throw InputError("Integration/Tolerance must lie in (0, 1)");
+  // One integration step per coupled step: no sub-steps inside it.
+  s.integration.time_step = std::numeric_limits<double>::infinity();
 
   s.output.interval = output.real("Interval");
   s.output.profiles_at = output.reals("Profiles at");

@@ -8,6 +8,7 @@
 
 #include "common/parameters.h"
 #include "common/shear_history.h"
+#include "constitutive/integrators/integrator.h"
 #include "constitutive/point_driver/loading_path.h"
 
 namespace grainflow::fem {
@@ -53,6 +54,9 @@ struct DiscretizationSettings {
   double grading = 10.0;      // graded: largest / smallest cell
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
   int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
+  // Newton matrix from one extra stress update per point instead of the consistent tangent
+  // (the baseline of benchmarks/fem_work_precision; not a scene key).
+  bool difference_tangent = false;
 };
 
 struct OutputSettings {
@@ -68,23 +72,24 @@ struct CouetteSettings {
   BoundarySettings boundary;
   MaterialSettings material;
   DiscretizationSettings discretization;
+  constitutive::IntegrationSettings integration;  // the stress update over each coupled step
   OutputSettings output;
 };
 
 /// Geometry, Boundary, Material (model, law and their keys, Density, Volume fraction),
-/// Discretization, Output.
+/// Discretization, Integration (Method, Tolerance of the stress update), Output.
 std::vector<SectionSpec> couette_sections();
 
-/// Parses the five sections into settings; throws InputError naming the key.
+/// Parses the six sections into settings; throws InputError naming the key.
 CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, const ParameterValues& boundary,
                                             const ParameterValues& material, const ParameterValues& discretization,
-                                            const ParameterValues& output);
+                                            const ParameterValues& integration, const ParameterValues& output);
 
 /// Same, with `section(path)` giving each section (app::Scene::section).
 template <typename SectionLookup>
 CouetteSettings parse_couette_settings(const SectionLookup& section) {
   return parse_couette_settings_from(section("Geometry"), section("Boundary"), section("Material"),
-                                     section("Discretization"), section("Output"));
+                                     section("Discretization"), section("Integration"), section("Output"));
 }
 
 

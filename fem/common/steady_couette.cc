@@ -5,29 +5,14 @@
 #include <cmath>
 #include <limits>
 
-#include "constitutive/steady_shear.h"
-#include "constitutive/zhang_rauenzahn.h"
-
 namespace grainflow::fem {
 
 using constitutive::Mat3;
 
-FlowCurve::FlowCurve(const constitutive::Model& model, double phi) : model_(model), phi_(phi) {
-  if (const auto* zr = dynamic_cast<const constitutive::ZhangRauenzahn*>(&model)) {
-    zr_ = zr;
-    kink_rate_ = zr->law().gamma_min();
-  }
-}
+FlowCurve::FlowCurve(const constitutive::Model& model, double phi)
+    : model_(model), phi_(phi), kink_rate_(model.flow_curve_kink_rate()) {}
 
-Mat3 FlowCurve::tensor(double g) const {
-  if (g == 0) return Mat3::Zero();
-  if (zr_) {
-    const auto* zr = static_cast<const constitutive::ZhangRauenzahn*>(zr_);
-    return constitutive::steady_shear_stress(zr->law().evaluate(phi_, std::abs(g)), g).tensor();
-  }
-  const Mat3 L = constitutive::simple_shear(g);
-  return model_.stress(model_.steady_state(L, phi_), L);
-}
+Mat3 FlowCurve::tensor(double g) const { return model_.steady_shear_stress(g, phi_); }
 
 double FlowCurve::rate(double s) const {
   if (s == 0) return 0;

@@ -18,7 +18,7 @@ namespace grainflow::fem {
 class FlowCurve {
  public:
   FlowCurve(const constitutive::Model& model, double phi);
-  /// Steady Cauchy stress under simple shear at rate g.
+  /// Steady Cauchy stress under simple shear at rate g (the model's own flow curve).
   constitutive::Mat3 tensor(double g) const;
   double stress(double g) const { return tensor(g)(0, 1); }
   /// g with stress(g) = s (relative accuracy ~1e-14).
@@ -32,7 +32,6 @@ class FlowCurve {
   const constitutive::Model& model_;
   double phi_;
   double kink_rate_ = 0;
-  const void* zr_ = nullptr;  // the ZhangRauenzahn model when it is one (closed-form steady stress)
 };
 
 class SteadyCylindricalCouette {

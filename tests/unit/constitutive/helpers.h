@@ -66,20 +66,35 @@ inline double max_rel_diff(const std::vector<PointSample>& a, const std::vector<
   return e / scale;
 }
 
-/// Largest relative difference between update_stress's tangent and central differences
-/// (h = 1e-5) of the whole update, over the nine components of L_np1.
+/// One implicit (SDIRK2) step over dt with L linear from L0 to L1, as a finite-element
+/// quadrature point takes it; with `tangent`, its consistent tangent.
+inline State implicit_step(const Model& model, const State& y0, const Mat3& L0, const Mat3& L1, double dt,
+                           Tangent* tangent = nullptr) {
+  IntegrationSettings s;
+  s.method = "implicit";
+  s.time_step = dt;
+  auto integrator = create_integrator(s);
+  State y = y0;
+  const StepOutcome r = update_stress(*integrator, model, y, L0, L1, dt, tangent);
+  if (!r.ok) throw NumericalError(r.message);
+  return y;
+}
+
+/// Largest relative difference between the implicit step's consistent tangent and central
+/// differences (h = 1e-5) of the whole step, over the nine components of L_np1.
 inline double tangent_fd_error(const Model& model, const State& y0, const Mat3& L0, const Mat3& L1, double dt) {
-  const auto r = update_stress(model, y0, L0, L1, dt, true);
+  Tangent tangent;
+  implicit_step(model, y0, L0, L1, dt, &tangent);
   double err = 0;
   for (int k = 0; k < 9; ++k) {
     const double h = 1e-5;
     Mat3 E = Mat3::Zero();
     E(k / 3, k % 3) = h;
-    const Vec6 fd = (to_voigt(update_stress(model, y0, L0, L1 + E, dt, false).sigma) -
-                     to_voigt(update_stress(model, y0, L0, L1 - E, dt, false).sigma)) / (2 * h);
-    err = std::max(err, (fd - r.tangent.col(k)).norm());
+    const Vec6 fd = (to_voigt(model.stress(implicit_step(model, y0, L0, L1 + E, dt), L1 + E)) -
+                     to_voigt(model.stress(implicit_step(model, y0, L0, L1 - E, dt), L1 - E))) / (2 * h);
+    err = std::max(err, (fd - tangent.dsigma_dL.col(k)).norm());
   }
-  return err / r.tangent.norm();
+  return err / tangent.dsigma_dL.norm();
 }
 
 }  // namespace grainflow::testing

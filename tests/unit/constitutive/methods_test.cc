@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 
 #include "constitutive/stress_update.h"
 #include "helpers.h"
@@ -178,13 +179,131 @@ TEST(StressUpdate, OneStepAgreesWithImplicitIntegrator) {
   const Mat3 L = simple_shear(1.5);
   const State y0 = model->rest_state(0.6);
   State y = y0;
-  for (int i = 0; i < 100; ++i) y = update_stress(*model, y, L, L, 0.01, false).y;
+  for (int i = 0; i < 100; ++i) y = implicit_step(*model, y, L, L, 0.01);
   ShearProtocol p{"steady", 1.5, 1.0, 1.0};
   IntegrationSettings s = method("implicit", 0.01);
   const auto run = run_point(*model, *make_shear_path(p), InitialState::rest, 0.6, s, 1.0);
   // Same scheme, same steps: identical to rounding (the driver applies the start-up jump,
   // which for constant c4 leaves sigma_p unchanged).
   EXPECT_LT((y - run.samples.back().y).norm(), 1e-13 * y.norm());
+}
+
+// The tangent every method returns from the one integration step: exact and cvode
+// differentiate their own steps, implicit its stage equations. All approximate the
+// sensitivity of the exact solution d sigma(t1)/d L1; with a single step of dt = 0.02 the
+// exact step (4th-order Magnus, error ~dt^5) and CVODE at 1e-11 (difference increment
+// 1e-11^(1/3) ~ 2e-4: truncation ~1e-8, noise ~1e-11/2e-4 = 5e-8) agree to ~1e-7; SDIRK2's
+// tangent carries its O(dt^2) ~ 4e-4 relative error of the step (rate ~1.5: (1.5 dt)^2 ~ 1e-3).
+TEST(IntegrationStep, EveryMethodReturnsTheConsistentTangent) {
+  auto model = reference_model();
+  Mat3 L0 = simple_shear(1.2), L1 = simple_shear(1.0);
+  L1(1, 0) = 0.3;
+  L1(0, 0) = 0.1;
+  L1(1, 1) = -0.1;
+  const State y0 = model->steady_state(L0, 0.6);
+  const double dt = 0.02;
+  std::map<std::string, Tangent> t;
+  for (const char* m : {"exact", "cvode", "implicit", "auto"}) {
+    auto integrator = create_integrator(method(m, 1.0, 1e-11));
+    State y = y0;
+    ASSERT_TRUE(update_stress(*integrator, *model, y, L0, L1, dt, &t[m]).ok) << m;
+  }
+  const double scale = t["exact"].dsigma_dL.norm();
+  EXPECT_LT((t["cvode"].dsigma_dL - t["exact"].dsigma_dL).norm() / scale, 1e-6);
+  EXPECT_LT((t["implicit"].dsigma_dL - t["exact"].dsigma_dL).norm() / scale, 2e-3);
+  EXPECT_EQ(t["auto"].dsigma_dL, t["exact"].dsigma_dL);  // auto is exact for this affine law
+  // Only the asked columns are computed.
+  Tangent xy;
+  xy.columns = Tangent::shear_xy;
+  auto integrator = create_integrator(method("implicit", 1.0));
+  State y = y0;
+  ASSERT_TRUE(update_stress(*integrator, *model, y, L0, L1, dt, &xy).ok);
+  EXPECT_LT((xy.dsigma_dL.col(1) - t["implicit"].dsigma_dL.col(1)).norm(), 1e-12 * scale);
+  EXPECT_EQ(xy.dsigma_dL.col(0).norm() + xy.dsigma_dL.rightCols(7).norm(), 0.0);
+}
+
+// With sub-steps inside one integration step (Time step < dt) the implicit tangent chains the
+// sensitivities through the sub-steps: it must still be the derivative of the whole step.
+TEST(IntegrationStep, ImplicitTangentChainsThroughSubsteps) {
+  auto model = reference_model();
+  const Mat3 L0 = simple_shear(1.2), L1 = simple_shear(-0.8);
+  const State y0 = model->steady_state(L0, 0.6);
+  const double dt = 0.1, h = 1e-5;
+  auto integrator = create_integrator(method("implicit", dt / 7));
+  Tangent tangent;
+  State y = y0;
+  ASSERT_TRUE(update_stress(*integrator, *model, y, L0, L1, dt, &tangent).ok);
+  double err = 0;
+  for (int k = 0; k < 9; ++k) {
+    Mat3 E = Mat3::Zero();
+    E(k / 3, k % 3) = h;
+    State yp = y0, ym = y0;
+    update_stress(*integrator, *model, yp, L0, L1 + E, dt);
+    update_stress(*integrator, *model, ym, L0, L1 - E, dt);
+    const Vec6 fd = (to_voigt(model->stress(yp, L1 + E)) - to_voigt(model->stress(ym, L1 - E))) / (2 * h);
+    err = std::max(err, (fd - tangent.dsigma_dL.col(k)).norm());
+  }
+  // Central differences with h = 1e-5: truncation ~1e-10, rounding ~1e-11 relative.
+  EXPECT_LT(err / tangent.dsigma_dL.norm(), 1e-7);
+}
+
+// A law whose rate blows up in finite time (dy/dt = y^2 on every stress component, so
+// y(t) = y0 / (1 - y0 t); NaN beyond |y| = 1e3, where it stops meaning anything): a step
+// across the blow-up fails, and the contract is that the step says so (ok = false, the state
+// unchanged, a factor to shrink the step by) instead of throwing; the shrunk step succeeds.
+class BlowUp final : public Model {
+ public:
+  std::string name() const override { return "blow_up"; }
+  State steady_state(const Mat3&, double) const override { throw NumericalError("none"); }
+  Mat3 stress(const State& y, const Mat3&) const override { return from_voigt(y.head<6>()); }
+  void rate(const State& y, const Mat3&, const Mat3&, State& ydot) const override {
+    ydot = State::Zero(7);
+    ydot.head<6>() = y.head<6>().cwiseProduct(y.head<6>());
+    if (y.head<6>().cwiseAbs().maxCoeff() > 1e3) ydot.head<6>().setConstant(NAN);
+  }
+  void jump(State&, const Mat3&, const Mat3&) const override {}
+};
+
+TEST(IntegrationStep, FailedStepReportsAScaleAndKeepsTheState) {
+  const BlowUp model;
+  State y0 = model.rest_state(0.6);
+  y0.head<6>().setConstant(1.0);  // blow-up at t = 1
+  for (const char* m : {"implicit", "cvode"}) {
+    auto integrator = create_integrator(method(m, 10.0, 1e-8));
+    State y = y0;
+    const StepOutcome bad = update_stress(*integrator, model, y, Mat3::Zero(), Mat3::Zero(), 4.0);
+    EXPECT_FALSE(bad.ok) << m;
+    EXPECT_LT(bad.dt_scale, 1.0) << m;
+    EXPECT_FALSE(bad.message.empty()) << m;
+    EXPECT_EQ(y, y0) << m;
+    const double dt = 4.0 * bad.dt_scale * bad.dt_scale * bad.dt_scale;  // 1/16 of the blow-up time
+    const StepOutcome good = update_stress(*integrator, model, y, Mat3::Zero(), Mat3::Zero(), dt);
+    EXPECT_TRUE(good.ok) << m << ": " << good.message;
+    // SDIRK2 over one step of 1/16 at y ~ 1: error ~ (y dt)^3 ~ 2e-4; CVODE at 1e-8.
+    EXPECT_NEAR(y[0], 1.0 / (1.0 - dt), std::string(m) == "cvode" ? 1e-6 : 1e-3) << m;
+  }
+}
+
+// A finite-element solver integrates many points from the same time with one integrator:
+// CVODE may continue its history only for the state it returned last.
+TEST(IntegrationStep, CvodeContinuesOnlyItsOwnState) {
+  auto model = reference_model();
+  const Mat3 L = simple_shear(1.5);
+  const State a0 = model->rest_state(0.6), b0 = model->steady_state(simple_shear(-1.0), 0.6);
+  auto shared = create_integrator(method("cvode", 1.0, 1e-10));
+  State a = a0, b = b0;
+  for (int k = 0; k < 4; ++k) {
+    const double t0 = 0.1 * k, t1 = 0.1 * (k + 1);
+    const LinearVelocityGradient path(L, L, t0, t1);
+    ASSERT_TRUE(shared->integrate(*model, a, t0, t1, path).ok);
+    ASSERT_TRUE(shared->integrate(*model, b, t0, t1, path).ok);
+  }
+  for (const auto& [y, y0] : {std::pair<State, State>{a, a0}, {b, b0}}) {
+    auto own = create_integrator(method("cvode", 1.0, 1e-10));
+    State z = y0;
+    for (int k = 0; k < 4; ++k) own->advance(*model, z, 0.1 * k, 0.1 * (k + 1), LinearVelocityGradient(L, L, 0.1 * k, 0.1 * (k + 1)));
+    EXPECT_LT((y - z).norm(), 1e-8 * z.norm());  // two runs at 1e-10 with different restarts
+  }
 }
 
 }  // namespace

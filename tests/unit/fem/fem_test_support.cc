@@ -26,7 +26,8 @@ std::map<std::string, ParameterValues> scene_sections(const Overrides& overrides
 TestScene make_scene(const Overrides& overrides) {
   auto s = scene_sections(overrides);
   TestScene t;
-  t.settings = parse_couette_settings_from(s["Geometry"], s["Boundary"], s["Material"], s["Discretization"], s["Output"]);
+  t.settings = parse_couette_settings_from(s["Geometry"], s["Boundary"], s["Material"], s["Discretization"],
+                                           s["Integration"], s["Output"]);
   t.settings.output.progress = false;
   t.model = constitutive::create_model(s["Material"]);
   return t;
