@@ -1,4 +1,15 @@
 file(GLOB_RECURSE GF_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# Run/Engine = lammps (dem/lammps/engine.cc, docs/lammps.md): built only when LAMMPS (Debian
+# liblammps-dev) is found; the rest of dem/lammps/ is plain text and always built.
+list(FILTER GF_DEM_SOURCES EXCLUDE REGEX "/lammps/engine\\.cc$")
+find_package(LAMMPS CONFIG QUIET)
+if(LAMMPS_FOUND)
+  list(APPEND GF_DEM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lammps/engine.cc)
+  link_libraries(LAMMPS::lammps)
+  add_compile_definitions(GRAINFLOW_HAVE_LAMMPS)
+else()
+  message(STATUS "LAMMPS not found: Run/Engine = lammps is refused")
+endif()
 if(GF_DEM_SOURCES)
   add_library(grainflow_dem ${GF_DEM_SOURCES})
   target_link_libraries(grainflow_dem PUBLIC grainflow_constitutive grainflow_common Eigen3::Eigen Threads::Threads)

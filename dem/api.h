@@ -60,6 +60,7 @@ struct RunConfig {
   double skin = 0.3;  // Verlet skin in units of the mean diameter
   double initial_fluctuation = -1.0;  // rms of the random velocity part; < 0 = auto (0.1 |gamma_dot| d)
   int threads = 1;
+  std::string engine = "grainflow";  // grainflow (embedded) | lammps (docs/lammps.md)
 };
 
 /// subsection Preparation: how the packing at rest that the shear starts from is made.

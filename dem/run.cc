@@ -16,6 +16,9 @@
 #include "dem/measure/block_average.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
+#ifdef GRAINFLOW_HAVE_LAMMPS
+#include "dem/lammps/engine.h"
+#endif
 
 namespace grainflow::dem {
 
@@ -174,6 +177,14 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
 }  // namespace
 
 RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOptions& options) {
+  if (scene.run.engine == "lammps") {  // docs/lammps.md
+#ifdef GRAINFLOW_HAVE_LAMMPS
+    return lammps::run(scene, out_dir, options);
+#else
+    throw InputError("Run/Engine = lammps: this grainflow was built without LAMMPS (liblammps-dev was not found at "
+                     "configure time)");
+#endif
+  }
   make_directories(out_dir);
   Simulation sim(scene);
   const std::string ck = out_dir + "/checkpoint.bin";

@@ -66,6 +66,9 @@ std::vector<SectionSpec> declare_scene_sections() {
                 {"Initial fluctuation", "auto", K::Text, 0, 0, "",
                  "rms of the random part of the initial velocities per component (auto: 0.1 |gamma_dot| d)"},
                 {"Skin", "0.3", K::Double, 0.01, 10, "", "Verlet-list skin in mean diameters"},
+                {"Engine", "grainflow", K::Selection, 0, 0, "grainflow|lammps",
+                 "grainflow: the embedded engine; lammps: the same scene through LAMMPS (serial or under mpirun; "
+                 "docs/lammps.md says what it cannot run)"},
                 {"Threads", "1", K::Integer, 1, 1, "", "threads for the force loop (the loop is serial: 1 is the only value)"}}});
   s.push_back({"Preparation",
                {{"Protocol", "lattice", K::Selection, 0, 0, "lattice|unjammed|jammed",
@@ -131,6 +134,7 @@ SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>
   c.run.skin = r.real("Skin");
   c.run.initial_fluctuation = auto_or_real(r, "Initial fluctuation", -1.0);
   c.run.threads = int(r.integer("Threads"));
+  c.run.engine = trim(r.text("Engine"));
   const auto q = section("Preparation");
   c.preparation.protocol = trim(q.text("Protocol"));
   c.preparation.start_volume_fraction = q.real("Start volume fraction");

@@ -1,0 +1,123 @@
+#include "dem/lammps/run_folder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/io.h"
+#include "common/run_format.h"
+#include "dem/measure/block_average.h"
+#include "dem/scene.h"
+
+namespace grainflow::dem::lammps {
+
+namespace {
+using nlohmann::json;
+
+// JSON has no NaN or infinity: such values are written as null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::size_t index_of(const std::vector<std::string>& cols, const std::string& name) {
+  const auto it = std::find(cols.begin(), cols.end(), name);
+  if (it == cols.end()) throw InputError("run folder: no stress column '" + name + "'");
+  return std::size_t(it - cols.begin());
+}
+}  // namespace
+
+std::vector<std::string> stress_columns(const RunConfig& r) {
+  return run_format::stress_columns(wants(r, "pressure"), wants(r, "fabric"), false, false);
+}
+
+std::pair<double, double> steady_window(const SceneConfig& s, double ts) {
+  const double t_end = ts > 0 && ts < s.shear.end_time ? ts : s.shear.end_time;
+  const double t1 = s.run.average_end >= 0 ? s.run.average_end : t_end;
+  const double t0 = s.run.average_start >= 0 ? s.run.average_start : 0.5 * t_end;
+  if (!(t1 > t0))
+    throw InputError("Run/Average start and Run/Average end: the steady window [" + std::to_string(t0) + ", " +
+                     std::to_string(t1) + "] is empty");
+  return {t0, t1};
+}
+
+std::string summary_json(const RunRecord& rec) {
+  const auto& sc = rec.scene;
+  const auto& cols = rec.columns;
+  json j;
+  j["schema"] = "grainflow.dem.summary";
+  j["version"] = 1;
+  j[run_format::kVersionKey] = run_format::kVersion;
+  j["shear_rate"] = sc.shear.shear_rate;
+  j["volume_fraction"] = sc.particles.volume_fraction;
+  j["seed"] = sc.run.seed;
+  json prot = {{"kind", sc.shear.protocol}, {"end_time", sc.shear.end_time}};
+  if (rec.switch_time >= 0) prot["switch_time"] = rec.switch_time;
+  j["protocol"] = prot;
+  json params = json::object();
+  for (const auto& [k, v] : rec.law_parameters) params[k] = number(v);
+  j["contact_law"] = {{"name", rec.law_name}, {"parameters", params}};
+  const double a = sc.particles.radius, m = sc.particles.mass, d = 2 * a;
+  const double rho = m / (4.0 / 3.0 * M_PI * a * a * a);
+  j["particles"] = {{"number", sc.particles.number}, {"radius", a}, {"mass", m},
+                    {"polydispersity", sc.particles.polydispersity}, {"density", rho}};
+  j["box"] = {rec.box[0], rec.box[1], rec.box[2]};
+  j["time_step"] = rec.time_step;
+  j["contact_time"] = rec.contact_time;
+  j["tau_f"] = number(rec.tau_f);
+  j["statistics"] = sc.run.statistics;
+
+  // Steady averages over the window, 10 blocks (dem/measure/block_average.h).
+  const double t0 = rec.average_start, t1 = rec.average_end;
+  std::vector<std::vector<double>> series(cols.size());
+  for (const auto& r : rec.rows)
+    if (r[0] >= t0 - 1e-12 && r[0] <= t1 + 1e-12)
+      for (std::size_t c = 0; c < cols.size(); ++c) series[c].push_back(r[c]);
+  json mean = json::object(), se = json::object();
+  std::map<std::string, double> mv;
+  int blocks = 0;
+  auto put = [&](const std::string& name, const std::vector<double>& x) {
+    const auto b = block_average(x);
+    mean[name] = number(b.mean);
+    se[name] = number(b.stderr_);
+    mv[name] = b.mean;
+    blocks = b.blocks;
+  };
+  for (std::size_t c = 1; c < cols.size(); ++c) put(cols[c], series[c]);
+  for (const auto& cpt : run_format::voigt_suffixes()) {
+    const auto is = index_of(cols, "s" + cpt), ik = index_of(cols, "k" + cpt);
+    std::vector<double> tot(series[0].size());
+    for (std::size_t r = 0; r < tot.size(); ++r) tot[r] = series[is][r] + series[ik][r];
+    put("t" + cpt, tot);
+  }
+  j["steady"] = {{"window", {t0, t1}}, {"samples", series[0].size()}, {"blocks", blocks}, {"mean", mean},
+                 {"stderr", se}, {"note", "t* = contact + kinetic (total) stress"}};
+
+  // Dimensionless groups (docs/model.md section 3) from the steady total stress.
+  const double g = std::abs(sc.shear.shear_rate);
+  const double K = sc.contact.normal_stiffness;
+  const double p = -(mv["txx"] + mv["tyy"] + mv["tzz"]) / 3;
+  json dim;
+  dim["B"] = g * std::sqrt(m / K);
+  dim["K_star"] = number(K / (rho * d * d * d * g * g));
+  dim["sigma_star_xy"] = number(mv["txy"] / (rho * d * d * g * g));
+  dim["sigma_star_p"] = number(p / (rho * d * d * g * g));
+  dim["sigma_prime_xy"] = number(mv["txy"] * d / K);
+  dim["sigma_prime_p"] = number(p * d / K);
+  dim["inertial_number"] = number(p > 0 ? g * d * std::sqrt(rho / p) : NAN);
+  dim["mu_effective"] = number(mv["txy"] / (-mv["tyy"]));
+  dim["tau_f_gamma_dot"] = number(rec.tau_f * g);
+  j["dimensionless"] = dim;
+  if (!rec.live_ages.edges().empty()) j["contacts_ended_in_window"] = rec.lifetimes.total();
+  if (!rec.preparation.is_null()) j["preparation"] = rec.preparation;
+  j["performance"] = rec.performance;
+  return j.dump(2) + "\n";
+}
+
+void write_run_folder(const RunRecord& rec, const std::string& dir) {
+  make_directories(dir);
+  {
+    CsvWriter csv(dir + "/" + run_format::kStressFile, rec.columns, 15);
+    for (const auto& r : rec.rows) csv.row(r);
+    csv.close();
+  }
+  write_file_atomic(dir + "/" + run_format::kSummaryFile, summary_json(rec));
+}
+
+}  // namespace grainflow::dem::lammps
