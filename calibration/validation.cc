@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "calibration/model_series.h"
+#include "common/shear_history.h"
 
 namespace grainflow::calibration {
 
@@ -127,9 +128,22 @@ Validation validate(const DemRun& run, const constitutive::Model& model, StressP
     v.floor_syy = floor([](const Vec6& x) { return x[1]; });
     v.floor_pressure = floor([](const Vec6& x) { return -(x[0] + x[1] + x[2]) / 3; });
   }
+  std::string metric_kind = v.kind;
+  if (v.kind == "rotation") {
+    // The shear stress along the new direction x' = cos theta e_x + sin theta e_z,
+    // sigma_x'y = cos theta sigma_xy + sin theta sigma_zy: past 90 degrees it changes sign as
+    // after a reversal, and the reversal's numbers apply to it.
+    double c, sn;
+    direction_of(run.protocol.rotation_angle, c, sn);
+    for (std::size_t i = 0; i < n; ++i) {
+      ds[i] = c * v.dem_stress[i][3] + sn * v.dem_stress[i][5];
+      ms[i] = c * v.model_stress[i][3] + sn * v.model_stress[i][5];
+    }
+    if (c < 0) metric_kind = "reversal";
+  }
   const double ts = run.protocol.switch_time, g = run.protocol.shear_rate;
-  v.dem = protocol_metrics(s.t, ds, dp, k0, ts, g, v.kind);
-  v.model = protocol_metrics(s.t, ms, mp, k0, ts, g, v.kind);
+  v.dem = protocol_metrics(s.t, ds, dp, k0, ts, g, metric_kind);
+  v.model = protocol_metrics(s.t, ms, mp, k0, ts, g, metric_kind);
   if (k0 > 0 && k0 < n) {
     double z = 0;
     int c = 0;

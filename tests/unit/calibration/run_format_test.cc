@@ -10,6 +10,7 @@
 #include "calibration/dem_run.h"
 #include "calibration/model_series.h"
 #include "calibration/synthetic.h"
+#include "calibration/validation.h"
 #include "common/io.h"
 #include "common/run_format.h"
 
@@ -179,6 +180,27 @@ TEST(RunFormat, ModelSeriesOfTheNewProtocols) {
   const auto turn = series("rotation", 90, 1);
   EXPECT_NEAR(turn.back()[5], steady.back()[3], 1e-6 * scale);
   EXPECT_NEAR(turn.back()[3], 0.0, 1e-6 * scale);
+}
+
+// A DEM rotation by 180 degrees is validated as the reversal it is: the zero crossing of the
+// shear stress along the new direction, for the DEM series and the model alike.
+TEST(RunFormat, RotationRunsAreValidatedAlongTheNewDirection) {
+  const std::string dir = temp_dir("validate");
+  const auto model = point_model(material(), 0.1);
+  SyntheticRun s;
+  s.end_time = 100;
+  s.switch_time = 50;
+  s.protocol = "reversal";
+  write_synthetic_run(dir + "/reversal", *model, s);
+  s.protocol = "rotation";
+  s.rotation_angle = 180;
+  write_synthetic_run(dir + "/rotation", *model, s);
+  const Validation a = validate(read_dem_run(dir + "/reversal", false), *model, StressPart::contact, "steady", true);
+  const Validation b = validate(read_dem_run(dir + "/rotation", false), *model, StressPart::contact, "steady", true);
+  ASSERT_TRUE(std::isfinite(a.dem.zero_crossing_strain));
+  EXPECT_DOUBLE_EQ(b.dem.zero_crossing_strain, a.dem.zero_crossing_strain);
+  EXPECT_DOUBLE_EQ(b.model.zero_crossing_strain, a.model.zero_crossing_strain);
+  EXPECT_DOUBLE_EQ(b.nrms_sxy, a.nrms_sxy);
 }
 
 }  // namespace
