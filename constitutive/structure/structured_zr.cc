@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "constitutive/jaumann.h"
 #include "constitutive/zhang_rauenzahn.h"
@@ -29,22 +30,26 @@ double positive_power_derivative(double z, double n) {
 
 StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureParameters& p)
     : law_(std::move(law)), p_(p) {
-  if (!(p_.beta > 0)) throw InputError("Material/fabric_rate must be positive");
-  if (!(p_.a_s > 0)) throw InputError("Material/fabric_amplitude must be positive");
-  if (!(p_.k_build > 0)) throw InputError("Material/network_build must be positive");
-  if (!(p_.k_break >= 0)) throw InputError("Material/network_break must be non-negative");
-  if (!(p_.n_zeta >= 0)) throw InputError("Material/network_exponent must be non-negative");
-  if (!(p_.zeta_rest >= 0)) throw InputError("Material/network_rest must be non-negative");
-  if (!(p_.q_alignment >= 0)) throw InputError("Material/network_alignment must be non-negative");
+  if (!(p_.beta > 0)) throw InputError("Material/structured_zr/fabric_rate must be positive");
+  // The fabric targets -a D'/g have |a D'/g| <= a/sqrt 2 (|D'| <= g/sqrt 2): inside the
+  // fabric domain |a| <= sqrt(2/3) for a <= 2/sqrt 3.
+  constexpr double a_max = 2 * kFabricBound / 1.4142135623730951 + 1e-12;
+  if (!(p_.a_s > 0 && p_.a_s <= a_max))
+    throw InputError("Material/structured_zr/fabric_amplitude must be in (0, 2/sqrt 3]: a larger steady fabric is no fabric of contacts");
+  if (!(p_.k_build > 0)) throw InputError("Material/structured_zr/network_build must be positive");
+  if (!(p_.k_break >= 0)) throw InputError("Material/structured_zr/network_break must be non-negative");
+  if (!(p_.n_zeta >= 0)) throw InputError("Material/structured_zr/network_exponent must be non-negative");
+  if (!(p_.zeta_rest >= 0)) throw InputError("Material/structured_zr/network_rest must be non-negative");
+  if (!(p_.q_alignment >= 0)) throw InputError("Material/structured_zr/network_alignment must be non-negative");
   // Steady fabric in simple shear u_x = g y (see docs/structure.md): with a = [[q1, q],[q, -q1]]
   // in the shear plane, 0 = g q - beta g q1 and 0 = -g q1 - beta g (q + a_s/2), so
   // q = -a_s beta^2 / (2 (1 + beta^2)) and a:D' = q g: m = -q.
   m_ = p_.a_s * p_.beta * p_.beta / (2.0 * (1.0 + p_.beta * p_.beta));
-  if (!(p_.beta_network >= 0)) throw InputError("Material/network_fabric_rate must be non-negative");
-  if (!(p_.q_creation >= 0)) throw InputError("Material/network_creation_alignment must be non-negative");
-  if (!(p_.r_break >= 1)) throw InputError("Material/network_break_exponent must be at least 1");
-  if (!(p_.a_renewal >= 0)) throw InputError("Material/fabric_renewal must be non-negative");
-  if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/network_viscous_floor must be in [0, 1)");
+  if (!(p_.beta_network >= 0)) throw InputError("Material/structured_zr/network_fabric_rate must be non-negative");
+  if (!(p_.q_creation >= 0)) throw InputError("Material/structured_zr/network_creation_alignment must be non-negative");
+  if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
+  if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
+  if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
@@ -66,18 +71,36 @@ State StructuredZR::rest_state(double phi) const {
 
 double StructuredZR::misfit(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
-  const double e1 = k.gamma_eq + (a.array() * deviator(k.D).array()).sum() / network_scale();  // g (1 - s)
-  if (p_.r_break == 1 || !(k.gamma_eq > 0)) return e1;
-  const double x = 0.5 * e1 / k.gamma_eq;  // (1 - s)/2
-  return 2 * k.gamma_eq * std::copysign(std::pow(std::abs(x), p_.r_break), x);
+  if (!(k.gamma_eq > 0)) return 0.0;
+  const double x = 0.5 * (1 - alignment(y, L));  // (1 - s)/2 in [0, 1]
+  return 2 * k.gamma_eq * (p_.r_break == 1 ? x : std::pow(x, p_.r_break));
 }
 
-double StructuredZR::alignment(const State& y, const Mat3& L) const {
+double StructuredZR::raw_alignment(const State& y, const Mat3& L) const {
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return 1.0;
   const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
   return -(a.array() * deviator(k.D).array()).sum() / (network_scale() * k.gamma_eq);
+}
+
+double StructuredZR::alignment(const State& y, const Mat3& L) const {
+  return std::clamp(raw_alignment(y, L), -1.0, 1.0);
+}
+
+void StructuredZR::check_admissible(const State& y, const std::string& where) const {
+  auto fail = [&](const std::string& what, double v, const std::string& bound) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    throw NumericalError("structured_zr: " + what + " = " + buf + " outside the law's domain (" + bound + ") " + where);
+  };
+  constexpr double tol = 1e-6;
+  if (!(y[kZeta] >= -tol)) fail("network density zeta", y[kZeta], "zeta >= 0");
+  const double a = from_voigt(y.segment<6>(kFabric)).norm();
+  if (!(a <= kFabricBound + tol)) fail("|fabric deviator a|", a, "|a| <= sqrt(2/3)");
+  if (p_.beta_network > 0) {
+    const double an = from_voigt(y.segment<6>(kNetworkFabric)).norm();
+    if (!(an <= kFabricBound + tol)) fail("|load-bearing fabric a_n|", an, "|a_n| <= sqrt(2/3)");
+  }
 }
 
 Mat3 StructuredZR::production(double phi, const Kinematics& k, const Coefficients& c) const {
@@ -155,9 +178,11 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const Mat3 Dd = deviator(k.D);
   const int bi = network_fabric_index();
   const double s = alignment(y, L), e = misfit(y, L);
+  // s is clipped to [-1, 1]: no dependence on the fabric beyond (the left derivative at s = 1).
+  const double s_raw = raw_alignment(y, L);
   const Eigen::Matrix<double, 1, 6> ds_db =
-      g > 0 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale() * g))
-            : Eigen::Matrix<double, 1, 6>::Zero();
+      g > 0 && std::abs(s_raw) <= 1 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale() * g))
+                                    : Eigen::Matrix<double, 1, 6>::Zero();
   const double x = 0.5 * (1 - s);
   const double de_ds = p_.r_break == 1 ? -g : -g * p_.r_break * std::pow(std::abs(x), p_.r_break - 1);
   const double hp = 0.5 * (1 + s);
@@ -281,7 +306,7 @@ std::vector<ParameterSpec> structure_parameter_specs() {
   return {
       {"fabric_rate", "20", K::Double, 0, 1e300, "",
        "structured_zr: beta, relaxation of the fabric deviator per unit strain [-]"},
-      {"fabric_amplitude", "0.1", K::Double, 0, 1e300, "",
+      {"fabric_amplitude", "0.1", K::Double, 0, 1.1547005383792517, "",
        "structured_zr: a_s, steady fabric deviator ~ -a_s dev(D)/gamma_eq [-]"},
       {"network_build", "2", K::Double, 0, 1e300, "",
        "structured_zr: k_b, creation of contacts per unit strain, dzeta/dt = k_b g (1 - zeta) - ... [-]"},
@@ -303,7 +328,7 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "fabric does) [-]"},
       {"network_creation_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_c, creation of contacts scales as ((1 + s)/2)^q_c (0: independent of the alignment) [-]"},
-      {"fabric_renewal", "0", K::Double, 0, 1e300, "",
+      {"fabric_renewal", "0", K::Double, 0, 1.1547005383792517, "",
        "structured_zr: a_c > 0, contacts created at rate C join the measured fabric with -a_c dev(D)/gamma_eq at the "
        "rate C / zeta (its overshoot after a reversal, when few contacts are left) [-]"},
       {"network_viscous_floor", "0", K::Double, 0, 0.999, "",

@@ -12,7 +12,7 @@
 //   (with network_fabric_rate beta_n > 0 a second fabric a_n, y[14..19], of the load-bearing
 //   contacts obeys the same equation with beta_n and drives s, e and the creation; the
 //   measured fabric a is then an observable only)
-//   misfit   e            = g + a:D' / m,   m = a_s beta^2 / (2 (1 + beta^2))
+//   misfit   e            = g (1 - s),  s = clamp(-a:D'/(m g), -1, 1),  m = a_s beta^2 / (2 (1 + beta^2))
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
@@ -27,6 +27,9 @@
 // the fabric has turned (strain ~ 1/beta); the network rebuilds over a strain ~ 1/k_b.
 // At rest (D = 0) a, zeta and e are frozen and the stress follows the law at gamma_min.
 // Every term is built from D, W and the state only, so the law is objective.
+// Domain (kept by construction): s in [-1, 1] so e in [0, 2 g] and the relaxation rate of sp
+// is at least the ZR one; zeta >= 0 (destruction is proportional to zeta, creation >= 0 at
+// zeta = 0); |a| <= sqrt(2/3) (relaxation towards targets inside that ball).
 #pragma once
 
 #include <memory>
@@ -76,12 +79,25 @@ class StructuredZR final : public Model {
   const StructureParameters& parameters() const { return p_; }
   /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
   double alignment_scale() const { return m_; }
-  /// The misfit e = 2 g ((1 - s)/2)^r (sign kept for s > 1; r = 1: g (1 - s)) at state y
-  /// under L (0 in steady simple shear and at rest).
+  /// The misfit e = 2 g ((1 - s)/2)^r (r = 1: g (1 - s)) at state y under L: in [0, 2 g]
+  /// because s is (0 in steady simple shear and at rest).
   double misfit(const State& y, const Mat3& L) const;
   /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
-  /// network_fabric_rate > 0, else the measured one); 1 at rest.
+  /// network_fabric_rate > 0, else the measured one), clipped to [-1, 1]; 1 at rest. A
+  /// fabric more aligned with the compression than the steady one of simple shear (a
+  /// measured fabric larger than the steady magnitude, or a flow with less vorticity) is
+  /// aligned, s = 1: unclipped, s > 1 would make the misfit negative, destruction creation
+  /// and the stress relaxation rate negative (docs/structure.md, "Domain").
   double alignment(const State& y, const Mat3& L) const;
+  /// -b:D'/(m_b g) before the clipping (1 at rest): what the fabric says.
+  double raw_alignment(const State& y, const Mat3& L) const;
+  /// Largest |dev A| of a unit-trace fabric A = <n n> (all contacts along one direction):
+  /// sqrt(2/3). The fabric targets -a_s D'/g, -a_c D'/g stay inside when a_s, a_c <= 2/sqrt 3.
+  static constexpr double kFabricBound = 0.81649658092772603;
+  /// Throws NumericalError naming the variable, its value and `where` (the run and the time)
+  /// when y is outside the law's domain: zeta < 0 or a fabric beyond kFabricBound (beyond
+  /// integration error: 1e-6). The law keeps exact solutions inside by construction.
+  void check_admissible(const State& y, const std::string& where) const;
   /// v = v0 + (1 - v0) zeta^m ((1 + s)/2)^q: the share of the ZR viscous part c4 D (1 in
   /// steady simple shear and whenever m = q = 0). v0 > 0 keeps the flow problem well posed
   /// when the network is gone (without it the shear stress stops depending on the rate).

@@ -42,20 +42,36 @@ TEST(StructuredZR, SteadySimpleShearIsTheZhangRauenzahnStressAtAnyRate) {
 }
 
 TEST(StructuredZR, SteadyStateOfAGeneralFlowIsAFixedPointOfTheRate) {
-  // Shear plus planar extension: the fabric has no simple-shear lag, e != 0, zeta != 1 (the
-  // quadratic root when creation is cooperative).
-  Mat3 L = simple_shear(0.7);
-  L(0, 0) = 0.4;
-  L(1, 1) = -0.4;
+  // Shear with extra vorticity (u_x = 0.7 y, u_y = -0.3 x): the steady fabric lags more than
+  // in simple shear, s < 1, e > 0, zeta < 1 (the quadratic root when creation is
+  // cooperative). Shear plus planar extension (u_x = 0.7 y + 0.4 x, u_y = -0.4 y): less lag,
+  // the raw alignment exceeds 1 and is clipped (docs/structure.md, "Domain"): e = 0 and
+  // zeta = 1 there (before the clip e < 0 and zeta > 1; this test asserted zeta != 1).
+  Mat3 rotational = simple_shear(0.7);
+  rotational(1, 0) = -0.3;
+  Mat3 extensional = simple_shear(0.7);
+  extensional(0, 0) = 0.4;
+  extensional(1, 1) = -0.4;
   for (const char* c : {"0", "0.5", "1"}) {
     // With c = 0.5 also fabric renewal (the steady fabric is then a fixed point in zeta).
     auto s = structured({{"network_cooperative", c}, {"fabric_renewal", std::string(c) == "0.5" ? "0.3" : "0"}});
-    const State y = s->steady_state(L, 0.6);
-    State f;
-    s->rate(y, L, Mat3::Zero(), f);
-    EXPECT_LT(f.norm(), 1e-12 * y.norm()) << c;
-    EXPECT_GT(y[StructuredZR::kZeta], 0.0) << c;
-    EXPECT_NE(y[StructuredZR::kZeta], 1.0) << c;
+    const auto& law = dynamic_cast<const StructuredZR&>(*s);
+    for (const bool rot : {true, false}) {
+      const Mat3& L = rot ? rotational : extensional;
+      const State y = s->steady_state(L, 0.6);
+      State f;
+      s->rate(y, L, Mat3::Zero(), f);
+      EXPECT_LT(f.norm(), 1e-12 * y.norm()) << c << (rot ? " rotational" : " extensional");
+      if (rot) {
+        EXPECT_LT(law.raw_alignment(y, L), 1.0) << c;
+        EXPECT_GT(y[StructuredZR::kZeta], 0.0) << c;
+        EXPECT_LT(y[StructuredZR::kZeta], 1.0) << c;
+      } else {
+        EXPECT_GT(law.raw_alignment(y, L), 1.0) << c;
+        EXPECT_EQ(law.misfit(y, L), 0.0) << c;
+        EXPECT_NEAR(y[StructuredZR::kZeta], 1.0, 1e-15) << c;
+      }
+    }
   }
 }
 
@@ -286,7 +302,8 @@ ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, doub
     const double strain = g * (s.t - t_switch);
     const double pr = pressure(s.sigma);
     if (pr < r.p_min) r.p_min = pr, r.strain_p_min = strain;
-    r.zeta_min = std::min(r.zeta_min, s.y[StructuredZR::kZeta]);
+    // The ZR law has no network (its state ends at phi): zeta stays 1.
+    if (s.y.size() > StructuredZR::kZeta) r.zeta_min = std::min(r.zeta_min, s.y[StructuredZR::kZeta]);
     if (std::isnan(r.strain_fabric_flip) && fabric_angle_deg(s.y) > 0) r.strain_fabric_flip = strain;
     if (std::isnan(r.strain_sxy_zero) && s.sigma(0, 1) < 0) r.strain_sxy_zero = strain;
     if (std::isnan(r.strain_p90) && strain > r.strain_p_min && pr > r.p_min + 0.9 * (r.p_ss - r.p_min))
@@ -318,6 +335,126 @@ TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOr
   EXPECT_GT(r.strain_p90, 0.5);
   EXPECT_LT(r.strain_p90, 3.0);
   EXPECT_LT(r.strain_sxy_zero, 0.5);
+}
+
+// Samples every `dt` of the model along `path` from the state y0 (CVODE at rtol 1e-10).
+std::vector<std::pair<double, State>> run_from(const Model& m, const LoadingPath& path, State y, double dt) {
+  auto integrator = create_integrator(method("cvode", 1e-2, 1e-10), m, path);
+  std::vector<std::pair<double, State>> out = {{0.0, y}};
+  for (double t = 0; t + dt <= path.end_time() + 1e-12; t += dt) {
+    integrator->advance(m, y, t, t + dt, path);
+    out.emplace_back(t + dt, y);
+  }
+  return out;
+}
+
+// The full law at the study's B1 values (examples/structure/README.md) on the dense law.
+std::unique_ptr<Model> structured_full(std::map<std::string, std::string> extra = {}) {
+  std::map<std::string, std::string> kv = {{"fabric_rate", "18.6"}, {"fabric_amplitude", "0.0973"}, {"network_build", "111"},
+                     {"network_break", "7.6"}, {"network_break_exponent", "2.44"}, {"network_fabric_rate", "0.784"},
+                     {"network_creation_alignment", "1.48"}, {"network_viscous", "5.61"},
+                     {"network_alignment", "0.207"}, {"network_viscous_floor", "0.05"}, {"fabric_renewal", "0.189"}};
+  for (const auto& [k, v] : extra) kv[k] = v;
+  return structured(kv);
+}
+
+TEST(StructuredZR, AFabricLargerThanSteadyStaysInTheDomain) {
+  // A measured fabric 2.6 times its steady magnitude, aligned with the steady one: the raw
+  // alignment is 2.6. Unclipped, the misfit 2 g ((1 - s)/2)^r turned negative, destruction
+  // became creation and the stress relaxation rate r + k_d e negative (zeta grew to ~570 and
+  // the stress to 1e16). Clipped, nothing is destroyed or created at zeta = 1.
+  const double g = 0.1;
+  const Mat3 L = simple_shear(g);
+  for (const bool load_bearing : {false, true}) {
+    SCOPED_TRACE(load_bearing ? "load-bearing fabric" : "measured fabric drives the network");
+    auto s = load_bearing ? structured_full() : structured_full({{"network_fabric_rate", "0"}});
+    const auto& law = dynamic_cast<const StructuredZR&>(*s);
+    State y0 = s->steady_state(L, 0.6);
+    const State ys = y0;
+    y0.segment<6>(StructuredZR::kFabric) *= 2.6;
+    if (load_bearing) y0.segment<6>(StructuredZR::kNetworkFabric) *= 2.6;
+    EXPECT_NEAR(law.raw_alignment(y0, L), 2.6, 1e-12);
+    EXPECT_EQ(law.alignment(y0, L), 1.0);
+    EXPECT_EQ(law.misfit(y0, L), 0.0);
+    ShearProtocol p{"startup", g, 1.0, 100.0};  // strain 10
+    const auto run = run_from(*s, *make_shear_path(p), y0, 0.5);
+    const Mat3 steady = s->stress(ys, L);
+    double ds = 0, dz = 0, zmin = 1;
+    for (const auto& [t, y] : run) {
+      ds = std::max(ds, (s->stress(y, L) - steady).norm());
+      dz = std::max(dz, std::abs(y[StructuredZR::kZeta] - 1.0));
+      zmin = std::min(zmin, y[StructuredZR::kZeta]);
+      EXPECT_GE(law.misfit(y, L), 0.0) << t;
+      EXPECT_LE(y[StructuredZR::kZeta], 1.0 + 1e-9) << t;
+      EXPECT_NO_THROW(law.check_admissible(y, "at t = " + std::to_string(t)));
+    }
+    std::printf("%s: max |sigma - steady| / |steady| %.2e, max |zeta - 1| %.2e\n",
+                load_bearing ? "load-bearing" : "measured", ds / steady.norm(), dz);
+    if (!load_bearing) {
+      // The fast fabric (beta = 18.6) decays before it turns (Jaumann rotation 1/2 per unit
+      // strain): the raw alignment stays above 1, zeta and sp at their steady fixed point
+      // (rates exactly 0), so CVODE at rtol 1e-10 moves them by rounding only.
+      EXPECT_LT(ds, 1e-8 * steady.norm());
+      EXPECT_LT(dz, 1e-10);
+      EXPECT_GT(law.raw_alignment(run.back().second, L), 1.0);
+    } else {
+      // The slow load-bearing fabric (beta_n = 0.78 < 1) turns while it decays: its excess
+      // swings past the compression axis, the alignment dips below 1 and some contacts
+      // break, a real transient of the law, bounded: zeta stays in [0, 1], the stress within
+      // a fraction of the steady one, and both return.
+      EXPECT_GT(zmin, 0.5);
+      EXPECT_LT(ds, 0.5 * steady.norm());
+    }
+    EXPECT_LT((run.back().second - ys).segment<6>(StructuredZR::kFabric).norm(), 1e-3 * ys.segment<6>(StructuredZR::kFabric).norm() + 1e-6);
+  }
+
+  // Anti-aligned (the same fabric after a reversal): the raw alignment -2.6 is clipped to -1,
+  // so the misfit is at most 2 g: destruction at the rate of a steady fabric's reversal.
+  auto s = structured_full();
+  const auto& law = dynamic_cast<const StructuredZR&>(*s);
+  State yr = s->steady_state(L, 0.6);
+  const Mat3 steady = s->stress(yr, L);
+  yr.segment<6>(StructuredZR::kFabric) *= 2.6;
+  yr.segment<6>(StructuredZR::kNetworkFabric) *= 2.6;
+  EXPECT_NEAR(law.raw_alignment(yr, simple_shear(-g)), -2.6, 1e-12);
+  EXPECT_NEAR(law.misfit(yr, simple_shear(-g)), 2 * g, 1e-15);
+  ShearProtocol rev{"startup", -g, 1.0, 100.0};
+  const auto r = run_from(*s, *make_shear_path(rev), yr, 0.5);
+  double smax = 0;
+  for (const auto& [t, y] : r) {
+    EXPECT_GE(y[StructuredZR::kZeta], -1e-9) << t;
+    EXPECT_LE(y[StructuredZR::kZeta], 1.0 + 1e-9) << t;
+    smax = std::max(smax, s->stress(y, simple_shear(-g)).norm());
+  }
+  // Bounded by the steady stress (the production is at most the steady one, the relaxation
+  // at least the ZR one) up to the initial stress: a factor 1.5 of margin.
+  EXPECT_LT(smax, 1.5 * steady.norm());
+  EXPECT_NEAR(s->stress(r.back().second, simple_shear(-g))(0, 1), -steady(0, 1), 1e-3 * steady.norm());
+}
+
+TEST(StructuredZR, AStateOutsideTheDomainIsAnErrorNamingTheVariable) {
+  auto s = structured_full();
+  const auto& law = dynamic_cast<const StructuredZR&>(*s);
+  State y = s->steady_state(simple_shear(0.1), 0.6);
+  EXPECT_NO_THROW(law.check_admissible(y, "in run 'x' at t = 1"));
+  State bad = y;
+  bad[StructuredZR::kZeta] = -0.2;
+  try {
+    law.check_admissible(bad, "in run 'reversal s01' at t = 12.5");
+    ADD_FAILURE() << "no error";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("zeta = -0.2"), std::string::npos) << m;
+    EXPECT_NE(m.find("run 'reversal s01' at t = 12.5"), std::string::npos) << m;
+  }
+  bad = y;
+  bad.segment<6>(StructuredZR::kFabric) << 0.7, -0.35, -0.35, 0.2, 0, 0;  // |a| = 0.93 > sqrt(2/3)
+  EXPECT_THROW(law.check_admissible(bad, "t = 0"), NumericalError);
+  bad = y;
+  bad.segment<6>(StructuredZR::kNetworkFabric) *= 20;
+  EXPECT_THROW(law.check_admissible(bad, "t = 0"), NumericalError);
+  // A steady fabric larger than a fabric of contacts can be is refused at construction.
+  EXPECT_THROW(structured({{"fabric_amplitude", "1.2"}}), InputError);
 }
 
 TEST(StructuredZR, ImplicitAndCvodeAgreeOnEveryProtocol) {
