@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "calibration/csv_table.h"
-#include "calibration/parameters_file.h"
-#include "calibration/report.h"
 #include "common/io.h"
 #include "common/parameters.h"
+#include "common/plot.h"
+#include "constitutive/coefficient_laws/table_file.h"
 
 namespace grainflow::app {
 namespace {
@@ -28,7 +28,7 @@ std::string num(double v, int prec = 4) {
   return s.str();
 }
 
-std::string pm(const calibration::Estimate& e) {
+std::string pm(const constitutive::Estimate& e) {
   if (e.kind == "lower_bound") return "> " + num(e.value);
   if (std::isnan(e.sigma) || e.sigma == 0) return num(e.value) + (e.kind == "exact" ? " (exact)" : "");
   return num(e.value) + " +- " + num(e.sigma, 2);
@@ -104,14 +104,16 @@ bool plot_wall_stress(const std::string& dir, const DemoInputs& in, std::string&
     return false;
   }
   std::ostringstream gp;
-  gp << "set output 'planar_wall_stress_two_laws.png'\nset termoption noenhanced\nset datafile separator ','\n"
-        "set title 'Planar Couette through the reversal: wall shear stress'\nset xlabel 'reversed strain'\n"
+  gp << "set title 'Planar Couette through the reversal: wall shear stress'\nset xlabel 'reversed strain'\n"
         "set ylabel 'sigma_xy at the lower wall'\nset grid\nset key bottom left\nset xrange [-0.5:*]\n"
         "plot '../flow_planar_reversal/wall.csv' skip 1 using ("
      << in.shear_rate << "*($1-" << in.switch_time
      << ")):3 with lines lw 2 lc rgb 'blue' title 'ZR law', '../flow_planar_reversal_structured/wall.csv' skip 1 using ("
      << in.shear_rate << "*($1-" << in.switch_time << ")):3 with lines lw 2 lc rgb 'red' title 'structured_zr'\n";
-  return calibration::run_gnuplot(dir + "/plots", "planar_wall_two_laws.gp", gp.str(), reason);
+  PlotSet plots(dir + "/plots", "plots/");
+  if (plots.plot("planar_wall_stress_two_laws", gp.str())) return true;
+  reason = plots.note();
+  return false;
 }
 
 // The structured_zr study of the calibration (calibration/structure.md), headings demoted
@@ -158,8 +160,8 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
 DemoReport write_demo_report(const DemoInputs& in) {
   DemoReport rep;
   const std::string dir = in.dir;
-  const auto params = calibration::read_parameters_file(dir + "/calibration/parameters.json");
-  const calibration::CalibrationPoint* point = nullptr;
+  const auto params = constitutive::read_parameters_file(dir + "/calibration/parameters.json");
+  const constitutive::CalibrationPoint* point = nullptr;
   for (const auto& p : params.points)
     if (!point || std::abs(p.gamma_dot - in.shear_rate) < std::abs(point->gamma_dot - in.shear_rate)) point = &p;
 
@@ -180,7 +182,7 @@ DemoReport write_demo_report(const DemoInputs& in) {
   term << "\n== grainflow demo: " << in.title << " ==\n";
   if (point) {
     md << "| quantity | value |\n|---|---|\n";
-    const std::vector<std::pair<std::string, const calibration::Estimate*>> rows = {
+    const std::vector<std::pair<std::string, const constitutive::Estimate*>> rows = {
         {"tau_p", &point->tau_p}, {"tau_f", &point->tau_f}, {"c1", &point->c[0]},
         {"c2", &point->c[1]},     {"c3", &point->c[2]},     {"c4", &point->c[3]}};
     term << "state phi = " << num(point->phi) << ", gamma_dot = " << num(point->gamma_dot) << "\n";
@@ -227,12 +229,11 @@ DemoReport write_demo_report(const DemoInputs& in) {
 
   // Continuum flows.
   make_directories(dir + "/plots");
-  std::string note;
-  std::vector<std::string> own;
+  PlotSet plots(dir + "/plots", "plots/");
   std::vector<double> times;
   if (write_profile_data(dir + "/flow_planar_reversal/profiles.csv", dir + "/plots/planar_profiles.dat", times, "y")) {
     std::ostringstream gp;
-    gp << "set output 'planar_reversal_profiles.png'\nset termoption noenhanced\nset datafile separator whitespace\n"
+    gp << "set datafile separator whitespace\n"
           "set multiplot layout 1,2 "
           "title 'Planar Couette through a reversal (calibrated model)'\n"
           "set xlabel 'u / U'\nset ylabel 'y / H'\nset key top left\n";
@@ -254,31 +255,22 @@ DemoReport write_demo_report(const DemoInputs& in) {
       gp << (i ? ", " : "") << "'planar_profiles.dat' index " << i << " using 4:($1/" << H
          << ") with lines lw 2 notitle";
     gp << "\nunset multiplot\n";
-    std::string reason;
-    if (calibration::run_gnuplot(dir + "/plots", "planar_profiles.gp", gp.str(), reason))
-      own.push_back("plots/planar_reversal_profiles.png");
-    else
-      note = reason;
+    plots.plot("planar_reversal_profiles", gp.str());
   }
   times.clear();
   if (write_profile_data(dir + "/flow_cylindrical_reversal/profiles.csv", dir + "/plots/cyl_profiles.dat", times,
                          "r")) {
     std::ostringstream gp;
-    gp << "set output 'cylindrical_shear_band.png'\nset termoption noenhanced\nset format y '%g'\n"
+    gp << "set format y '%g'\n"
           "set datafile separator whitespace\nset multiplot layout 1,2 title "
           "'Cylindrical Couette (inner wall moving): shear band'\nset xlabel 'r'\nset ylabel 'u_theta'\n"
           "plot 'cyl_profiles.dat' index 0 using 1:2 with lines lw 2 title 'steady, before the switch'\n"
           "set ylabel '|gamma_dot| (local shear rate)'\nset logscale y\n"
           "plot 'cyl_profiles.dat' index 0 using 1:(abs($3)) with lines lw 2 title 'steady, before the switch'\n"
           "unset multiplot\n";
-    std::string reason;
-    if (calibration::run_gnuplot(dir + "/plots", "cyl_profiles.gp", gp.str(), reason))
-      own.push_back("plots/cylindrical_shear_band.png");
-    else
-      note = reason;
+    plots.plot("cylindrical_shear_band", gp.str());
   }
-  for (const auto& png : own) md << "![" << png << "](" << png << ")\n\n";
-  if (!note.empty()) md << "Plots: " << note << "\n\n";
+  md << plots.markdown();
 
   md << "## Files\n\n- `calibration/`: parameters.json, validation.csv, report.md, plots/, runs/ (the DEM runs)\n"
         "- `point_reversal/`, `point_cessation/`: the material point (point.csv, summary.json)\n"

@@ -10,6 +10,7 @@
 #include "calibration/calibrate.h"
 #include "calibration/model_series.h"
 #include "common/io.h"
+#include "common/plot.h"
 
 namespace grainflow::calibration {
 namespace {
@@ -29,41 +30,9 @@ std::string pm(const Estimate& e, int p = 4) {
   return f(e.value, p) + " ± " + f(e.sigma, 2) + (e.kind == "at_bound" ? " (at bound)" : "");
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
 std::string base(const std::string& dir) { return std::filesystem::path(dir).filename().string(); }
 
 }  // namespace
-
-std::string png_terminal() {
-  static std::string term = [] {
-    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return std::string();
-    if (std::system("gnuplot -e 'set terminal pngcairo' >/dev/null 2>&1") == 0)
-      return std::string("set terminal pngcairo size 900,900 font ',10'");
-    if (std::system("gnuplot -e 'set terminal png' >/dev/null 2>&1") == 0) return std::string("set terminal png size 900,900");
-    return std::string();
-  }();
-  return term;
-}
-
-bool run_gnuplot(const std::string& dir, const std::string& name, const std::string& script, std::string& reason) {
-  const std::string term = png_terminal();
-  if (term.empty()) {
-    reason = "gnuplot with a PNG terminal was not found: no plots";
-    return false;
-  }
-  write_file_atomic(dir + "/" + name, term + "\nset termoption noenhanced\nset datafile separator ','\n" + script);
-  const std::string cmd = "cd " + shell_quote(dir) + " && gnuplot " + shell_quote(name) + " >/dev/null 2>" + shell_quote(name + ".log");
-  if (std::system(cmd.c_str()) != 0) {
-    reason = "gnuplot failed on " + dir + "/" + name + " (see " + name + ".log)";
-    return false;
-  }
-  return true;
-}
 
 void write_validation_csv(const CalibrationResult& r, const std::string& path) {
   std::ostringstream out;
@@ -89,19 +58,12 @@ void write_validation_csv(const CalibrationResult& r, const std::string& path) {
 }
 
 std::vector<std::string> write_plots(const CalibrationResult& r, const std::string& dir, std::string& note) {
-  std::vector<std::string> pngs;
-  if (png_terminal().empty()) {
-    note = "gnuplot with a PNG terminal was not found: the plots were skipped (the data files are in plots/)";
-  }
   const std::string pdir = dir + "/plots";
   make_directories(pdir);
+  PlotSet plots(pdir, "plots/");
+  const bool have_gnuplot = !png_terminal().empty();
   auto plot = [&](const std::string& name, const std::string& script) {
-    std::string reason;
-    if (png_terminal().empty()) return;
-    if (run_gnuplot(pdir, name + ".gp", "set output '" + name + ".png'\n" + script, reason))
-      pngs.push_back("plots/" + name + ".png");
-    else
-      note += (note.empty() ? "" : "; ") + reason;
+    if (have_gnuplot) plots.plot(name, script);
   };
   // Validation runs: DEM and model on the same axes (sxy, syy, pressure) and the DEM Z.
   // One plot per run with every mode's model.
@@ -240,7 +202,9 @@ std::vector<std::string> write_plots(const CalibrationResult& r, const std::stri
     gp << "unset multiplot\n";
     plot("sweep", gp.str());
   }
-  return pngs;
+  note = have_gnuplot ? plots.note()
+                      : "gnuplot with a PNG terminal was not found: the plots were skipped (the data files are in plots/)";
+  return plots.pngs();
 }
 
 std::string report_markdown(const CalibrationResult& r, const std::vector<std::string>& plots,

@@ -1,21 +1,16 @@
-// report.md, validation.csv and the PNG plots of a calibration (gnuplot, pngcairo or png
-// terminal; without gnuplot the plots are skipped and the report says so).
+// report.md, validation.csv and the PNG plots of a calibration (common/plot.h; without
+// gnuplot the plots are skipped and the report says so).
 #pragma once
 
 #include <map>
 #include <string>
 #include <vector>
 
+#include "common/plot.h"  // png_terminal, run_gnuplot, PlotSet: the plots of every report
+
 namespace grainflow::calibration {
 
 struct CalibrationResult;
-
-/// Runs gnuplot on `script` in `dir`; returns false (and a reason) when gnuplot is absent
-/// or fails.
-bool run_gnuplot(const std::string& dir, const std::string& script_name, const std::string& script,
-                 std::string& reason);
-/// The PNG terminal line gnuplot supports here ("" if none).
-std::string png_terminal();
 
 /// Writes DIR/validation.csv.
 void write_validation_csv(const CalibrationResult& result, const std::string& path);
