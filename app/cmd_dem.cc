@@ -110,6 +110,15 @@ int run_dem(const std::vector<std::string>& args) {
   opt.resume = cl.flags.count("resume") > 0;
   opt.progress = cl.flags.count("no-progress") == 0;
   OutputSet outputs(dir, opt.resume ? std::vector<std::string>{"*"} : std::vector<std::string>{});
+  if (!config.run.seeds.empty()) {  // Run/Seeds: an ensemble, runs x threads filling the cores
+    const auto ens = dem::run_ensemble(config, config.run.seeds, dir, opt);
+    outputs.finish();
+    std::cout << "grainflow dem: " << ens.dirs.size() << " seeds, " << ens.plan.concurrent << " at a time with "
+              << ens.plan.threads << " thread(s) each, " << ens.wall_seconds << " s, "
+              << double(ens.particle_steps) / ens.wall_seconds << " particle-steps/s; wrote " << dir
+              << "/{seed*/,ensemble.csv,ensemble_steady.csv}\n";
+    return 0;
+  }
   const auto res = dem::run(config, dir, opt);
   outputs.finish();
   std::cout << "grainflow dem: " << res.steps << " steps of " << res.particles << " particles, dt = " << res.time_step

@@ -1,79 +1,97 @@
 #!/bin/bash
 # Side-by-side benchmark of the DEM engine and LAMMPS on the seed-003 dry case (N = 864,
-# phi = 0.6, mu = 0.3, e = 0.8, K_n = 40000, gamma_dot = 0.1, same dt = t_c/50): prints the
-# microseconds per particle-step of both (wall time of the stepping loop, and CPU time of
-# the whole process) and their ratio, and the steady contact stress of both with standard
-# errors (10 block averages over [END/2, END]).
+# phi = 0.6, mu = 0.3, e = 0.8, K_n = 40000, gamma_dot = 0.1, same dt = t_c/50, same skin
+# 0.3 d = 0.6 in length units): in one run, REPS repetitions of
+#   grainflow Run/Threads=1   against  LAMMPS serial,
+#   grainflow Run/Threads=2   against  LAMMPS mpirun -n 2 (the Debian LAMMPS has no OPENMP
+#                                       package, so no /omp styles),
+# interleaved so that both see the same machine load. Prints the median microseconds per
+# particle-step (wall time of the stepping loop; CPU time of the whole process), the ratios,
+# the load average before and after, and the steady contact stress of the one-thread runs
+# with standard errors (10 block averages over [END/2, END]).
 #
-# usage: benchmarks/dem_vs_lammps.sh [END_TIME=100] [CELLS=6 (N = 4 CELLS^3)] [BUILD_DIR=build-dem]
-# needs: the grainflow executable (cmake --build BUILD --target grainflow) and `lmp`
-# (Debian package lammps). LAMMPS is only needed here, never to build or test grainflow.
+# usage: benchmarks/dem_vs_lammps.sh [END_TIME=10] [CELLS=6 (N = 4 CELLS^3)] [BUILD_DIR=build] [REPS=3]
+# needs: the grainflow executable (cmake --build BUILD --target grainflow), `lmp` and
+# `mpirun` (Debian packages lammps, openmpi-bin). LAMMPS is only needed here.
 set -euo pipefail
-END=${1:-100}
+END=${1:-10}
 CELLS=${2:-6}
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$HERE")"
-BUILD=${3:-$ROOT/build-dem}
+BUILD=${3:-$ROOT/build}
+REPS=${4:-3}
 GF="$BUILD/grainflow"
 LMP=$(command -v lmp || command -v lmp_serial || true)
 [ -x "$GF" ] || { echo "no grainflow executable at $GF" >&2; exit 2; }
 [ -n "$LMP" ] || { echo "LAMMPS (lmp) not found: apt-get install lammps" >&2; exit 2; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 N=$((4 * CELLS * CELLS * CELLS))
 WORK=$(mktemp -d /tmp/dem_vs_lammps.XXXXXX)
 AVG=$(awk -v e="$END" 'BEGIN{print e/2}')
-
-echo "case: seed-003 dry, N = $N, phi = 0.6, mu = 0.3, e = 0.8, Kn = 40000, gamma_dot = 0.1, t = 0..$END, average over [$AVG, $END]"
+echo "case: seed-003 dry, N = $N, phi = 0.6, mu = 0.3, e = 0.8, Kn = 40000, gamma_dot = 0.1, t = 0..$END, $REPS repetitions"
 echo "work directory: $WORK"
+echo "load before: $(uptime)"
 
-# --- grainflow ---------------------------------------------------------------------------
-/usr/bin/time -f "%U %S" -o "$WORK/gf.time" "$GF" dem "$ROOT/examples/dem/seed003_steady.prm" \
-  -s "Particles/Number=$N" -s "Shear/End time=$END" -s "Run/Average start=$AVG" -s "Run/Statistics=stress" \
-  -s "Run/Checkpoint interval=0" --no-progress -o "$WORK/grainflow" > "$WORK/gf.log"
-DT=$(python3 -c "import json;print(repr(json.load(open('$WORK/grainflow/summary.json'))['time_step']))")
-read GF_US GF_STEPS GF_SXY GF_SXY_SE GF_SYY GF_SYY_SE < <(python3 - "$WORK/grainflow/summary.json" <<'PY'
+# One grainflow run: prints "wall_us cpu_us" per particle-step.
+gf_run() {  # threads tag
+  local d="$WORK/gf_$2"
+  /usr/bin/time -f "%U %S" -o "$d.time" "$GF" dem "$ROOT/examples/dem/seed003_steady.prm" \
+    -s "Particles/Number=$N" -s "Shear/End time=$END" -s "Run/Average start=$AVG" -s "Run/Statistics=stress" \
+    -s "Run/Checkpoint interval=0" -s "Run/Threads=$1" --no-progress -o "$d" > "$d.log"
+  python3 - "$d/summary.json" "$d.time" "$N" <<'PY'
 import json, sys
-j = json.load(open(sys.argv[1]))
-m, s = j["steady"]["mean"], j["steady"]["stderr"]
-print(j["performance"]["us_per_particle_step"], j["performance"]["steps"], m["sxy"], s["sxy"], m["syy"], s["syy"])
+j = json.load(open(sys.argv[1])); u, s = map(float, open(sys.argv[2]).read().split()[-2:])
+steps = j["performance"]["steps"]
+print(j["performance"]["us_per_particle_step"], 1e6 * (u + s) / (steps * int(sys.argv[3])))
 PY
-)
-GF_CPU=$(awk -v s="$GF_STEPS" -v n="$N" '{print 1e6*($1+$2)/(s*n)}' "$WORK/gf.time")
+}
+# One LAMMPS run: prints "wall_us cpu_us" per particle-step (wall: LAMMPS's loop time).
+lmp_run() {  # ranks tag
+  local d="$WORK/lmp_$2"
+  mkdir -p "$d"
+  local launch=("$LMP")
+  [ "$1" -gt 1 ] && launch=(mpirun -n "$1" --oversubscribe "$LMP")
+  ( cd "$d" && /usr/bin/time -f "%U %S" -o lmp.time "${launch[@]}" -in "$HERE/dem_vs_lammps.in" -log lmp.log \
+      -var dt "$DT" -var gd 0.1 -var tend "$END" -var cells "$CELLS" -screen none > /dev/null )
+  awk -v n="$N" '/^Loop time of/{l=$4; s=$9} END{getline t < "'"$d"'/lmp.time"; split(t, a, " "); print 1e6*l/(s*n), 1e6*(a[1]+a[2])/(s*n)}' "$d/lmp.log"
+}
 
-# --- LAMMPS ------------------------------------------------------------------------------
-( cd "$WORK" && /usr/bin/time -f "%U %S" -o lmp.time "$LMP" -in "$HERE/dem_vs_lammps.in" -log lmp.log \
-    -var dt "$DT" -var gd 0.1 -var tend "$END" -var cells "$CELLS" -screen none )
-read LMP_LOOP LMP_STEPS < <(awk '/^Loop time of/{print $4, $9}' "$WORK/lmp.log" | tail -1)
-LMP_US=$(awk -v l="$LMP_LOOP" -v s="$LMP_STEPS" -v n="$N" 'BEGIN{print 1e6*l/(s*n)}')
-LMP_CPU=$(awk -v s="$LMP_STEPS" -v n="$N" '{print 1e6*($1+$2)/(s*n)}' "$WORK/lmp.time")
-# Steady contact stress of LAMMPS (virial part, tension positive), 10 blocks over [AVG, END].
-read LMP_SXY LMP_SXY_SE LMP_SYY LMP_SYY_SE < <(python3 - "$WORK/stress_lammps.txt" "$AVG" <<'PY'
-import sys, math
-t0 = float(sys.argv[2])
-rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip() and not l.startswith("#")]
+DT=""
+for r in $(seq 1 "$REPS"); do
+  echo "$(gf_run 1 t1_$r)" >> "$WORK/gf1.txt"
+  [ -n "$DT" ] || DT=$(python3 -c "import json;print(repr(json.load(open('$WORK/gf_t1_1/summary.json'))['time_step']))")
+  echo "$(lmp_run 1 n1_$r)" >> "$WORK/lmp1.txt"
+  echo "$(gf_run 2 t2_$r)" >> "$WORK/gf2.txt"
+  echo "$(lmp_run 2 n2_$r)" >> "$WORK/lmp2.txt"
+  echo "repetition $r done"
+done
+echo "load after: $(uptime)"
+
+# Steady contact stress of the first one-thread runs of both (10 blocks over [AVG, END]).
+python3 - "$WORK" "$AVG" "$N" "$DT" <<'PY'
+import json, math, statistics, sys
+work, t0 = sys.argv[1], float(sys.argv[2])
+def med(name, col):
+    return statistics.median(float(l.split()[col]) for l in open(f"{work}/{name}.txt"))
+print(f"N = {sys.argv[3]}, dt = {float(sys.argv[4]):.6g}; medians of the repetitions, us per particle-step")
+print(f"{'':28s} {'wall':>9s} {'cpu':>9s}")
+rows = [("grainflow, 1 thread", "gf1"), ("LAMMPS serial", "lmp1"), ("grainflow, 2 threads", "gf2"), ("LAMMPS mpirun -n 2", "lmp2")]
+v = {k: (med(k, 0), med(k, 1)) for _, k in rows}
+for label, k in rows:
+    print(f"{label:28s} {v[k][0]:9.4f} {v[k][1]:9.4f}")
+print(f"LAMMPS serial / grainflow 1 thread:   wall {v['lmp1'][0]/v['gf1'][0]:.2f}, cpu {v['lmp1'][1]/v['gf1'][1]:.2f} (goal >= 1.5)")
+print(f"LAMMPS 2 ranks / grainflow 2 threads: wall {v['lmp2'][0]/v['gf2'][0]:.2f}, cpu {v['lmp2'][1]/v['gf2'][1]:.2f} (goal > 1)")
+print(f"grainflow 2 threads / 1 thread speed-up (wall): {v['gf1'][0]/v['gf2'][0]:.2f} (goal >= 1.7 on an idle machine)")
+j = json.load(open(f"{work}/gf_t1_1/summary.json"))
+gm, gs = j["steady"]["mean"], j["steady"]["stderr"]
+rows = [list(map(float, l.split())) for l in open(f"{work}/lmp_n1_1/stress_lammps.txt") if l.strip() and not l.startswith("#")]
 rows = [r for r in rows if r[0] >= t0 - 1e-9]
 def block(x, nb=10):
     n = len(x); L = n // nb
-    mean = sum(x) / n
     ms = [sum(x[b*L:(b+1)*L]) / L for b in range(nb)]
     mm = sum(ms) / nb
-    var = sum((v - mm) ** 2 for v in ms) / (nb - 1)
-    return mean, math.sqrt(var / nb)
-sxy = block([r[4] for r in rows]); syy = block([r[2] for r in rows])
-print(sxy[0], sxy[1], syy[0], syy[1])
-PY
-)
-
-# --- report ------------------------------------------------------------------------------
-python3 - "$GF_US" "$GF_CPU" "$LMP_US" "$LMP_CPU" "$GF_SXY" "$GF_SXY_SE" "$GF_SYY" "$GF_SYY_SE" \
-          "$LMP_SXY" "$LMP_SXY_SE" "$LMP_SYY" "$LMP_SYY_SE" "$N" "$DT" <<'PY'
-import sys, math
-a = [float(v) for v in sys.argv[1:13]]
-gw, gc, lw, lc, gs, gse, gy, gyse, ls, lse, ly, lyse = a
-print(f"N = {sys.argv[13]}, dt = {float(sys.argv[14]):.6g}")
-print(f"{'':10s} {'us/particle-step (wall)':>24s} {'(cpu)':>8s} {'sigma_xy (contact)':>22s} {'sigma_yy (contact)':>22s}")
-print(f"{'grainflow':10s} {gw:24.4f} {gc:8.4f} {gs:12.3f} +- {gse:6.3f} {gy:12.3f} +- {gyse:6.3f}")
-print(f"{'LAMMPS':10s} {lw:24.4f} {lc:8.4f} {ls:12.3f} +- {lse:6.3f} {ly:12.3f} +- {lyse:6.3f}")
-print(f"speed ratio LAMMPS/grainflow: wall {lw/gw:.2f}, cpu {lc/gc:.2f} (aim >= 1.5)")
-dxy = (gs - ls) / math.hypot(gse, lse); dyy = (gy - ly) / math.hypot(gyse, lyse)
-print(f"stress difference in combined standard errors: sigma_xy {dxy:+.2f}, sigma_yy {dyy:+.2f} (agree if |.| < 2)")
+    return sum(x) / n, math.sqrt(sum((m - mm) ** 2 for m in ms) / (nb - 1) / nb)
+ls, ly = block([r[4] for r in rows]), block([r[2] for r in rows])
+print(f"steady contact stress over [{t0:g}, END]: grainflow sigma_xy {gm['sxy']:.3f} +- {gs['sxy']:.3f}, sigma_yy {gm['syy']:.3f} +- {gs['syy']:.3f}; "
+      f"LAMMPS sigma_xy {ls[0]:.3f} +- {ls[1]:.3f}, sigma_yy {ly[0]:.3f} +- {ly[1]:.3f}")
 PY

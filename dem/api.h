@@ -59,7 +59,9 @@ struct RunConfig {
   double average_end = -1.0;
   double skin = 0.3;  // Verlet skin in units of the mean diameter
   double initial_fluctuation = -1.0;  // rms of the random velocity part; < 0 = auto (0.1 |gamma_dot| d)
-  int threads = 1;
+  int threads = 0;  // 0 = all the process may use (dem/threads.h)
+  bool sort = true;  // re-sort particles in space at neighbour-list rebuilds (ids kept)
+  std::vector<unsigned long> seeds;  // Run/Seeds: an ensemble (run_ensemble); empty = the one Seed
   std::string engine = "grainflow";  // grainflow (embedded) | lammps (docs/lammps.md)
 };
 
@@ -119,6 +121,30 @@ struct RunResult {
 /// scenes, dem::SimulationError (a std::runtime_error) if the state becomes non-finite;
 /// in that case what was written so far is kept and the message names step and particle.
 RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOptions& options = {});
+
+/// How `runs` runs share the cores: `concurrent` at a time with `threads` each, so that
+/// concurrent x threads <= cores. threads = 0 (Run/Threads auto): as many runs at once as
+/// there are runs or cores, the cores left over shared out as threads; threads > 0: that
+/// many each, cores / threads runs at once. cores = 0: available_threads().
+struct ThreadPlan {
+  int concurrent = 1;
+  int threads = 1;
+};
+ThreadPlan plan_threads(int runs, int threads, int cores = 0);
+
+struct EnsembleResult {
+  std::vector<std::string> dirs;  // DIR/seed<S>, in the order of the seeds
+  ThreadPlan plan;
+  double wall_seconds = 0.0;
+  long particle_steps = 0;
+};
+
+/// Runs the scene once per seed into DIR/seed<S>/ (as run()), plan_threads(seeds,
+/// Run/Threads) at a time, then writes DIR/ensemble.csv (mean and standard error over the
+/// seeds of every stress.csv column at every sample time: columns t, c, c_se, ...) and
+/// DIR/ensemble_steady.csv (quantity, mean, stderr, seeds: the seeds' steady averages).
+EnsembleResult run_ensemble(const SceneConfig& scene, const std::vector<unsigned long>& seeds, const std::string& dir,
+                            const RunOptions& options = {});
 
 /// A binary collision of two spheres of radius/mass from `particles` (monodisperse) through
 /// the contact law of `contact`.

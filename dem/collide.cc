@@ -37,7 +37,6 @@ CollisionResult collide(const ParticlesConfig& pc, const ContactConfig& cc, cons
   NeighbourList nl;
   nl.first = {0};
   nl.second = {1};
-  nl.keys = {1};
   ContactStore store;
   store.resize(1);
   contact::ForceContext ctx;

@@ -1,4 +1,4 @@
-// Contact history, one slot per neighbour pair, keyed by the id pair (i < j): creation
+// Contact history, one slot per neighbour pair (i < j): creation
 // time, the Maxwell force and previous overlap (serial law), the accumulated tangential
 // displacement (parallel law with friction). Survives neighbour-list rebuilds (remap) and is
 // written to checkpoints.
@@ -19,9 +19,13 @@ struct ContactHistory {
 
 class ContactStore {
  public:
-  /// Slots for a new pair list (pairs sorted by key i * n + j); histories of live contacts
-  /// of the old list move to their pair in the new one. Both lists must be sorted by key.
-  void remap(const std::vector<std::uint64_t>& old_keys, const std::vector<std::uint64_t>& new_keys);
+  /// Slots for a new pair list; histories of live contacts of the old list move to their
+  /// pair in the new one. Pairs (first < second) of both lists are sorted by first, then
+  /// second; new_slot[i] is the slot that old slot i moved to when the particles were
+  /// re-sorted (empty: none moved), n the number of particles.
+  void remap(const std::vector<std::uint32_t>& old_first, const std::vector<std::uint32_t>& old_second,
+             const std::vector<std::uint32_t>& new_first, const std::vector<std::uint32_t>& new_second,
+             const std::vector<std::uint32_t>& new_slot, std::size_t n);
   void resize(std::size_t n) {
     active.assign(n, 0);
     history.assign(n, ContactHistory{});
@@ -33,6 +37,9 @@ class ContactStore {
 
   std::vector<std::uint8_t> active;  // 1 while the pair is in contact
   std::vector<ContactHistory> history;
+
+ private:
+  std::vector<std::size_t> row_;  // work space of remap
 };
 
 }  // namespace grainflow::dem

@@ -15,12 +15,17 @@ namespace grainflow::dem {
 
 class NeighbourList {
  public:
-  void build(const Particles& p, const LeesEdwardsBox& box, double r_list);
+  /// Builds the list on `threads` threads (the list is the same for every thread count).
+  void build(const Particles& p, const LeesEdwardsBox& box, double r_list, int threads = 1);
   /// True if the list may have become incomplete: `max_peculiar_displacement` is the largest
   /// displacement relative to the streaming profile since the build, `strain` = int |gamma_dot| dt.
   bool needs_rebuild(double max_peculiar_displacement, double strain) const {
     return 2 * max_peculiar_displacement + strain * (r_list_ + skin_) > skin_;
   }
+
+  /// The slots in the order of the cells of size >= cell (x fastest, then y, then z),
+  /// stable within a cell: particles re-sorted this way are neighbours in memory too.
+  static void spatial_order(const Particles& p, const LeesEdwardsBox& box, double cell, std::vector<std::uint32_t>& order);
 
   std::size_t size() const { return first.size(); }
   double list_radius() const { return r_list_; }
@@ -28,14 +33,17 @@ class NeighbourList {
   void set_skin(double s) { skin_ = s; }
   void set_list_radius(double r) { r_list_ = r; }
 
-  std::vector<std::uint32_t> first, second;  // i < j
-  std::vector<std::uint64_t> keys;           // i * n + j, ascending
+  std::vector<std::uint32_t> first, second;  // i < j, sorted by i, then j
   long builds = 0;
 
  private:
   double r_list_ = 0.0, skin_ = 0.0;
   std::vector<int> cell_head_, cell_next_;
-  std::vector<int> stamp_;
+  struct Part {  // one thread's pairs and work space
+    std::vector<std::uint32_t> first, second, found;
+    std::vector<int> stamp;
+  };
+  std::vector<Part> parts_;
 };
 
 }  // namespace grainflow::dem

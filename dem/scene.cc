@@ -69,7 +69,15 @@ std::vector<SectionSpec> declare_scene_sections() {
                 {"Engine", "grainflow", K::Selection, 0, 0, "grainflow|lammps",
                  "grainflow: the embedded engine; lammps: the same scene through LAMMPS (serial or under mpirun; "
                  "docs/lammps.md says what it cannot run)"},
-                {"Threads", "1", K::Integer, 1, 1, "", "threads for the force loop (the loop is serial: 1 is the only value)"}}});
+                {"Seeds", "", K::Text, 0, 0, "",
+                 "an ensemble: seeds as a range (1..12) or a list (1, 4, 9); one output folder DIR/seed<S> each and "
+                 "DIR/ensemble.csv, DIR/ensemble_steady.csv (mean and standard error over the seeds); empty: the one Seed"},
+                {"Sort", "true", K::Bool, 0, 0, "",
+                 "re-sort the particles in space at neighbour-list rebuilds (memory locality; ids and outputs unaffected "
+                 "but for round-off)"},
+                {"Threads", "0", K::Integer, 0, 256, "",
+                 "threads of every O(N) phase (forces, neighbour list, integration); 0: all the process may use "
+                 "(OMP_NUM_THREADS, else its cores). A run repeats bit for bit for a given count; counts differ by round-off"}}});
   s.push_back({"Preparation",
                {{"Protocol", "lattice", K::Selection, 0, 0, "lattice|unjammed|jammed",
                  "packing the shear starts from: lattice (FCC at the target, perturbed); unjammed (random gas "
@@ -94,6 +102,39 @@ double auto_or_real(const ParameterValues& v, const std::string& key, double aut
   return v.real(key);
 }
 }  // namespace
+
+std::vector<unsigned long> parse_seeds(const std::string& text) {
+  std::vector<unsigned long> out;
+  const std::string t = trim(text);
+  if (t.empty()) return out;
+  auto number = [&](const std::string& w) {
+    const std::string v = trim(w);
+    std::size_t used = 0;
+    long x = -1;
+    try {
+      x = std::stol(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (v.empty() || used != v.size() || x < 0 || x > 2147483647)
+      throw InputError("Run/Seeds = '" + text + "': '" + v + "' is not a seed (0 ... 2147483647); give a range 1..12 or a list 1, 4, 9");
+    return (unsigned long)x;
+  };
+  const auto dots = t.find("..");
+  if (dots != std::string::npos) {
+    const unsigned long a = number(t.substr(0, dots)), b = number(t.substr(dots + 2));
+    if (b < a) throw InputError("Run/Seeds = '" + text + "': the range is empty");
+    for (unsigned long s = a; s <= b; ++s) out.push_back(s);
+    return out;
+  }
+  std::stringstream ls(t);
+  std::string w;
+  while (std::getline(ls, w, ',')) out.push_back(number(w));
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = i + 1; j < out.size(); ++j)
+      if (out[i] == out[j]) throw InputError("Run/Seeds = '" + text + "': seed " + std::to_string(out[i]) + " twice");
+  return out;
+}
 
 SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>& section) {
   SceneConfig c;
@@ -134,6 +175,8 @@ SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>
   c.run.skin = r.real("Skin");
   c.run.initial_fluctuation = auto_or_real(r, "Initial fluctuation", -1.0);
   c.run.threads = int(r.integer("Threads"));
+  c.run.sort = r.boolean("Sort");
+  c.run.seeds = parse_seeds(r.text("Seeds"));
   c.run.engine = trim(r.text("Engine"));
   const auto q = section("Preparation");
   c.preparation.protocol = trim(q.text("Protocol"));
@@ -248,10 +291,8 @@ void validate(const SceneConfig& s) {
     throw InputError("Run/Sample interval = " + fmt(s.run.sample_interval) + " is shorter than the time step " + fmt(dt));
   if (s.run.checkpoint_interval < 0) throw InputError("Run/Checkpoint interval must be >= 0");
   if (!(s.run.skin > 0)) throw InputError("Run/Skin must be positive");
-  if (s.run.threads != 1)
-    throw InputError("Run/Threads = " + std::to_string(s.run.threads) +
-                     ": the force loop is serial, so 1 is the only value (run several scenes at once instead, "
-                     "e.g. the calibration's Sweep/Jobs)");
+  if (s.run.threads < 0 || s.run.threads > 256)
+    throw InputError("Run/Threads = " + std::to_string(s.run.threads) + " must be 0 (all available) or 1 ... 256");
   // Preparation.
   const auto& pr = s.preparation;
   if (pr.protocol != "lattice" && pr.protocol != "unjammed" && pr.protocol != "jammed")

@@ -20,6 +20,9 @@ ParameterValues shear_values(const ShearConfig& s);
 /// The Shear section as the one definition of a shear history (common/shear_history.h).
 ShearHistory shear_history(const ShearConfig& s);
 
+/// Run/Seeds: "" (none), a range "1..12" or a list "1, 4, 9"; InputError naming the key.
+std::vector<unsigned long> parse_seeds(const std::string& text);
+
 /// The statistics a scene may ask for.
 const std::vector<std::string>& known_statistics();
 bool wants(const RunConfig& r, const std::string& statistic);

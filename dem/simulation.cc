@@ -12,13 +12,14 @@
 #include "dem/initial_state.h"
 #include "dem/measure/groups.h"
 #include "dem/scene.h"
+#include "dem/threads.h"
 
 namespace grainflow::dem {
 
-Simulation::Simulation(const SceneConfig& scene) : scene_(scene) {
+Simulation::Simulation(const SceneConfig& scene, std::unique_ptr<Protocol> protocol) : scene_(scene) {
   validate(scene_);
   law_ = contact::make_law(contact_values(scene_.contact));
-  protocol_ = make_protocol(shear_values(scene_.shear));
+  protocol_ = protocol ? std::move(protocol) : make_protocol(shear_values(scene_.shear));
   dt_ = time_step(scene_);
   contact::LawSetup setup;
   setup.reference_reduced_mass = 0.5 * scene_.particles.mass;
@@ -53,6 +54,8 @@ Simulation::Simulation(const SceneConfig& scene) : scene_(scene) {
   ctx_.pairs = &nl_;
   ctx_.store = &store_;
   ctx_.dt = dt_;
+  threads_ = r.threads > 0 ? r.threads : available_threads();
+  ctx_.threads = threads_;
 }
 
 namespace {
@@ -86,33 +89,67 @@ std::string Simulation::fingerprint() const {
   return s.str();
 }
 
-void Simulation::set_shear_rate(double g) {
-  // Homogeneous change of the imposed profile: every particle's x-velocity changes by
-  // (g_new - g_old)(y - L_y/2); fluctuations and spins are kept.
-  const double dg = g - box_.gamma_dot;
+void Simulation::set_shear(double g, double angle) {
+  // Homogeneous change of the imposed profile u = g (y - L_y/2)(cos theta, 0, sin theta):
+  // every particle's velocity changes by u_new(y) - u_old(y); fluctuations and spins are
+  // kept. (With theta = 0 throughout this is v_x += (g_new - g_old)(y - L_y/2) exactly.)
+  const double dgx = g * (angle == 0.0 ? 1.0 : std::cos(angle)) - box_.gamma_dot * box_.cos_a;
+  const double dgz = g * (angle == 0.0 ? 0.0 : std::sin(angle)) - box_.gamma_dot * box_.sin_a;
   const double y0 = 0.5 * box_.L.y();
-  for (std::size_t i = 0; i < p_.size(); ++i) p_.v[i].x() += dg * (p_.x[i].y() - y0);
+  for_parts(p_.size(), threads_, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t i = b; i < e; ++i) {
+      p_.v[i].x() += dgx * (p_.x[i].y() - y0);
+      if (dgz != 0.0) p_.v[i].z() += dgz * (p_.x[i].y() - y0);
+    }
+  });
   box_.gamma_dot = g;
-  if (want_energy_) {
-    double kxy = 0;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
-    power_prev_ = -g * (ctx_.sums.virial_yx + kxy);
-  }
+  box_.set_angle(angle);
+  if (want_energy_) power_prev_ = shear_power();
+}
+
+double Simulation::shear_power() const {
+  // -gamma_dot (sigma_yx cos + sigma_yz sin) V: contact virial of the last evaluation plus the
+  // kinetic part sum m c_x v_y (and c_z v_y off the x direction).
+  const bool z = box_.sin_a != 0.0;
+  const auto k = reduce_parts(
+      p_.size(), threads_, std::pair<double, double>{0.0, 0.0},
+      [&](std::size_t b, std::size_t e) {
+        double kxy = 0.0, kzy = 0.0;
+        for (std::size_t i = b; i < e; ++i) kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
+        if (z)
+          for (std::size_t i = b; i < e; ++i)
+            kzy += p_.mass[i] * (p_.v[i].z() - box_.streaming_z(p_.x[i].y())) * p_.v[i].y();
+        return std::pair<double, double>{kxy, kzy};
+      },
+      [](std::pair<double, double> a, std::pair<double, double> b) {
+        return std::pair<double, double>{a.first + b.first, a.second + b.second};
+      });
+  const double along_x = ctx_.sums.virial_yx + k.first;
+  if (!z) return -box_.gamma_dot * along_x;
+  return -box_.gamma_dot * (box_.cos_a * along_x + box_.sin_a * (ctx_.sums.virial_yz + k.second));
 }
 
 void Simulation::rebuild_neighbours() {
-  std::vector<std::uint64_t> old_keys;
-  old_keys.swap(nl_.keys);
   double dmax = 0.0, dsum = 0.0;
   for (double a : p_.radius) {
     dmax = std::max(dmax, 2 * a);
     dsum += 2 * a;
   }
-  const double skin = scene_.run.skin * dsum / double(p_.size());
+  const std::size_t n = p_.size();
+  const double skin = scene_.run.skin * dsum / double(n);
+  new_slot_.clear();
+  if (sorting_) {
+    // Spatial re-sorting: pairs of the list then touch nearby memory (docs/dem.md).
+    NeighbourList::spatial_order(p_, box_, dmax + skin, order_);
+    new_slot_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) new_slot_[order_[s]] = std::uint32_t(s);
+    p_.permute(order_);
+  }
+  old_first_.swap(nl_.first);
+  old_second_.swap(nl_.second);
   nl_.set_skin(skin);
-  nl_.build(p_, box_, dmax + skin);
-  store_.remap(old_keys, nl_.keys);
+  nl_.build(p_, box_, dmax + skin, threads_);
+  store_.remap(old_first_, old_second_, nl_.first, nl_.second, new_slot_, n);
   for (auto& d : p_.peculiar_displacement) d.setZero();
   strain_since_build_ = 0.0;
 }
@@ -144,7 +181,7 @@ void Simulation::check_finite() const {
       if (!ok) {
         std::ostringstream m;
         m.precision(6);
-        m << "non-finite state at time step " << step_ << " (t = " << time() << "), particle " << i << " (x = "
+        m << "non-finite state at time step " << step_ << " (t = " << time() << "), particle " << p_.id[i] << " (x = "
           << p_.x[i].transpose() << ", v = " << p_.v[i].transpose() << "); the time step " << dt_
           << " may be too large for the contact law, or the input holds NaN";
         throw SimulationError(m.str());
@@ -155,47 +192,61 @@ void Simulation::check_finite() const {
 
 void Simulation::step() {
   const double g = protocol_->shear_rate(time());
-  if (g != box_.gamma_dot) set_shear_rate(g);
+  const double angle = protocol_->shear_angle(time());
+  if (g != box_.gamma_dot || angle != box_.angle) set_shear(g, angle);
+  const double gx = g * box_.cos_a, gz = g * box_.sin_a;
   const std::size_t n = p_.size();
   const double h = 0.5 * dt_, dt = dt_;
   box_.advance(dt);
   const double y0 = 0.5 * box_.L.y();
-  double max_d2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3& v = p_.v[i];
-    Vec3& x = p_.x[i];
-    v += (h * p_.inv_mass[i]) * p_.f[i];
-    Vec3 c = v;
-    c.x() -= g * (x.y() - y0);
-    Vec3& d = p_.peculiar_displacement[i];
-    d += dt * c;
-    max_d2 = std::max(max_d2, d.squaredNorm());
-    x += dt * v;
-    box_.wrap(x, v);
-  }
-  if (rotations_)
-    for (std::size_t i = 0; i < n; ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+  const bool rot = rotations_;
+  const double max_d2 = reduce_parts(
+      n, threads_, 0.0,
+      [&](std::size_t b, std::size_t e) {
+        double m2 = 0.0;
+        for (std::size_t i = b; i < e; ++i) {
+          Vec3& v = p_.v[i];
+          Vec3& x = p_.x[i];
+          v += (h * p_.inv_mass[i]) * p_.f[i];
+          Vec3 c = v;
+          c.x() -= gx * (x.y() - y0);
+          c.z() -= gz * (x.y() - y0);
+          Vec3& d = p_.peculiar_displacement[i];
+          d += dt * c;
+          m2 = std::max(m2, d.squaredNorm());
+          x += dt * v;
+          box_.wrap(x, v);
+        }
+        if (rot)
+          for (std::size_t i = b; i < e; ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+        return m2;
+      },
+      [](double a, double b) { return std::max(a, b); });
   strain_since_build_ += std::abs(g) * dt;
   strain_ += g * dt;
   if (nl_.needs_rebuild(std::sqrt(max_d2), strain_since_build_)) rebuild_neighbours();
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
   evaluate_forces(sample);
-  double check = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
-    check += p_.v[i].x();
-  }
-  if (rotations_)
-    for (std::size_t i = 0; i < n; ++i) {
-      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-      check += p_.w[i].x();
-    }
+  const double check = reduce_parts(
+      n, threads_, 0.0,
+      [&](std::size_t b, std::size_t e) {
+        double c = 0.0;
+        for (std::size_t i = b; i < e; ++i) {
+          p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+          c += p_.v[i].x();
+        }
+        if (rot)
+          for (std::size_t i = b; i < e; ++i) {
+            p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+            c += p_.w[i].x();
+          }
+        return c;
+      },
+      [](double a, double b) { return a + b; });
   if (!std::isfinite(check)) check_finite();
   if (want_energy_) {
-    double kxy = 0;
-    for (std::size_t i = 0; i < n; ++i) kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
-    const double power = -g * (ctx_.sums.virial_yx + kxy);
+    const double power = shear_power();
     work_ += 0.5 * (power_prev_ + power) * dt;
     power_prev_ = power;
     dissipated_ += ctx_.sums.dissipated_energy;
@@ -208,7 +259,7 @@ void Simulation::compress(double target_box) {
   // Affine compression of the loose start lattice to the target box with the scene's
   // contact law and no shear, then a short relaxation; time and contact ages restart at 0.
   const double g0 = box_.gamma_dot;
-  set_shear_rate(0.0);
+  set_shear(0.0, box_.angle);
   const long steps = 4000;
   const double s = std::pow(target_box / box_.L.x(), 1.0 / steps);
   rebuild_neighbours();
@@ -257,13 +308,12 @@ void Simulation::initialise() {
     step_ = 0;
     if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
   }
+  // Slots stay in initial order while preparing (the preparation keeps per-slot records).
+  sorting_ = scene_.run.sort;
   rebuild_neighbours();
   evaluate_forces(true);
   if (want_energy_) {
-    double kxy = 0;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      kxy += p_.mass[i] * (p_.v[i].x() - box_.streaming(p_.x[i].y())) * p_.v[i].y();
-    power_prev_ = -box_.gamma_dot * (ctx_.sums.virial_yx + kxy);
+    power_prev_ = shear_power();
     stored_ = ctx_.sums.stored_energy;
     energy0_ = peculiar_kinetic_energy() + stored_;
   }
@@ -278,15 +328,17 @@ Vec3 Simulation::momentum() const {
 
 Vec3 Simulation::peculiar_momentum() const {
   Vec3 m = momentum();
-  for (std::size_t i = 0; i < p_.size(); ++i) m.x() -= p_.mass[i] * box_.streaming(p_.x[i].y());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    m.x() -= p_.mass[i] * box_.streaming(p_.x[i].y());
+    m.z() -= p_.mass[i] * box_.streaming_z(p_.x[i].y());
+  }
   return m;
 }
 
 double Simulation::peculiar_kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    Vec3 c = p_.v[i];
-    c.x() -= box_.streaming(p_.x[i].y());
+    const Vec3 c = box_.peculiar(p_.x[i], p_.v[i]);
     e += 0.5 * p_.mass[i] * c.squaredNorm();
     if (rotations_) e += 0.5 / p_.inv_inertia[i] * p_.w[i].squaredNorm();
   }
@@ -298,8 +350,7 @@ void Simulation::record_row() {
   const auto& S = ctx_.sums;
   double k[6] = {0, 0, 0, 0, 0, 0};
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    Vec3 c = p_.v[i];
-    c.x() -= box_.streaming(p_.x[i].y());
+    const Vec3 c = box_.peculiar(p_.x[i], p_.v[i]);
     const double m = p_.mass[i];
     k[0] += m * c.x() * c.x();
     k[1] += m * c.y() * c.y();
@@ -340,7 +391,7 @@ void Simulation::record_row() {
 }
 
 void Simulation::save(std::ostream& out) const {
-  out.write("GFDEMCK1", 8);
+  out.write("GFDEMCK2", 8);
   write_string(out, fingerprint());
   write_pod(out, step_);
   write_vector(out, p_.x);
@@ -351,12 +402,14 @@ void Simulation::save(std::ostream& out) const {
   write_vector(out, p_.peculiar_displacement);
   write_vector(out, p_.radius);
   write_vector(out, p_.mass);
+  write_vector(out, p_.id);
   write_pod(out, box_.L);
   write_pod(out, box_.offset);
   write_pod(out, box_.gamma_dot);
+  write_pod(out, box_.offset_z);
+  write_pod(out, box_.angle);
   write_vector(out, nl_.first);
   write_vector(out, nl_.second);
-  write_vector(out, nl_.keys);
   write_pod(out, nl_.builds);
   write_pod(out, nl_.list_radius());
   write_pod(out, nl_.skin());
@@ -365,7 +418,7 @@ void Simulation::save(std::ostream& out) const {
   write_pod(out, strain_);
   live_ages_.write(out);
   lifetimes_.write(out);
-  for (double v : {work_, dissipated_, energy0_, power_prev_, stored_, ctx_.sums.virial_yx}) write_pod(out, v);
+  for (double v : {work_, dissipated_, energy0_, power_prev_, stored_, ctx_.sums.virial_yx, ctx_.sums.virial_yz}) write_pod(out, v);
   const std::uint64_t nrows = rows_.size();
   write_pod(out, nrows);
   for (const auto& r : rows_) write_vector(out, r);
@@ -380,7 +433,7 @@ void Simulation::save(std::ostream& out) const {
 void Simulation::load(std::istream& in) {
   char magic[8];
   in.read(magic, 8);
-  if (!in || std::memcmp(magic, "GFDEMCK1", 8) != 0) throw InputError("not a grainflow DEM checkpoint");
+  if (!in || std::memcmp(magic, "GFDEMCK2", 8) != 0) throw InputError("not a grainflow DEM checkpoint");
   if (read_string(in) != fingerprint())
     throw InputError("the checkpoint was written by a different scene; remove it or run without --resume");
   read_pod(in, step_);
@@ -391,20 +444,27 @@ void Simulation::load(std::istream& in) {
   read_vector(in, p_.torque);
   read_vector(in, p_.peculiar_displacement);
   std::vector<double> radius, mass;
+  std::vector<std::uint32_t> id;
   read_vector(in, radius);
   read_vector(in, mass);
+  read_vector(in, id);
   const std::size_t n = radius.size();
   auto x = p_.x, v = p_.v, w = p_.w, f = p_.f, t = p_.torque, d = p_.peculiar_displacement;
   p_.resize(n);
   p_.x = x, p_.v = v, p_.w = w, p_.f = f, p_.torque = t, p_.peculiar_displacement = d;
   for (std::size_t i = 0; i < n; ++i) p_.set_sphere(i, radius[i], mass[i]);
+  p_.id = id;
+  sorting_ = scene_.run.sort;
   ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
   read_pod(in, box_.L);
   read_pod(in, box_.offset);
   read_pod(in, box_.gamma_dot);
+  read_pod(in, box_.offset_z);
+  double angle = 0.0;
+  read_pod(in, angle);
+  box_.set_angle(angle);
   read_vector(in, nl_.first);
   read_vector(in, nl_.second);
-  read_vector(in, nl_.keys);
   read_pod(in, nl_.builds);
   double r_list = 0, skin = 0;
   read_pod(in, r_list);
@@ -416,7 +476,7 @@ void Simulation::load(std::istream& in) {
   read_pod(in, strain_);
   live_ages_.read(in);
   lifetimes_.read(in);
-  for (double* v : {&work_, &dissipated_, &energy0_, &power_prev_, &stored_, &ctx_.sums.virial_yx}) read_pod(in, *v);
+  for (double* v : {&work_, &dissipated_, &energy0_, &power_prev_, &stored_, &ctx_.sums.virial_yx, &ctx_.sums.virial_yz}) read_pod(in, *v);
   std::uint64_t nrows = 0;
   read_pod(in, nrows);
   rows_.assign(nrows, {});

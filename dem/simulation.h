@@ -39,7 +39,8 @@ struct PreparationReport {
 
 class Simulation {
  public:
-  explicit Simulation(const SceneConfig& scene);
+  /// `protocol` replaces the one the scene names (tests of protocols not in the registry).
+  explicit Simulation(const SceneConfig& scene, std::unique_ptr<Protocol> protocol = nullptr);
   ~Simulation();
 
   /// Builds the initial state (and compresses polydisperse packings), evaluates the first
@@ -53,6 +54,7 @@ class Simulation {
   double time() const { return double(step_) * dt_; }
   double dt() const { return dt_; }
   double contact_time() const { return t_c_; }
+  int threads() const { return threads_; }
 
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
@@ -88,8 +90,11 @@ class Simulation {
  private:
   void evaluate_forces(bool measure);
   void rebuild_neighbours();
+  /// Power of the imposed shear on the box (energy statistic), from the last force evaluation.
+  double shear_power() const;
   void record_row();
-  void set_shear_rate(double g);
+  /// Applies a change of shear rate and direction homogeneously (docs/dem.md).
+  void set_shear(double g, double angle);
   void compress(double target_box);
   // Preparation protocols (preparation.cc).
   void prepare(double gamma_dot0);
@@ -102,6 +107,7 @@ class Simulation {
   std::unique_ptr<contact::ContactLaw> law_;
   std::unique_ptr<Protocol> protocol_;
   bool rotations_ = false;
+  int threads_ = 1;  // Run/Threads (0 = available_threads())
   bool want_pressure_ = false, want_fabric_ = false, want_groups_ = false, want_ages_ = false, want_energy_ = false;
   double dt_ = 0.0, t_c_ = 0.0;
   long step_ = 0, total_steps_ = 0, sample_every_ = 1;
@@ -111,6 +117,8 @@ class Simulation {
   LeesEdwardsBox box_;
   NeighbourList nl_;
   ContactStore store_;
+  bool sorting_ = false;  // re-sort the slots in space at rebuilds (Run/Sort, once shearing)
+  std::vector<std::uint32_t> order_, new_slot_, old_first_, old_second_;  // rebuild work space
   double strain_since_build_ = 0.0, strain_ = 0.0, max_disp_ = 0.0;
 
   contact::ForceContext ctx_;

@@ -6,18 +6,23 @@
 // the contact points: v_i - v_j - (a_i w_i + a_j w_j) x n (j's image velocity included).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "dem/contact/law.h"
 #include "dem/contact/normal.h"
 #include "dem/contact/tangential.h"
 #include "dem/measure/ages.h"
+#include "dem/threads.h"
 
 namespace grainflow::dem::contact {
 
+/// Pairs [k0, k1) of the list: forces into f/tq, sums into s, age events and touching pairs
+/// into out (in pair order).
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
-void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
-  Particles& p = *c.particles;
+void pair_range(const Normal& normal, const Tangential& tangential, ForceContext& c, std::size_t k0, std::size_t k1,
+                Vec3* __restrict f, Vec3* __restrict tq, PairSums& s, PairScratch& out) {
+  const Particles& p = *c.particles;
   const LeesEdwardsBox& box = *c.box;
   const std::uint32_t* __restrict I = c.pairs->first.data();
   const std::uint32_t* __restrict J = c.pairs->second.data();
@@ -25,27 +30,26 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
   ContactHistory* __restrict hist = c.store->history.data();
   const Vec3* __restrict w = p.w.data();
   const double t = c.time, dt = c.dt;
-  Vec3* __restrict f = p.f.data();
-  Vec3* __restrict tq = p.torque.data();
   const Vec3* __restrict x = p.x.data();
   const Vec3* __restrict v = p.v.data();
   const double* __restrict rad = p.radius.data();
   const double* __restrict mass = p.mass.data();
-  PairSums& s = c.sums;
+  const bool lifetimes = c.lifetimes != nullptr, live_ages = kMeasure && c.live_ages != nullptr;
+  const bool touching = kMeasure && c.touching != nullptr;
   EnergyTally e;
-  const std::size_t npairs = c.pairs->first.size();
   // Equal masses (monodisperse): one reduced mass for every pair.
   const double m_red_uniform = c.uniform_reduced_mass;
-  for (std::size_t k = 0; k < npairs; ++k) {
+  for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = I[k], j = J[k];
     Vec3 d = x[i] - x[j];
-    const double dvx = box.minimum_image(d);
+    double dvz;
+    const double dvx = box.minimum_image(d, dvz);
     const double r2 = d.squaredNorm();
     const double sum_r = rad[i] + rad[j];
     if (r2 >= sum_r * sum_r) {
       if (active[k]) {
         active[k] = 0;
-        if (c.lifetimes) c.lifetimes->add(t - hist[k].t_created);
+        if (lifetimes) out.ended.push_back(t - hist[k].t_created);
         if constexpr (kEnergy) {
           e.dissipated += normal.end_energy(hist[k]);
           if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[k]);
@@ -65,6 +69,7 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
     }
     Vec3 vij = v[i] - v[j];
     vij.x() -= dvx;
+    vij.z() -= dvz;
     const double vn = vij.dot(n);
     const double m_red = m_red_uniform > 0 ? m_red_uniform : mass[i] * mass[j] / (mass[i] + mass[j]);
     const double fn = normal.template force<kEnergy>(h, fresh, delta, -vn, m_red, dt, e);
@@ -80,7 +85,10 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
     }
     f[i] += F;
     f[j] -= F;
-    if constexpr (kEnergy) s.virial_yx += d.y() * F.x();
+    if constexpr (kEnergy) {
+      s.virial_yx += d.y() * F.x();
+      s.virial_yz += d.y() * F.z();
+    }
     if constexpr (kMeasure) {
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) s.virial[3 * a + b] += d[a] * F[b];
@@ -91,13 +99,69 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
       s.fabric[4] += n.x() * n.z();
       s.fabric[5] += n.y() * n.z();
       ++s.contacts;
-      if (c.touching) c.touching->push_back(std::uint32_t(k));
-      if (c.live_ages) c.live_ages->add(t - h.t_created, fn);
+      if (touching) out.touching.push_back(std::uint32_t(k));
+      if (live_ages) out.live.emplace_back(t - h.t_created, fn);
     }
   }
   if constexpr (kEnergy) {
     s.stored_energy += e.stored;
     s.dissipated_energy += e.dissipated;
+  }
+}
+
+/// All pairs on c.threads threads: thread t takes the t-th equal part of the pair list and
+/// accumulates privately (thread 0 into the particles' f and torque, which the caller has
+/// zeroed); the forces are then summed per particle in thread order, the sums and the age
+/// events appended in thread order. With one thread this is the serial loop.
+template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
+void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
+  Particles& p = *c.particles;
+  const std::size_t npairs = c.pairs->first.size(), n = p.size();
+  const int T = std::max(1, c.threads);
+  if (c.scratch.size() < std::size_t(T)) c.scratch.resize(std::size_t(T));
+  int used = 1;
+  for_parts(npairs, T, [&](std::size_t k0, std::size_t k1, int t) {
+    PairScratch& out = c.scratch[std::size_t(t)];
+    out.sums.clear();
+    out.touching.clear();
+    out.live.clear();
+    out.ended.clear();
+    Vec3* f = p.f.data();
+    Vec3* tq = p.torque.data();
+    if (t > 0) {
+      out.f.assign(n, Vec3::Zero());
+      f = out.f.data();
+      if constexpr (Tangential::kActive) {
+        out.torque.assign(n, Vec3::Zero());
+        tq = out.torque.data();
+      }
+    } else {
+      used = team_size();
+    }
+    pair_range<Normal, Tangential, kMeasure, kEnergy>(normal, tangential, c, k0, k1, f, tq, out.sums, out);
+    if (T == 1) return;
+#ifdef _OPENMP
+#pragma omp barrier
+#endif
+    const int tt = team_size();
+    const auto r = part_of(n, t, tt);
+    for (int u = 1; u < tt; ++u) {
+      const Vec3* fu = c.scratch[std::size_t(u)].f.data();
+      for (std::size_t i = r.first; i < r.second; ++i) p.f[i] += fu[i];
+      if constexpr (Tangential::kActive) {
+        const Vec3* tu = c.scratch[std::size_t(u)].torque.data();
+        for (std::size_t i = r.first; i < r.second; ++i) p.torque[i] += tu[i];
+      }
+    }
+  });
+  for (int t = 0; t < used; ++t) {
+    const PairScratch& out = c.scratch[std::size_t(t)];
+    c.sums.add(out.sums);
+    if (c.touching) c.touching->insert(c.touching->end(), out.touching.begin(), out.touching.end());
+    if (c.live_ages)
+      for (const auto& [age, fn] : out.live) c.live_ages->add(age, fn);
+    if (c.lifetimes)
+      for (double a : out.ended) c.lifetimes->add(a);
   }
 }
 

@@ -31,7 +31,28 @@ struct PairSums {
   double stored_energy = 0.0;      // energy mode
   double dissipated_energy = 0.0;  // energy mode: during this step
   double virial_yx = 0.0;          // energy mode: sum r_y f_x (shear power)
+  double virial_yz = 0.0;          // energy mode: sum r_y f_z (shear power of a rotated direction)
   void clear() { *this = PairSums{}; }
+  void add(const PairSums& o) {
+    for (int a = 0; a < 9; ++a) virial[a] += o.virial[a];
+    for (int a = 0; a < 6; ++a) fabric[a] += o.fabric[a];
+    contacts += o.contacts;
+    stored_energy += o.stored_energy;
+    dissipated_energy += o.dissipated_energy;
+    virial_yx += o.virial_yx;
+    virial_yz += o.virial_yz;
+  }
+};
+
+/// What one thread of the pair loop accumulates privately: forces and torques (threads
+/// after the first; the first writes into the particles), sums, and the age events in pair
+/// order, so that the reduction in thread order gives the same bytes for a thread count.
+struct PairScratch {
+  std::vector<Vec3> f, torque;
+  PairSums sums;
+  std::vector<std::uint32_t> touching;
+  std::vector<std::pair<double, double>> live;  // age, normal force
+  std::vector<double> ended;                    // lifetimes
 };
 
 struct ForceContext {
@@ -47,7 +68,9 @@ struct ForceContext {
   AgeStatistics* live_ages = nullptr;   // with measure: record live contacts' ages and forces
   AgeStatistics* lifetimes = nullptr;   // record lifetimes of contacts that end
   std::vector<std::uint32_t>* touching = nullptr;  // with measure: pair indices in contact
+  int threads = 1;  // threads of the pair loop (dem/threads.h)
   PairSums sums;
+  std::vector<PairScratch> scratch;  // one per thread, kept between evaluations
 };
 
 /// Dimensions every law needs at set-up.

@@ -82,6 +82,7 @@ TEST(DemEnergyBudget, ClosesWithShearDampingAndFriction) {
   for (const std::string law : {"parallel", "serial"}) {
     auto sc = small_scene(108, 0.6, 1.0, 4.0);
     sc.contact.law = law;
+    sc.run.threads = 2;
     Simulation sim(sc);
     sim.initialise();
     while (sim.step_count() < sim.total_steps()) sim.step();
@@ -150,6 +151,7 @@ TEST(DemStress, ContactStressSymmetricWithinNoiseAndSignsFollowConventions) {
 
 TEST(DemDeterminism, SameSeedGivesIdenticalOutput) {
   auto sc = small_scene(108, 0.6, 0.5, 1.0);
+  sc.run.threads = 2;
   const std::string a = dem_test::temp_dir("seed_a"), b = dem_test::temp_dir("seed_b"), c = dem_test::temp_dir("seed_c");
   run(sc, a, RunOptions{false, false});
   run(sc, b, RunOptions{false, false});
@@ -171,6 +173,7 @@ TEST(DemCheckpoint, RestartEqualsUninterrupted) {
     sc.shear.protocol = "reversal";
     sc.shear.switch_time = 0.7;
     sc.run.checkpoint_interval = 0.3;
+    sc.run.threads = 2;
     const std::string a = dem_test::temp_dir("restart_a_" + law), b = dem_test::temp_dir("restart_b_" + law);
     run(sc, a, RunOptions{false, false});
     RunOptions kill{false, false};
@@ -195,11 +198,13 @@ TEST(DemProtocols, ReversalChangesStreamingProfileHomogeneously) {
   Simulation sim(sc);
   sim.initialise();
   const auto& p = sim.particles();
-  std::vector<Vec3> c, v_before;
+  // Indexed by particle id (a rebuild during the step may re-sort the slots).
+  std::vector<Vec3> c(p.size()), v_before(p.size());
   while (sim.box().gamma_dot > 0) {
-    c.clear();
-    for (std::size_t i = 0; i < p.size(); ++i) c.push_back(p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0));
-    v_before = p.v;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      c[p.id[i]] = p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0);
+      v_before[p.id[i]] = p.v[i];
+    }
     sim.step();  // the step that starts at the switch time applies it first
   }
   EXPECT_NEAR(sim.time(), 0.5, 2 * sim.dt());  // the step from the first t >= 0.5
@@ -208,13 +213,13 @@ TEST(DemProtocols, ReversalChangesStreamingProfileHomogeneously) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     // Over one step the peculiar velocity changes only by the forces, O(F dt / m).
     const Vec3 ci = p.v[i] - Vec3(sim.box().streaming(p.x[i].y()), 0, 0);
-    worst = std::max(worst, (ci - c[i]).norm());
-    scale = std::max(scale, c[i].norm());
+    worst = std::max(worst, (ci - c[p.id[i]]).norm());
+    scale = std::max(scale, c[p.id[i]].norm());
   }
   EXPECT_LT(worst, 0.1 * scale);
   // The profile itself flipped: particles near the walls changed x-velocity by ~ g L_y.
   double jump = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) jump = std::max(jump, std::abs(p.v[i].x() - v_before[i].x()));
+  for (std::size_t i = 0; i < p.size(); ++i) jump = std::max(jump, std::abs(p.v[i].x() - v_before[p.id[i]].x()));
   EXPECT_GT(jump, 0.8 * 0.5 * sim.box().L.y());
 }
 
@@ -250,12 +255,13 @@ TEST(DemErrors, NonFiniteStateNamesStepAndParticle) {
   sim.initialise();
   sim.step();
   sim.particles().v[17].y() = NAN;
+  const std::string name = "particle " + std::to_string(sim.particles().id[17]);  // slots may be re-sorted
   try {
     sim.step();
     FAIL() << "expected SimulationError";
   } catch (const SimulationError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("time step 2"), std::string::npos) << m;
-    EXPECT_NE(m.find("particle 17"), std::string::npos) << m;
+    EXPECT_NE(m.find(name), std::string::npos) << m;
   }
 }

@@ -19,6 +19,7 @@ inline grainflow::dem::SceneConfig small_scene(long n = 108, double phi = 0.6, d
   s.shear.end_time = end;
   s.run.sample_interval = 0.05;
   s.run.statistics = {"stress", "pressure", "fabric", "groups", "ages", "energy"};
+  s.run.threads = 1;  // determinism, restart and energy tests set 2 (threads_test.cc compares counts)
   return s;
 }
 

@@ -111,24 +111,47 @@ TEST(DemNeighbour, VerletListMatchesBruteForceWithLeesEdwardsOffset) {
     EXPECT_GT(brute.size(), 500u);
     EXPECT_EQ(listed, brute) << "offset " << offset;
     EXPECT_EQ(listed.size(), nl.size());  // no duplicates
-    EXPECT_TRUE(std::is_sorted(nl.keys.begin(), nl.keys.end()));
+    for (std::size_t k = 1; k < nl.size(); ++k)  // sorted by first, then second
+      EXPECT_TRUE(nl.first[k - 1] < nl.first[k] || (nl.first[k - 1] == nl.first[k] && nl.second[k - 1] < nl.second[k]));
+    // The threaded build lists the same pairs in the same order.
+    NeighbourList nl3;
+    nl3.build(p, box, r, 3);
+    EXPECT_EQ(nl3.first, nl.first);
+    EXPECT_EQ(nl3.second, nl.second);
   }
 }
 
-// Histories move with their id pair when the list is rebuilt; non-contacts start empty.
+// Histories move with their pair when the list is rebuilt, also when the particles were
+// re-sorted (a pair whose order flipped gets the opposite tangential displacement, which is
+// that of the first particle relative to the second); non-contacts start empty.
 TEST(DemContactStore, HistorySurvivesRebuild) {
-  ContactStore st;
-  st.resize(3);
-  const std::vector<std::uint64_t> old_keys = {5, 9, 12};
-  st.active = {1, 0, 1};
-  st.history[0].xi[1] = 0.25;
-  st.history[0].t_created = 3.5;
-  st.history[2].normal_force = 7.0;
-  st.remap(old_keys, {2, 5, 7, 12, 20});
+  const std::vector<std::uint32_t> old_first = {0, 1, 2}, old_second = {5, 3, 4};
+  const std::vector<std::uint32_t> new_first = {0, 0, 1, 2, 3}, new_second = {2, 5, 2, 4, 5};
+  auto filled = [] {
+    ContactStore st;
+    st.resize(3);
+    st.active = {1, 0, 1};
+    st.history[0].xi[1] = 0.25;
+    st.history[0].t_created = 3.5;
+    st.history[2].normal_force = 7.0;
+    return st;
+  };
+  ContactStore st = filled();
+  st.remap(old_first, old_second, new_first, new_second, {}, 6);
   ASSERT_EQ(st.active.size(), 5u);
   EXPECT_EQ(st.active, (std::vector<std::uint8_t>{0, 1, 0, 1, 0}));
   EXPECT_EQ(st.history[1].xi[1], 0.25);
   EXPECT_EQ(st.history[1].t_created, 3.5);
   EXPECT_EQ(st.history[3].normal_force, 7.0);
   EXPECT_EQ(st.live(), 2u);
+  // Slots 0 and 5 swapped: the pair (0, 5) becomes (5, 0) = (0, 5) with i and j exchanged.
+  ContactStore moved = filled();
+  moved.remap(old_first, old_second, new_first, new_second, {5, 1, 2, 3, 4, 0}, 6);
+  EXPECT_EQ(moved.active, (std::vector<std::uint8_t>{0, 1, 0, 1, 0}));
+  EXPECT_EQ(moved.history[1].xi[1], -0.25);
+  EXPECT_EQ(moved.history[1].t_created, 3.5);
+  EXPECT_EQ(moved.history[3].normal_force, 7.0);
+  // A live contact that the new list lacks is a logic error, not a silent loss.
+  ContactStore lost = filled();
+  EXPECT_THROW(lost.remap(old_first, old_second, {0}, {2}, {}, 6), std::logic_error);
 }
