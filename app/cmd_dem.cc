@@ -13,6 +13,9 @@
 #include "dem/api.h"
 
 namespace grainflow::app {
+
+int run_dem_import(const std::vector<std::string>& args);  // cmd_dem_import.cc
+
 namespace {
 
 nlohmann::json number(double v) {
@@ -82,6 +85,7 @@ int run_collide(const std::vector<std::string>& args) {
 
 int run_dem(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "collide") return run_collide(std::vector<std::string>(args.begin() + 1, args.end()));
+  if (!args.empty() && args[0] == "import") return run_dem_import(std::vector<std::string>(args.begin() + 1, args.end()));
   const CommandLine cl = parse_command_line(args, {"resume", "no-progress"});
   Scene scene(dem::declare_scene_sections());
   const std::string usage = "grainflow dem SCENE.prm [-s Section/Key=value]... [-o DIR] [--resume] [--no-progress]\n"

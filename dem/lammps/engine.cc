@@ -168,11 +168,8 @@ std::vector<double> make_row(const Sums& s, double t, double gamma_dot, double s
     double A[6] = {0, 0, 0, 0, 0, 0};
     if (s.contacts > 0)
       for (int a = 0; a < 6; ++a) A[a] = s.fabric[a] / s.contacts;
-    const double tr = (A[0] + A[1] + A[2]) / 3;
-    const double dev = std::sqrt((A[0] - tr) * (A[0] - tr) + (A[1] - tr) * (A[1] - tr) + (A[2] - tr) * (A[2] - tr) +
-                                 2 * (A[3] * A[3] + A[4] * A[4] + A[5] * A[5]));
-    const double angle = 0.5 * std::atan2(2 * A[3], A[0] - A[1]) * 180.0 / M_PI;
-    row.insert(row.end(), {A[0], A[1], A[2], A[3], A[4], A[5], dev, angle});
+    const auto inv = fabric_invariants(A);
+    row.insert(row.end(), {A[0], A[1], A[2], A[3], A[4], A[5], inv[0], inv[1]});
   }
   return row;
 }

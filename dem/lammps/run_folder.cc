@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/io.h"
+#include "common/json_output.h"
 #include "common/run_format.h"
 #include "dem/measure/block_average.h"
 #include "dem/scene.h"
@@ -13,8 +14,8 @@ namespace grainflow::dem::lammps {
 namespace {
 using nlohmann::json;
 
-// JSON has no NaN or infinity: such values are written as null.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+// JSON has no NaN or infinity: the standard form of common/json_output.h.
+json number(double v) { return json_number(v); }
 
 std::size_t index_of(const std::vector<std::string>& cols, const std::string& name) {
   const auto it = std::find(cols.begin(), cols.end(), name);
@@ -25,6 +26,13 @@ std::size_t index_of(const std::vector<std::string>& cols, const std::string& na
 
 std::vector<std::string> stress_columns(const RunConfig& r) {
   return run_format::stress_columns(wants(r, "pressure"), wants(r, "fabric"), false, false);
+}
+
+std::array<double, 2> fabric_invariants(const double A[6]) {
+  const double tr = (A[0] + A[1] + A[2]) / 3;
+  const double dev = std::sqrt((A[0] - tr) * (A[0] - tr) + (A[1] - tr) * (A[1] - tr) + (A[2] - tr) * (A[2] - tr) +
+                               2 * (A[3] * A[3] + A[4] * A[4] + A[5] * A[5]));
+  return {dev, 0.5 * std::atan2(2 * A[3], A[0] - A[1]) * 180.0 / M_PI};
 }
 
 std::pair<double, double> steady_window(const SceneConfig& s, double ts) {
@@ -115,6 +123,22 @@ void write_run_folder(const RunRecord& rec, const std::string& dir) {
   {
     CsvWriter csv(dir + "/" + run_format::kStressFile, rec.columns, 15);
     for (const auto& r : rec.rows) csv.row(r);
+    csv.close();
+  }
+  if (!rec.live_ages.edges().empty()) {
+    const auto& live = rec.live_ages;
+    const auto& ended = rec.lifetimes;
+    CsvWriter csv(dir + "/" + run_format::kAgesFile, run_format::ages_columns(), 15);
+    const auto& e = live.edges();
+    const double nl = live.total(), ne = ended.total();
+    csv.allow_infinite("age_hi");  // the overflow bin [a_max, inf)
+    for (std::size_t b = 0; b < e.size(); ++b) {
+      const double lo = e[b], hi = b + 1 < e.size() ? e[b + 1] : INFINITY;
+      const double w = hi - lo;
+      const double cl = live.counts()[b], ce = ended.counts()[b];
+      csv.row({lo, hi, cl, ce, nl > 0 && std::isfinite(w) ? cl / (nl * w) : 0.0,
+               ne > 0 && std::isfinite(w) ? ce / (ne * w) : 0.0, cl > 0 ? live.force_sums()[b] / cl : 0.0});
+    }
     csv.close();
   }
   write_file_atomic(dir + "/" + run_format::kSummaryFile, summary_json(rec));

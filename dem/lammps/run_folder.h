@@ -1,4 +1,4 @@
-// A run folder (stress.csv, summary.json; formats in docs/dem.md) written from plain
+// A run folder (stress.csv, ages.csv, summary.json; formats in docs/dem.md) written from plain
 // data: what the LAMMPS engine measured, or what `grainflow dem import lammps` read from a
 // LAMMPS user's files. The summary has the keys of the embedded engine's (steady window with
 // block averages, dimensionless groups from the steady total stress).
@@ -35,6 +35,10 @@ struct RunRecord {
 /// The stress.csv columns for the statistics a scene asks for (as the embedded engine's).
 std::vector<std::string> stress_columns(const RunConfig& run);
 
+/// |dev A| and the angle (degrees from x) of the largest principal direction in the x-y plane
+/// of a fabric tensor A = (Axx, Ayy, Azz, Axy, Axz, Ayz): the A_dev, A_angle columns.
+std::array<double, 2> fabric_invariants(const double A[6]);
+
 /// The steady window of a scene as the embedded engine chooses it: Run/Average start/end, or
 /// auto = [t_s/2, t_s] before a switch at t_s, else the second half of the run.
 std::pair<double, double> steady_window(const SceneConfig& scene, double switch_time);
@@ -42,7 +46,7 @@ std::pair<double, double> steady_window(const SceneConfig& scene, double switch_
 /// The text of summary.json.
 std::string summary_json(const RunRecord& record);
 
-/// Writes stress.csv and summary.json to dir (created).
+/// Writes stress.csv, ages.csv (if there are ages) and summary.json to dir (created).
 void write_run_folder(const RunRecord& record, const std::string& dir);
 
 }  // namespace grainflow::dem::lammps
