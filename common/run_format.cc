@@ -61,7 +61,8 @@ const std::vector<std::string>& summary_keys() {
                                              "contact_parameters", "switch_time", "particles", "box",
                                              "time_step", "contact_time", "tau_f",       "statistics",
                                              "steady",    "dimensionless", "contacts_ended_in_window",
-                                             "preparation", "performance", "synthetic"};
+                                             "preparation", "performance", "synthetic",
+                                             "tau_f_nonfinite"};  // tau_f = inf: null + note (common/json_output.h)
   return k;
 }
 

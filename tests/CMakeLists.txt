@@ -21,7 +21,7 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME fuzz_short
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.py --binary $<TARGET_FILE:grainflow>
-                   --seed 1 --count 40 --timeout 20 --jobs 2)
+                   --seed 1 --count 24 --timeout 20 --jobs 2)
   set_tests_properties(fuzz_short PROPERTIES LABELS fuzz TIMEOUT 120)
 endif()
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/io.h"
+#include "common/json_output.h"
 #include "common/parameters.h"
 
 namespace grainflow::constitutive {
@@ -13,13 +14,16 @@ namespace {
 
 using json = nlohmann::json;
 
-json number(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
+// JSON has no infinity: non-finite values are null, +-inf with a "<key>_nonfinite" note
+// (common/json_output.h, docs/reliability.md); "inf" strings of older files are still read.
+json number(double v) { return json_number(v); }
 
-json estimate(const Estimate& e) { return {{"value", number(e.value)}, {"sigma", number(e.sigma)}, {"kind", e.kind}}; }
+json estimate(const Estimate& e) {
+  json o = {{"kind", e.kind}};
+  put_number(o, "value", e.value);
+  put_number(o, "sigma", e.sigma);
+  return o;
+}
 
 double read_number(const json& j, const std::string& where) {
   if (j.is_number()) return j.get<double>();
@@ -57,6 +61,7 @@ Estimate read_estimate(const json& j, const std::string& key, const std::string&
   const std::string w = where + "/" + key;
   if (v.is_object()) {
     e.value = read_number(member(v, "value", w), w + "/value");
+    if (std::isnan(e.value)) e.value = read_json_number(v, "value");  // null with a note: +-inf
     e.sigma = optional(v, "sigma", w);
     if (v.contains("kind")) e.kind = v.at("kind").get<std::string>();
   } else {
@@ -83,7 +88,7 @@ std::string parameters_to_json(const ParametersFile& p) {
     o["tau_p"] = estimate(q.tau_p);
     o["tau_p_ended"] = estimate(q.tau_p_ended);
     o["tau_f"] = estimate(q.tau_f);
-    o["tau_f_model"] = number(q.tau_f_model);
+    put_number(o, "tau_f_model", q.tau_f_model);
     o["tau_f_model_note"] = q.tau_f_model_note;
     for (int i = 0; i < 4; ++i) o["c" + std::to_string(i + 1)] = estimate(q.c[i]);
     o["runs"] = q.runs;

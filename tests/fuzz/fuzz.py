@@ -6,6 +6,7 @@ strings; keys dropped, duplicated, misspelled; sections unclosed; files truncate
 command under a timeout and classifies the outcome:
 
   error       exit 1-4, first stderr line `grainflow CMD: ...` naming a key, a file or a time
+              (not deal.II's `<input string>` text, not a line ending in ':')
   success     exit 0 and every number in the outputs finite (declared `inf` cells allowed)
   crash       killed by a signal, another exit code, or a sanitizer report
   hang        still running at the timeout
@@ -212,6 +213,10 @@ def classify(command, rc, stderr, outdir, timed_out):
     if not first.startswith(prefix) or len(first) > 400:
         return "unclear", first[:200]
     body = first[len(prefix):]
+    # deal.II's parser text (several lines naming <input string>) or a first line that only
+    # announces details is not a one-line error.
+    if "<input string>" in stderr or body.rstrip().endswith(":"):
+        return "unclear", first[:200]
     if KEY_RE.search(body) or FILE_RE.search(body) or TIME_RE.search(body) or body.startswith("-s "):
         return "error", first[:200]
     return "unclear", first[:200]
