@@ -12,3 +12,13 @@ if(GRAINFLOW_CALIBRATION_WITH_DEM AND TARGET grainflow_dem)
     target_compile_definitions(grainflow_calibration PUBLIC GRAINFLOW_HAVE_DEM_API=1)
   endif()
 endif()
+# NLopt (Debian libnlopt-dev): the global phase of the structure fit (global_search.h); without
+# it the fit falls back to quasi-random (Halton) starts.
+find_package(NLopt QUIET)
+if(TARGET NLopt::nlopt)
+  target_link_libraries(grainflow_calibration PRIVATE NLopt::nlopt)
+  target_compile_definitions(grainflow_calibration PRIVATE GRAINFLOW_HAVE_NLOPT=1)
+  message(STATUS "calibration: NLopt found, the structure fit's global phase is MLSL")
+else()
+  message(STATUS "calibration: NLopt not found, the structure fit's global phase is quasi-random starts")
+endif()

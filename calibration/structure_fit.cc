@@ -71,6 +71,14 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
       }
     }
   }
+  const auto* law = dynamic_cast<const StructuredZR*>(&model);
+  if (law && run.measured_start && !run.t.empty()) {
+    try {
+      law->check_admissible(y, "at the measured start (t = " + real_text(run.t.front()) + ") of run '" + run.label + "'");
+    } catch (const NumericalError& e) {
+      throw InputError(e.what());  // the data, not the integration
+    }
+  }
   StructureSeries out;
   out.stress.resize(run.t.size());
   out.zeta.resize(run.t.size());
@@ -96,6 +104,7 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
       t = target;
     }
     if (!y.allFinite()) check_finite(y, "in the structure series of run '" + run.label + "'");
+    if (law) law->check_admissible(y, "at t = " + real_text(run.t[i]) + " of run '" + run.label + "'");
     const Mat3 L = (has_switch && !after && t >= ts) ? path->L_before(ts) : path->L(t);
     out.stress[i] = to_voigt(model.stress(y, L));
     out.zeta[i] = structured ? y[StructuredZR::kZeta] : 1.0;
@@ -104,15 +113,9 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   return out;
 }
 
-namespace {
-
-struct Bounds {
-  double lower, upper, typical;
-};
-
-Bounds bounds_of(const std::string& name) {
+StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "fabric_rate") return {0.05, 500, 10};
-  if (name == "fabric_amplitude") return {1e-4, 10, 0.1};
+  if (name == "fabric_amplitude") return {1e-4, 1.15, 0.1};  // <= 2/sqrt 3 (the law's domain)
   if (name == "network_build") return {1e-3, 1000, 1};
   if (name == "network_break") return {0, 1000, 10};
   if (name == "network_exponent") return {0, 8, 1};
@@ -124,7 +127,7 @@ Bounds bounds_of(const std::string& name) {
   if (name == "network_creation_alignment") return {0, 16, 1};
   if (name == "network_break_exponent") return {1, 8, 1};
   if (name == "network_viscous_floor") return {0, 0.999, 0.05};
-  if (name == "fabric_renewal") return {0, 10, 0.1};
+  if (name == "fabric_renewal") return {0, 1.15, 0.1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;
@@ -132,23 +135,39 @@ Bounds bounds_of(const std::string& name) {
   throw InputError("structure fit: unknown parameter '" + name + "'; known: " + known);
 }
 
+namespace {
+
+// The stress and fabric components a run's residuals compare: xx yy zz xy (fabric xx yy xy),
+// and for a rotation of the shear direction in the flow-vorticity plane also xz yz, where the
+// turned shear puts its stress and fabric.
+std::vector<int> stress_components(const StructureRun& run) {
+  return run.protocol.kind == "rotation" ? std::vector<int>{0, 1, 2, 3, 4, 5} : std::vector<int>{0, 1, 2, 3};
+}
+std::vector<int> fabric_components(const StructureRun& run) {
+  return run.protocol.kind == "rotation" ? std::vector<int>{0, 1, 3, 4, 5} : std::vector<int>{0, 1, 3};
+}
+
 // Residuals of one run, appended to r: stress xx yy zz xy, Z, fabric xx yy xy (where given).
 void append_residuals(const StructureRun& run, const StructureSeries& m, const NetworkScale& z, const StructureFitSettings& s,
                       std::vector<double>& r, double* ss, double* zs, double* fs) {
+  // A run's own noise levels (its state's) where given, else the fit's.
+  const double stress_noise = std::isfinite(run.stress_noise) ? run.stress_noise : s.stress_noise;
+  const double Z_noise = std::isfinite(run.Z_noise) ? run.Z_noise : s.Z_noise;
+  const double fabric_noise = std::isfinite(run.fabric_noise) ? run.fabric_noise : s.fabric_noise;
   double a2 = 0, b2 = 0, c2 = 0;
   long na = 0, nb = 0, nc = 0;
   for (std::size_t i = 0; i < run.t.size(); ++i) {
-    for (int k : {0, 1, 2, 3}) {
-      const double v = (m.stress[i][k] - run.stress[i][k]) / s.stress_noise;
+    for (int k : stress_components(run)) {
+      const double v = (m.stress[i][k] - run.stress[i][k]) / stress_noise;
       r.push_back(v), a2 += v * v, ++na;
     }
     if (!run.Z.empty()) {
-      const double v = (z.Z(m.zeta[i]) - run.Z[i]) / s.Z_noise;
+      const double v = (z.Z(m.zeta[i]) - run.Z[i]) / Z_noise;
       r.push_back(v), b2 += v * v, ++nb;
     }
     if (!run.fabric.empty())
-      for (int k : {0, 1, 3}) {
-        const double v = (m.fabric[i][k] - run.fabric[i][k]) / s.fabric_noise;
+      for (int k : fabric_components(run)) {
+        const double v = (m.fabric[i][k] - run.fabric[i][k]) / fabric_noise;
         r.push_back(v), c2 += v * v, ++nc;
       }
   }
@@ -178,7 +197,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   q.lower.resize(n), q.upper.resize(n), q.typical.resize(n);
   Eigen::VectorXd p0(n);
   for (int j = 0; j < n; ++j) {
-    const Bounds b = bounds_of(settings.free[j]);
+    const StructureBounds b = structure_fit_bounds(settings.free[j]);
     q.lower[j] = b.lower, q.upper[j] = b.upper, q.typical[j] = b.typical;
     p0[j] = settings.free[j] == "Z_ss"       ? settings.network.Z_ss
             : settings.free[j] == "Z_offset" ? settings.network.Z_offset
@@ -198,6 +217,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     }
   };
   std::vector<double> srms(runs.size()), zrms(runs.size()), frms(runs.size());
+  std::vector<std::vector<int>> rows(runs.size());
   q.residuals = [&](const Eigen::VectorXd& p) {
     ParameterValues m;
     NetworkScale z;
@@ -205,23 +225,37 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     const auto model = create_model(m);
     std::vector<double> r;
     for (std::size_t k = 0; k < runs.size(); ++k) {
+      // The run's state has its own measured steady coordination number where given.
+      const NetworkScale zk = network_scale_of(runs[k], z);
       StructureSeries series;
       try {
-        series = structure_series(*model, runs[k], settings.integration, z);
+        series = structure_series(*model, runs[k], settings.integration, zk);
       } catch (const NumericalError&) {
         // A trial point where the model fails is a bad point, not an error of the fit.
         series.stress.assign(runs[k].t.size(), Vec6::Constant(1e6 * settings.stress_noise));
         series.zeta.assign(runs[k].t.size(), 1e6);
         series.fabric.assign(runs[k].t.size(), Vec6::Constant(1e6));
       }
-      append_residuals(runs[k], series, z, settings, r, &srms[k], &zrms[k], &frms[k]);
+      const int first = int(r.size());
+      append_residuals(runs[k], series, zk, settings, r, &srms[k], &zrms[k], &frms[k]);
+      rows[k].resize(r.size() - std::size_t(first));
+      for (std::size_t i = 0; i < rows[k].size(); ++i) rows[k][i] = first + int(i);
     }
     return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
   };
 
   StructureFitResult out;
-  if (settings.starts < 1 || settings.starts > 3) throw InputError("structure fit: starts must be 1, 2 or 3");
-  for (int k = 0; k < settings.starts; ++k) {
+  if (settings.search == "global") {
+    GlobalSearchResult g = global_least_squares(q, p0, settings.global, settings.options);
+    out.least_squares = std::move(g.best);
+    out.search_method = g.method;
+    out.global_evaluations = g.evaluations;
+  } else if (settings.search != "local") {
+    throw InputError("structure fit: search must be local or global, not '" + settings.search + "'");
+  }
+  if (settings.search == "local" && (settings.starts < 1 || settings.starts > 3))
+    throw InputError("structure fit: starts must be 1, 2 or 3");
+  for (int k = 0; settings.search == "local" && k < settings.starts; ++k) {
     Eigen::VectorXd start = p0;
     const double f = k == 0 ? 1.0 : k == 1 ? 0.5 : 2.0;
     for (int j = 0; j < n; ++j) start[j] = std::min(std::max(f * p0[j], q.lower[j]), q.upper[j]);
@@ -237,7 +271,15 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     throw InputError("structure fit: Z_offset must stay below Z_ss");
   q.residuals(out.value);  // fills the per-run RMS at the solution
   out.stress_rms = srms, out.Z_rms = zrms, out.fabric_rms = frms;
+  out.run_rows = rows;
+  if (out.search_method.empty()) out.search_method = "local";
   return out;
+}
+
+NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit) {
+  NetworkScale z = fit;
+  if (std::isfinite(run.Z_ss)) z.Z_ss = run.Z_ss;
+  return z;
 }
 
 StructureRun structure_run_of(const DemRun& run, StressPart part) {

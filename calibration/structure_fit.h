@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calibration/dem_run.h"
+#include "calibration/global_search.h"
 #include "calibration/least_squares.h"
 #include "calibration/model_series.h"
 #include "constitutive/model.h"
@@ -41,6 +42,11 @@ struct StructureRun {
   /// Start the law from the first sample (stress, Z, fabric) instead of its rest state: a
   /// prepared jammed packing starts under pressure with a network.
   bool measured_start = false;
+  /// The steady coordination number of the run's state, measured (NaN: the fit's Z_ss). With
+  /// runs at several states each maps zeta to Z with its own state's value.
+  double Z_ss = NAN;
+  /// The run's own noise levels (NaN: the fit's), e.g. those of its state.
+  double stress_noise = NAN, Z_noise = NAN, fabric_noise = NAN;
 };
 
 /// The model along a run's protocol at the run's times: stress, zeta and fabric (zeta = 1,
@@ -64,7 +70,9 @@ struct StructureIntegration {
   bool streaming_start = true;
 };
 
-/// `scale` maps the measured Z(0) to zeta(0) for a measured start.
+/// `scale` maps the measured Z(0) to zeta(0) for a measured start. A measured start outside
+/// the law's domain (StructuredZR::check_admissible) is an InputError naming the run; a state
+/// that leaves it later (integration error) a NumericalError naming the run and the time.
 StructureSeries structure_series(const constitutive::Model& model, const StructureRun& run,
                                  const StructureIntegration& integration = {}, const NetworkScale& scale = {});
 
@@ -87,11 +95,21 @@ struct StructureFitSettings {
   double fabric_noise = 1.0;
   StructureIntegration integration;
   LeastSquaresOptions options;
-  /// Starts of the least-squares search: the given values, then all free values halved, then
-  /// doubled (clamped to the bounds); the smallest residual sum wins. The objective of a few
-  /// averaged series has several minima of similar depth.
+  /// local: starts of the least-squares search: the given values, then all free values
+  /// halved, then doubled (clamped to the bounds); the smallest residual sum wins.
+  /// global: calibration/global_search over the bounds of every free key, then the LM
+  /// polish (the objective of a few averaged series has several minima of similar depth).
+  std::string search = "local";
   int starts = 1;
+  GlobalSearchOptions global;
 };
+
+/// Bounds of a fit parameter and its typical size (InputError naming the known ones for an
+/// unknown name).
+struct StructureBounds {
+  double lower, upper, typical;
+};
+StructureBounds structure_fit_bounds(const std::string& name);
 
 struct StructureFitResult {
   std::vector<std::string> names;  // = settings.free
@@ -102,12 +120,19 @@ struct StructureFitResult {
   /// Per run: RMS of the weighted residuals of stress, Z and fabric (about 1 when the model
   /// fits to the stated noise).
   std::vector<double> stress_rms, Z_rms, fabric_rms;
+  /// Rows of least_squares.jacobian (weighted residuals) that belong to each run.
+  std::vector<std::vector<int>> run_rows;
+  std::string search_method;    // local, or the global method that ran (nlopt, halton)
+  int global_evaluations = 0;   // objective evaluations of the global phase
 };
 
 /// The structured_zr model of `material` (Model forced to structured_zr).
 std::unique_ptr<constitutive::Model> structured_model(const ParameterValues& material);
 
 StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const StructureFitSettings& settings);
+
+/// The network scale of a run: the fit's, with the run's own Z_ss where given.
+NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit);
 
 /// A DEM run as a StructureRun: stress (contact or total) from stress.csv, Z, and the fabric
 /// deviator from the columns Axx, Ayy, Azz, Axy (Axz, Ayz when present, else 0) if written.

@@ -7,10 +7,13 @@
 #include <map>
 #include <sstream>
 
+#include "calibration/identifiability.h"
 #include "calibration/model_series.h"
-#include "calibration/report.h"
+#include "calibration/prediction_band.h"
 #include "calibration/validation.h"
 #include "common/io.h"
+#include "common/shear_history.h"
+#include "calibration/report.h"
 #include "constitutive/structure/structured_zr.h"
 
 namespace grainflow::calibration {
@@ -18,6 +21,7 @@ namespace grainflow::calibration {
 using namespace constitutive;
 
 namespace {
+
 
 // The structured_zr keys the study starts from (declared defaults of the law otherwise).
 const std::vector<std::pair<std::string, std::string>> kStartKeys = {
@@ -40,11 +44,18 @@ double magnitude_of(const Vec6& a) {
 // Principal direction of the shear-plane fabric, degrees from x (-45 in steady u_x = g y, g > 0).
 double angle_of(const Vec6& a) { return 0.5 * std::atan2(2 * a[3], a[0] - a[1]) * 180 / M_PI; }
 
-double nrms(const std::vector<double>& m, const std::vector<double>& d, std::size_t k0) {
+// Over samples [k0, k1).
+double nrms(const std::vector<double>& m, const std::vector<double>& d, std::size_t k0, std::size_t k1) {
   if (m.size() != d.size() || m.empty()) return NAN;
   double e = 0, s = 0;
-  for (std::size_t i = k0; i < d.size(); ++i) e += (m[i] - d[i]) * (m[i] - d[i]), s += d[i] * d[i];
+  for (std::size_t i = k0; i < std::min(k1, d.size()); ++i) e += (m[i] - d[i]) * (m[i] - d[i]), s += d[i] * d[i];
   return s > 0 ? std::sqrt(e / s) : NAN;
+}
+
+double excess(double nrms_value, double floor) {
+  if (std::isnan(nrms_value)) return NAN;
+  const double f = std::isnan(floor) ? 0.0 : floor;
+  return std::sqrt(std::max(0.0, nrms_value * nrms_value - f * f));
 }
 
 // Depth and timing of the minimum of x after the switch and the strain to 90 % rebuild, on
@@ -86,7 +97,8 @@ double window_std(const std::vector<double>& x, double t0, double t1, const std:
 
 bool same_grid(const StructureRun& a, const StructureRun& b) {
   if (a.t.size() != b.t.size() || a.switch_index != b.switch_index || a.protocol.kind != b.protocol.kind ||
-      a.preparation != b.preparation)
+      a.preparation != b.preparation || std::abs(a.phi - b.phi) > 1e-9 ||
+      a.protocol.rotation_angle != b.protocol.rotation_angle)
     return false;
   for (std::size_t i = 0; i < a.t.size(); ++i)
     if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i]))) return false;
@@ -105,6 +117,68 @@ std::vector<StructureRun> averaged(const std::vector<StructureRun>& runs) {
   std::vector<StructureRun> out;
   for (const auto& g : groups) out.push_back(g.size() == 1 ? g.front() : ensemble_mean(g));
   return out;
+}
+
+// The state of the calibration a run belongs to: the nearest volume fraction (then rate).
+const StatePoint& state_of(const CalibrationResult& cal, const StructureRun& r) {
+  const StatePoint* best = &cal.states.front();
+  auto d = [&](const StatePoint& s) {
+    return std::abs(s.phi - r.phi) + 1e-3 * std::abs(std::log(std::abs(s.gamma_dot) / std::abs(r.protocol.shear_rate)));
+  };
+  for (const auto& s : cal.states)
+    if (d(s) < d(*best)) best = &s;
+  return *best;
+}
+
+struct StateNoise {
+  double stress = NAN, Z = NAN, fabric = NAN;
+  const StructureRun* ref = nullptr;  // the run they were measured on
+};
+
+// Per-sample standard deviations over the steady window of the state, on the run (of those
+// given) with most samples in the window before its switch.
+StateNoise measure_noise(const std::vector<const StructureRun*>& runs, const StatePoint& st) {
+  const double t0 = st.steady.t_begin, t1 = st.steady.t_end;
+  auto in_window = [&](const StructureRun& r) {
+    long n = 0;
+    for (std::size_t i = 0; i < r.t.size() && i < r.switch_index; ++i) n += r.t[i] >= t0 && r.t[i] <= t1;
+    return n;
+  };
+  const StructureRun* best = runs.front();
+  for (const auto* r : runs)
+    if (in_window(*r) > in_window(*best)) best = r;
+  const StructureRun& ref = *best;
+  std::vector<double> sxy, Z, axy;
+  for (std::size_t i = 0; i < ref.t.size() && i < ref.switch_index; ++i) {
+    sxy.push_back(ref.stress[i][3]);
+    Z.push_back(ref.Z[i]);
+    axy.push_back(ref.fabric.empty() ? 0.0 : ref.fabric[i][3]);
+  }
+  std::vector<double> tt(ref.t.begin(), ref.t.begin() + long(sxy.size()));
+  StateNoise n;
+  n.ref = best;
+  n.stress = window_std(sxy, t0, t1, tt);
+  n.Z = window_std(Z, t0, t1, tt);
+  n.fabric = ref.fabric.empty() ? 1.0 : std::max(1e-4, window_std(axy, t0, t1, tt));
+  if (!(n.stress > 0 && n.Z > 0))
+    throw InputError("Structure/Fit: the steady window [" + real_text(t0) + ", " + real_text(t1) + "] of '" + ref.label +
+                     "' has too few samples to measure the noise");
+  return n;
+}
+
+// The law's 95 % band on sxy and p of the held-out run (calibration/prediction_band.h) and
+// the fractions of the DEM samples inside it.
+void add_band(ReversalComparison& c, const StructureRun& run, const StructureFitResult& fit,
+              const StructureIntegration& integ);
+
+
+// The shear stress along the current shear direction: sigma_xy, and after the switch of a
+// rotation by theta, cos theta sigma_xy + sin theta sigma_zy.
+double shear_along(const StructureRun& run, std::size_t i, const Vec6& s) {
+  if (run.protocol.kind != "rotation" || i < run.switch_index) return s[3];
+  double c, sn;
+  direction_of(run.protocol.rotation_angle, c, sn);
+  return c * s[3] + sn * s[5];
 }
 
 }  // namespace
@@ -126,7 +200,24 @@ SectionSpec structure_section() {
       {"Integrator", "cvode", K::Selection, 0, 0, "cvode|implicit",
        "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-9) or implicit (SDIRK2, fixed Time step)"},
       {"Time step", "0.05", K::Double, 1e-6, 1e300, "",
-       "step of the implicit integrator inside the fit; the first step of cvode [time]"}};
+       "step of the implicit integrator inside the fit; the first step of cvode [time]"},
+      {"Search", "global", K::Selection, 0, 0, "global|local",
+       "global: a search over the bounds of every free key (NLopt MLSL when built with NLopt, else quasi-random "
+       "Halton starts), then the least-squares polish; local: the least-squares search from the Starts only"},
+      {"Global method", "auto", K::Selection, 0, 0, "auto|nlopt|halton",
+       "the global phase: nlopt (MLSL on a Sobol sequence with BOBYQA), halton (quasi-random starts), auto (nlopt if "
+       "available)"},
+      {"Seed", "1", K::Integer, 0, 1e9, "", "seed of the global phase (random shift of the sequence, NLopt's seed)"},
+      {"Global samples", "64", K::Integer, 1, 1e6, "", "halton: points of the sequence evaluated over the box"},
+      {"Polished starts", "16", K::Integer, 1, 1e4, "", "halton: the best points polished by least squares"},
+      {"Global evaluations", "600", K::Integer, 10, 1e7, "", "nlopt: objective evaluations of the global phase"},
+      {"Determined", "0.5", K::Double, 0, 1e300, "",
+       "a free key whose one-sigma interval from the whole objective exceeds this fraction of its size is not "
+       "determined by the data"},
+      {"Fix undetermined", "true", K::Bool, 0, 0, "",
+       "fix the keys the data do not determine at their start values and fit again (the report lists them)"},
+      {"Metric strain", "3", K::Double, 0, 1e300, "",
+       "NRMS, noise floor and excess of the held-out runs over reversed strain 0..this"}};
   for (const auto& [k, v] : kStartKeys)
     e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
   return {"Structure", e};
@@ -149,6 +240,15 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.method = v.text("Integrator");
   s.fit_reversal = v.boolean("Fit reversal");
   s.starts = int(v.integer("Starts"));
+  s.search = v.text("Search");
+  s.global.method = v.text("Global method");
+  s.global.seed = unsigned(v.integer("Seed"));
+  s.global.samples = int(v.integer("Global samples"));
+  s.global.polished = int(v.integer("Polished starts"));
+  s.global.evaluations = int(v.integer("Global evaluations"));
+  s.determined = v.real("Determined");
+  s.fix_undetermined = v.boolean("Fix undetermined");
+  s.metric_strain = v.real("Metric strain");
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -171,8 +271,11 @@ StructureRun ensemble_mean(const std::vector<StructureRun>& runs) {
     if (!m.Z.empty()) m.Z[i] /= n;
     if (!m.fabric.empty()) m.fabric[i] /= n;
   }
-  m.label = runs.front().protocol.kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + " (mean of " +
-            std::to_string(runs.size()) + " runs)";
+  const std::string kind = runs.front().protocol.kind == "rotation"
+                               ? "rotation " + real_text(runs.front().protocol.rotation_angle) + " deg"
+                               : runs.front().protocol.kind;
+  m.label = kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + ", phi " + real_text(m.phi) +
+            " (mean of " + std::to_string(runs.size()) + " runs)";
   return m;
 }
 
@@ -180,7 +283,7 @@ ComparisonSeries dem_series(const StructureRun& run) {
   ComparisonSeries s;
   s.name = "DEM";
   for (std::size_t i = 0; i < run.t.size(); ++i) {
-    s.sxy.push_back(run.stress[i][3]);
+    s.sxy.push_back(shear_along(run, i, run.stress[i]));
     s.p.push_back(pressure_of(run.stress[i]));
     if (!run.Z.empty()) s.Z.push_back(run.Z[i]);
     if (!run.fabric.empty()) {
@@ -198,7 +301,7 @@ ComparisonSeries model_series(const std::string& name, const Model& model, const
   ComparisonSeries s;
   s.name = name;
   for (std::size_t i = 0; i < run.t.size(); ++i) {
-    s.sxy.push_back(m.stress[i][3]);
+    s.sxy.push_back(shear_along(run, i, m.stress[i]));
     s.p.push_back(pressure_of(m.stress[i]));
     // The ZR law has no network: its Z is the steady one throughout.
     s.Z.push_back(structured ? scale.Z(m.zeta[i]) : scale.Z_ss);
@@ -213,21 +316,26 @@ ComparisonSeries model_series(const std::string& name, const Model& model, const
 void compute_metrics(ReversalComparison& c, std::size_t k0) {
   const ComparisonSeries& dem = c.series.front();
   const double g = std::abs(c.shear_rate), ts = c.switch_time;
+  // The metric window: reversed strain 0..metric_strain.
+  std::size_t k1 = k0;
+  while (k1 < c.t.size() && g * (c.t[k1] - ts) <= c.metric_strain * (1 + 1e-12)) ++k1;
   auto floor_of = [&](const std::vector<double>& x) -> double {
-    if (x.size() != c.t.size() || k0 == 0 || k0 >= x.size()) return NAN;
+    if (x.size() != c.t.size() || k0 == 0 || k0 >= k1) return NAN;
     const std::vector<double> before(x.begin(), x.begin() + long(k0));
     const std::vector<double> tb(c.t.begin(), c.t.begin() + long(k0));
     double s2 = 0;
-    for (std::size_t i = k0; i < x.size(); ++i) s2 += x[i] * x[i];
-    return window_std(before, 0.8 * ts, ts, tb) / std::sqrt(s2 / double(x.size() - k0));
+    for (std::size_t i = k0; i < k1; ++i) s2 += x[i] * x[i];
+    return window_std(before, 0.8 * ts, ts, tb) / std::sqrt(s2 / double(k1 - k0));
   };
   c.floor_sxy = floor_of(dem.sxy), c.floor_p = floor_of(dem.p), c.floor_Z = floor_of(dem.Z);
   for (auto& s : c.series) {
     ReversalMetrics& m = s.metrics;
     if (&s != &dem) {
-      m.nrms_sxy = nrms(s.sxy, dem.sxy, k0);
-      m.nrms_p = nrms(s.p, dem.p, k0);
-      m.nrms_Z = nrms(s.Z, dem.Z, k0);
+      m.nrms_sxy = nrms(s.sxy, dem.sxy, k0, k1);
+      m.nrms_p = nrms(s.p, dem.p, k0, k1);
+      m.nrms_Z = nrms(s.Z, dem.Z, k0, k1);
+      m.excess_sxy = excess(m.nrms_sxy, c.floor_sxy);
+      m.excess_p = excess(m.nrms_p, c.floor_p);
     }
     for (std::size_t i = k0; i < s.sxy.size() && k0 > 0; ++i)
       if (s.sxy[i] * s.sxy[k0 - 1] <= 0) {
@@ -262,20 +370,25 @@ std::string comparison_table(const ReversalComparison& c) {
   };
   auto pc = [&](double v) { return std::isnan(v) ? std::string("-") : f(100 * v, 1) + " %"; };
   std::ostringstream md;
-  md << "| series | NRMS sxy | NRMS p | NRMS Z | strain to sxy = 0 | p_min/p_ss | strain at p_min | Z_min/Z_ss | "
-        "strain at Z_min | strain to 90 % p | strain to 90 % Z | fabric flip strain | dev A dip |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| series | NRMS sxy | NRMS p | NRMS Z | e sxy | e p | strain to sxy = 0 | p_min/p_ss | strain at p_min | "
+        "Z_min/Z_ss | strain at Z_min | strain to 90 % p | strain to 90 % Z | fabric flip strain | dev A dip |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : c.series) {
     const auto& m = s.metrics;
     if (&s == &c.series[1])
       md << "| noise floor of the DEM series | " << pc(c.floor_sxy) << " | " << pc(c.floor_p) << " | " << pc(c.floor_Z)
-         << " | | | | | | | | | |\n";
+         << " | | | | | | | | | | | |\n";
     md << "| " << s.name << " | " << pc(m.nrms_sxy) << " | " << pc(m.nrms_p) << " | " << pc(m.nrms_Z) << " | "
+       << pc(m.excess_sxy) << " | " << pc(m.excess_p) << " | "
        << f(m.zero_crossing_strain, 3) << " | " << f(m.p_min_ratio, 2) << " | " << f(m.p_min_strain, 3) << " | "
        << f(m.Z_min_ratio, 2) << " | " << f(m.Z_min_strain, 3) << " | " << f(m.p_rebuild90_strain, 2) << " | "
        << f(m.Z_rebuild90_strain, 2) << " | " << f(m.fabric_flip_strain, 3) << " | " << f(m.fabric_dip, 2) << " |\n";
   }
   return md.str();
+}
+
+bool held_out_protocol(const StructureRun& run) {
+  return run.protocol.kind == "reversal" || (run.protocol.kind == "rotation" && run.protocol.rotation_angle > 90);
 }
 
 StructureStudy run_structure_study(const CalibrationResult& cal, const std::vector<DemRun>& runs,
@@ -286,9 +399,9 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   for (const auto& r : runs) {
     StructureRun s = structure_run_of(r, part);
     s.measured_start = true;
-    (s.protocol.kind == "reversal" ? held_out : fit_runs).push_back(std::move(s));
+    (held_out_protocol(s) ? held_out : fit_runs).push_back(std::move(s));
   }
-  if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady or cessation run to fit");
+  if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady, cessation, rate-step or rotation run to fit");
   std::vector<StructureRun> steady, cessation;
   for (auto& r : fit_runs) (r.protocol.kind == "cessation" ? cessation : steady).push_back(r);
   std::vector<StructureRun> objective = averaged(steady);
@@ -306,27 +419,28 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     study.objective.push_back(r.label);
   }
 
-  // Noise levels: per-sample standard deviation over the steady window of the first state,
-  // measured on the (averaged) fit runs themselves.
+  // Noise levels: per-sample standard deviation over the steady window of each state,
+  // measured on the (averaged) fit runs of that state themselves. Each run maps zeta to Z with
+  // its state's measured steady Z when there are several states.
   const StatePoint& st = cal.states.front();
-  const double t0 = st.steady.t_begin, t1 = st.steady.t_end;
-  // The reference: the fit run with most samples in the window before its switch.
-  auto in_window = [&](const StructureRun& r) {
-    long n = 0;
-    for (std::size_t i = 0; i < r.t.size() && i < r.switch_index; ++i) n += r.t[i] >= t0 && r.t[i] <= t1;
-    return n;
-  };
-  const StructureRun* best = &objective.front();
-  for (const auto& r : objective)
-    if (in_window(r) > in_window(*best)) best = &r;
-  const StructureRun& ref = *best;
-  std::vector<double> sxy, Z, axy;
-  for (std::size_t i = 0; i < ref.t.size() && i < ref.switch_index; ++i) {
-    sxy.push_back(ref.stress[i][3]);
-    Z.push_back(ref.Z[i]);
-    axy.push_back(ref.fabric.empty() ? 0.0 : ref.fabric[i][3]);
+  const bool several = cal.states.size() > 1;
+  std::vector<StateNoise> noise;
+  for (const auto& state : cal.states) {
+    std::vector<const StructureRun*> of_state;
+    for (const auto& r : objective)
+      if (&state_of(cal, r) == &state) of_state.push_back(&r);
+    noise.push_back(of_state.empty() ? StateNoise{} : measure_noise(of_state, state));
   }
-  std::vector<double> tt(ref.t.begin(), ref.t.begin() + long(sxy.size()));
+  if (several)
+    for (auto* list : {&objective, &held_out})
+      for (auto& r : *list) {
+        const std::size_t k = std::size_t(&state_of(cal, r) - &cal.states.front());
+        r.Z_ss = cal.states[k].steady.Z;
+        r.stress_noise = noise[k].stress, r.Z_noise = noise[k].Z, r.fabric_noise = noise[k].fabric;
+        if (list == &objective && !(r.stress_noise > 0 && r.Z_noise > 0))
+          throw InputError("Structure/Fit: the state of run '" + r.label + "' has no fit run to measure its noise");
+      }
+  const StructureRun& ref = *noise.front().ref;
   StructureFitSettings fs;
   fs.material.set("Coefficient law", "table");
   fs.material.set("Calibration file", parameters_json);
@@ -337,18 +451,63 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.network.Z_offset = settings.Z_offset;
   const double Z0 = ref.Z.front();
   fs.material.set("network_rest", real_text(std::max(0.0, fs.network.zeta(Z0))));
-  fs.stress_noise = window_std(sxy, t0, t1, tt);
-  fs.Z_noise = window_std(Z, t0, t1, tt);
-  fs.fabric_noise = ref.fabric.empty() ? 1.0 : std::max(1e-4, window_std(axy, t0, t1, tt));
-  if (!(fs.stress_noise > 0 && fs.Z_noise > 0))
-    throw InputError("Structure/Fit: the steady window [" + real_text(t0) + ", " + real_text(t1) + "] of '" + ref.label +
-                     "' has too few samples to measure the noise");
+  fs.stress_noise = noise.front().stress;
+  fs.Z_noise = noise.front().Z;
+  fs.fabric_noise = noise.front().fabric;
   fs.integration.method = settings.method;
   fs.integration.time_step = settings.time_step;
   fs.integration.tolerance = 1e-9;
   fs.starts = settings.starts;
   fs.free = settings.free;
+  fs.search = settings.search;
+  fs.global = settings.global;
   study.fit = fit_structure(objective, fs);
+
+  // Which run determines which key (linearised intervals per run and for all of them); the
+  // keys nothing determines are fixed at their start values and the fit is redone from the
+  // fitted values of the others.
+  auto table_of = [&](const StructureFitResult& f) {
+    std::vector<RowSubset> subsets;
+    RowSubset all{"all fitted runs", {}};
+    for (std::size_t k = 0; k < objective.size(); ++k) {
+      subsets.push_back(RowSubset{objective[k].label, f.run_rows[k]});
+      all.rows.insert(all.rows.end(), f.run_rows[k].begin(), f.run_rows[k].end());
+    }
+    subsets.push_back(all);
+    Eigen::VectorXd typical(long(f.names.size()));
+    for (std::size_t j = 0; j < f.names.size(); ++j) typical[long(j)] = structure_fit_bounds(f.names[j]).typical;
+    return identifiability(f.least_squares.jacobian, f.least_squares.residual_variance, f.names, f.value, typical,
+                           subsets);
+  };
+  Identifiability id = table_of(study.fit);
+  study.identifiability = identifiability_table(id, settings.determined);
+  if (settings.fix_undetermined) {
+    study.fixed = undetermined(id, int(id.subsets.size()) - 1, settings.determined);
+    if (!study.fixed.empty() && study.fixed.size() < fs.free.size()) {
+      StructureFitSettings refit = fs;
+      refit.free.clear();
+      for (std::size_t j = 0; j < fs.free.size(); ++j) {
+        const std::string& n = fs.free[j];
+        if (std::find(study.fixed.begin(), study.fixed.end(), n) != study.fixed.end()) continue;
+        refit.free.push_back(n);
+        if (n == "Z_ss") refit.network.Z_ss = study.fit.value[long(j)];
+        else if (n == "Z_offset") refit.network.Z_offset = study.fit.value[long(j)];
+        else refit.material.set(n, real_text(study.fit.value[long(j)]));
+      }
+      refit.search = "local";
+      refit.starts = 1;
+      study.fit = fit_structure(objective, refit);
+      fs = refit;
+      std::string list;
+      for (const auto& n : study.fixed) list += (list.empty() ? "" : ", ") + n;
+      study.notes.push_back("not determined by the fitted runs (one-sigma interval above " +
+                            real_text(100 * settings.determined) + " % of the value), fixed at the start values: " + list);
+      study.identifiability += "\nAfter fixing " + list + ":\n\n" + identifiability_table(table_of(study.fit), settings.determined);
+    } else if (!study.fixed.empty()) {
+      study.notes.push_back("no free key is determined by the fitted runs: nothing fixed, the fit is not identifiable");
+      study.fixed.clear();
+    }
+  }
   study.settings = fs;
   if (!study.fit.least_squares.converged)
     study.notes.push_back("the structure fit did not converge: " + study.fit.least_squares.message);
@@ -381,8 +540,10 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     c.shear_rate = r.protocol.shear_rate;
     c.t = r.t;
     c.series.push_back(dem_series(r));
-    c.series.push_back(model_series("ZR", *zr, r, NetworkScale{st.steady.Z, 0}, integ));
-    c.series.push_back(model_series("structured_zr", *szr, r, study.fit.network, integ));
+    c.series.push_back(model_series("ZR", *zr, r, NetworkScale{state_of(cal, r).steady.Z, 0}, integ));
+    c.series.push_back(model_series("structured_zr", *szr, r, network_scale_of(r, study.fit.network), integ));
+    c.metric_strain = settings.metric_strain;
+    add_band(c, r, study.fit, integ);
     compute_metrics(c, r.switch_index);
     study.comparisons.push_back(std::move(c));
   }
@@ -390,13 +551,71 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   return study;
 }
 
+namespace {
+
+void add_band(ReversalComparison& c, const StructureRun& run, const StructureFitResult& fit,
+              const StructureIntegration& integ) {
+  const std::size_t n = run.t.size();
+  // The law's sxy and p along the run at parameters q (clamped to the fit's bounds).
+  auto predict = [&](const Eigen::VectorXd& q) {
+    ParameterValues m = fit.material;
+    NetworkScale z = fit.network;
+    for (std::size_t j = 0; j < fit.names.size(); ++j) {
+      const StructureBounds b = structure_fit_bounds(fit.names[j]);
+      const double v = std::min(std::max(q[long(j)], b.lower), b.upper);
+      if (fit.names[j] == "Z_ss") z.Z_ss = v;
+      else if (fit.names[j] == "Z_offset") z.Z_offset = v;
+      else m.set(fit.names[j], real_text(v));
+    }
+    const ComparisonSeries s = model_series("band", *structured_model(m), run, network_scale_of(run, z), integ);
+    Eigen::VectorXd out(2 * long(n));
+    for (std::size_t i = 0; i < n; ++i) out[long(i)] = s.sxy[i], out[long(n + i)] = s.p[i];
+    return out;
+  };
+  PredictionBand b;
+  try {
+    b = prediction_band(predict, fit.value, fit.least_squares.covariance);
+  } catch (const NumericalError&) {
+    return;  // a one-sigma point where the law fails: no band
+  }
+  ComparisonSeries& law = c.series.back();
+  law.band_sxy.assign(b.sigma.data(), b.sigma.data() + n);
+  law.band_p.assign(b.sigma.data() + n, b.sigma.data() + 2 * n);
+  // DEM inside the 95 % band after the switch, within the metric window.
+  const ComparisonSeries& dem = c.series.front();
+  const double g = std::abs(c.shear_rate);
+  std::size_t k0 = run.switch_index, k1 = k0;
+  while (k1 < n && g * (run.t[k1] - c.switch_time) <= c.metric_strain * (1 + 1e-12)) ++k1;
+  // The DEM's per-sample scatter: the standard deviation over the 20 % of the time before the switch.
+  const std::vector<double> tb(run.t.begin(), run.t.begin() + long(k0));
+  const std::vector<double> sb(dem.sxy.begin(), dem.sxy.begin() + long(k0)), pb(dem.p.begin(), dem.p.begin() + long(k0));
+  const double ns = window_std(sb, 0.8 * c.switch_time, c.switch_time, tb);
+  const double np = window_std(pb, 0.8 * c.switch_time, c.switch_time, tb);
+  PredictionBand bs, bp;
+  bs.center = b.center.head(long(n)), bs.sigma = b.sigma.head(long(n));
+  bp.center = b.center.tail(long(n)), bp.sigma = b.sigma.tail(long(n));
+  c.inside_sxy = fraction_inside(dem.sxy, bs, k0, k1, 1.96);
+  c.inside_p = fraction_inside(dem.p, bp, k0, k1, 1.96);
+  c.inside_noise_sxy = fraction_inside(dem.sxy, bs, k0, k1, 1.96, std::isnan(ns) ? 0.0 : ns);
+  c.inside_noise_p = fraction_inside(dem.p, bp, k0, k1, 1.96, std::isnan(np) ? 0.0 : np);
+}
+
+}  // namespace
+
 void write_structure_study(const StructureStudy& s, const std::string& dir, bool plots) {
   make_directories(dir + "/plots");
   write_file_atomic(dir + "/structure.prm", s.material_prm);
   std::ostringstream md;
-  md << "# The structured_zr law against the ZR law on the held-out reversal\n\n"
-        "Fitted (bounded least squares, stress xx yy zz xy, Z and fabric xx yy xy in one objective) on: ";
+  md << "# The structured_zr law against the ZR law on the held-out runs\n\n"
+        "Fitted (bounded least squares, stress xx yy zz xy, Z and fabric xx yy xy in one objective; xz yz too for "
+        "rotations) on: ";
   for (std::size_t k = 0; k < s.objective.size(); ++k) md << (k ? ", " : "") << s.objective[k];
+  md << ". Held out of the fit, its start values and its fixed keys: "
+     << (s.in_sample ? "nothing (diagnostic)" : "every reversal and every rotation by more than 90 degrees")
+     << ". Search: " << s.fit.search_method
+     << (s.fit.global_evaluations ? " (" + std::to_string(s.fit.global_evaluations) + " evaluations in the global phase)"
+                                  : std::string())
+     << ", then the least-squares polish";
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
      << real_text(s.settings.stress_noise) << ", Z " << real_text(s.settings.Z_noise) << ", fabric "
      << real_text(s.settings.fabric_noise) << ". Both laws share the coefficient law of `parameters.json`; "
@@ -408,47 +627,68 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
     md << "| " << s.objective[k] << " | " << real_text(s.fit.stress_rms[k]) << " | " << real_text(s.fit.Z_rms[k])
        << " | " << real_text(s.fit.fabric_rms[k]) << " |\n";
   for (const auto& n : s.notes) md << "\nNote: " << n << "\n";
+  if (!s.identifiability.empty())
+    md << "\n## Identifiability\n\nOne-sigma intervals relative to max(|value|, typical size), linearised "
+          "(s^2 (J_S^T J_S)^+ with the rows S of one run or of all; s^2 of the whole fit). Bold: above the "
+          "`Determined` fraction.\n\n"
+       << s.identifiability;
 
   std::ostringstream csv;
   csv << std::setprecision(10);
-  csv << "block,t,strain_after_switch,dem_sxy,dem_p,dem_Z,dem_A,dem_angle,zr_sxy,zr_p,szr_sxy,szr_p,szr_Z,szr_A,szr_angle\n";
+  csv << "block,t,strain_after_switch,dem_sxy,dem_p,dem_Z,dem_A,dem_angle,zr_sxy,zr_p,szr_sxy,szr_p,szr_Z,szr_A,szr_angle,"
+         "szr_sxy_sigma,szr_p_sigma\n";
   std::vector<std::string> pngs;
   std::string plot_note;
   for (std::size_t b = 0; b < s.comparisons.size(); ++b) {
     const auto& c = s.comparisons[b];
-    md << "\n## " << c.label << (s.in_sample ? " (IN THE FIT: diagnostic)" : " (held out)") << "\n\nNRMS = RMS(model - DEM)/RMS(DEM) after the switch; minima and 90 % "
+    md << "\n## " << c.label << (s.in_sample ? " (IN THE FIT: diagnostic)" : " (held out)")
+       << "\n\nNRMS = RMS(model - DEM)/RMS(DEM) over reversed strain 0.." << real_text(c.metric_strain)
+       << "; e = sqrt(max(0, NRMS^2 - floor^2)), the excess over the DEM's noise floor; minima and 90 % "
           "rebuild on 5-sample running means, p_ss and Z_ss the means over the 5 % of the time before the switch; "
-          "strains are reversed strains.\n\n"
+          "strains are reversed strains; sxy is the shear stress along the current shear direction.\n\n"
        << comparison_table(c);
+    if (!std::isnan(c.inside_sxy))
+      md << "\nDEM samples inside the 95 % band of structured_zr (parameter covariance, linearised) over the same "
+            "window: sigma_xy "
+         << real_text(100 * c.inside_sxy) << " %, p " << real_text(100 * c.inside_p)
+         << " %; with the DEM's per-sample scatter added: sigma_xy " << real_text(100 * c.inside_noise_sxy) << " %, p "
+         << real_text(100 * c.inside_noise_p) << " %.\n";
     const auto &d = c.series[0], &z = c.series[1], &m = c.series[2];
     auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
     for (std::size_t i = 0; i < c.t.size(); ++i)
       csv << b << ',' << c.t[i] << ',' << std::abs(c.shear_rate) * (c.t[i] - c.switch_time) << ',' << d.sxy[i] << ','
           << d.p[i] << ',' << at(d.Z, i) << ',' << at(d.fabric_magnitude, i) << ',' << at(d.fabric_angle, i) << ','
           << z.sxy[i] << ',' << z.p[i] << ',' << m.sxy[i] << ',' << m.p[i] << ',' << m.Z[i] << ','
-          << m.fabric_magnitude[i] << ',' << m.fabric_angle[i] << '\n';
+          << m.fabric_magnitude[i] << ',' << m.fabric_angle[i] << ',' << at(m.band_sxy, i) << ',' << at(m.band_p, i)
+          << '\n';
   }
   write_file_atomic(dir + "/structure_comparison.csv", csv.str());
   for (std::size_t b = 0; b < s.comparisons.size(); ++b) {
     const auto& c = s.comparisons[b];
+    const auto& m = c.series[2];
     if (plots) {
       const std::string png = "structure_reversal" + (b ? "_" + std::to_string(b) : std::string()) + ".png";
       std::ostringstream gp;
       gp << "set output '" << png << "'\nset termoption noenhanced\nset datafile separator ','\n"
-         << "set multiplot layout 2,3 title 'Held-out reversal: DEM, ZR law, structured_zr (" << c.label << ")'\n"
+         << "set multiplot layout 2,3 title 'Held out: DEM, ZR law, structured_zr (" << c.label << ")'\n"
          << "set xlabel 'reversed strain'\nset xrange [-0.5:*]\nset xtics "
          << (std::abs(c.shear_rate) * (c.t.back() - c.switch_time) > 1.5 ? "0.5" : "0.25")
          << "\nset key bottom right\nset grid\n"
          << "cond(col) = (column(1) == " << b << " ? column(col) : NaN)\n";
-      auto panel = [&](const std::string& ylabel, int dem_col, int zr_col, int szr_col) {
-        gp << "set ylabel '" << ylabel << "'\nplot '../structure_comparison.csv' skip 1 using 3:(cond(" << dem_col
+      auto panel = [&](const std::string& ylabel, int dem_col, int zr_col, int szr_col, int band_col = 0) {
+        gp << "set ylabel '" << ylabel << "'\nplot ";
+        if (band_col > 0)
+          gp << "'../structure_comparison.csv' skip 1 using 3:(cond(" << szr_col << ") - 1.96 * cond(" << band_col
+             << ")):(cond(" << szr_col << ") + 1.96 * cond(" << band_col
+             << ")) with filledcurves lc rgb '#f4b0b0' title '95 % band', ";
+        gp << "'../structure_comparison.csv' skip 1 using 3:(cond(" << dem_col
            << ")) with lines lw 1 lc rgb 'gray40' title 'DEM'";
         if (zr_col > 0)
           gp << ", '' skip 1 using 3:(cond(" << zr_col << ")) with lines lw 2 lc rgb 'blue' title 'ZR'";
         gp << ", '' skip 1 using 3:(cond(" << szr_col << ")) with lines lw 2 lc rgb 'red' title 'structured_zr'\n";
       };
-      panel("sigma_xy", 4, 9, 11);
-      panel("p", 5, 10, 12);
+      panel("sigma_xy", 4, 9, 11, m.band_sxy.empty() ? 0 : 16);
+      panel("p", 5, 10, 12, m.band_p.empty() ? 0 : 17);
       panel("Z", 6, 0, 13);
       panel("|dev A|", 7, 0, 14);
       panel("fabric angle [deg]", 8, 0, 15);

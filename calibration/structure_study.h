@@ -25,8 +25,15 @@ struct StructureStudySettings {
   double Z_offset = 0;                // starting (or fixed) Z_offset
   std::string method = "cvode";
   bool fit_reversal = false;  // diagnostic: reversal runs in the objective
-  int starts = 3;             // least-squares starts (StructureFitSettings::starts)
+  int starts = 3;             // least-squares starts of the local search (StructureFitSettings::starts)
   double time_step = 0.05;
+  std::string search = "global";  // global (calibration/global_search) | local
+  GlobalSearchOptions global;
+  /// Keys whose one-sigma interval from the whole objective exceeds this fraction of their
+  /// size are not determined by the data: fixed at their start values and the fit redone.
+  double determined = 0.5;
+  bool fix_undetermined = true;
+  double metric_strain = 3;  // the held-out metrics are over reversed strain 0..metric_strain
 };
 StructureStudySettings structure_settings(const ParameterValues& section);
 
@@ -36,6 +43,8 @@ StructureRun ensemble_mean(const std::vector<StructureRun>& runs);
 /// The numbers that characterise a reversal (strains are reversed strains |gamma_dot| (t - t_s)).
 struct ReversalMetrics {
   double nrms_sxy = NAN, nrms_p = NAN, nrms_Z = NAN;  // against the DEM, after the switch
+  /// Excess over the DEM's noise floor, sqrt(max(0, NRMS^2 - floor^2)).
+  double excess_sxy = NAN, excess_p = NAN;
   double zero_crossing_strain = NAN;                  // first sign change of sigma_xy
   double p_min_ratio = NAN, p_min_strain = NAN;       // depth (p_min/p_ss) and timing
   double Z_min_ratio = NAN, Z_min_strain = NAN;
@@ -48,6 +57,8 @@ struct ComparisonSeries {
   std::string name;
   std::vector<double> sxy, p, Z, fabric_magnitude, fabric_angle;  // empty Z/fabric: not predicted
   ReversalMetrics metrics;
+  /// One sigma of sxy and p from the parameter covariance (empty: no band).
+  std::vector<double> band_sxy, band_p;
 };
 
 struct ReversalComparison {
@@ -59,6 +70,11 @@ struct ReversalComparison {
   /// the per-sample standard deviation over the 20 % of the time before the switch over
   /// the RMS after it (sigma_xy, p, Z).
   double floor_sxy = NAN, floor_p = NAN, floor_Z = NAN;
+  /// Reversed strain up to which NRMS, floor and excess are taken (all samples: infinite).
+  double metric_strain = INFINITY;
+  /// Fraction of the DEM samples after the switch inside the 95 % band of the law
+  /// (parameter band alone, and with the DEM's per-sample scatter added).
+  double inside_sxy = NAN, inside_p = NAN, inside_noise_sxy = NAN, inside_noise_p = NAN;
 };
 
 /// A model along the DEM run's protocol, as ComparisonSeries (Z = scale.Z(zeta) where the
@@ -77,7 +93,13 @@ struct StructureStudy {
   std::string material_prm;  // subsection Material of the fitted structured_zr law
   std::vector<std::string> notes;
   bool in_sample = false;  // the reversals were fitted (diagnostic)
+  std::string identifiability;  // Markdown table (calibration/identifiability.h)
+  std::vector<std::string> fixed;  // keys no data determined, fixed at their start values
 };
+
+/// True for the runs every structure fit holds out: reversals, and rotations of the shear
+/// direction by more than 90 degrees.
+bool held_out_protocol(const StructureRun& run);
 
 /// The study on the runs of a calibration; parameters_json is the calibration's
 /// parameters.json (the coefficient law of both laws).

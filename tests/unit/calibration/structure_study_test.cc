@@ -74,6 +74,39 @@ TEST(StructureStudy, MetricsOfAPiecewiseLinearReversalAreExact) {
   EXPECT_NEAR(c.series[1].metrics.nrms_Z, 0.0, 1e-15);
 }
 
+TEST(StructureStudy, ExcessOverTheNoiseFloorAndTheMetricWindow) {
+  // Before the switch (t = 10, gamma_dot = 1) p alternates 10 -+ 0.5 (11 samples 9.5 and
+  // 10 samples 10.5 over t in [8, 10]): sample variance (21 0.25 - 0.25/21)/20. After it
+  // p = 10 to strain 3, then 100 (outside the window): RMS(DEM) over the window is 10, so
+  // the floor is that standard deviation / 10; a model 10 % above has NRMS 0.1 and
+  // e = sqrt(0.01 - floor^2).
+  ReversalComparison c;
+  c.switch_time = 10, c.shear_rate = 1, c.metric_strain = 3;
+  ComparisonSeries dem, model;
+  std::size_t k0 = 0;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.1 * i;
+    if (t > 10 + 1e-9 && k0 == 0) k0 = std::size_t(i);
+    c.t.push_back(t);
+    const double p = t <= 10 + 1e-9 ? 10 + (i % 2 ? 0.5 : -0.5) : (t <= 13 + 1e-9 ? 10.0 : 100.0);
+    dem.p.push_back(p), dem.sxy.push_back(p), dem.Z.push_back(1);
+    model.p.push_back(t > 10 + 1e-9 ? 1.1 * p : p), model.sxy.push_back(model.p.back()), model.Z.push_back(1);
+  }
+  c.series = {dem, model};
+  compute_metrics(c, k0);
+  const double floor = std::sqrt((21 * 0.25 - 0.25 / 21) / 20) / 10;
+  EXPECT_NEAR(c.floor_p, floor, 1e-12);
+  const ReversalMetrics& m = c.series[1].metrics;
+  EXPECT_NEAR(m.nrms_p, 0.1, 1e-12);  // the 100s after strain 3 are outside the window
+  EXPECT_NEAR(m.excess_p, std::sqrt(0.01 - floor * floor), 1e-12);
+  EXPECT_NEAR(m.excess_sxy, m.excess_p, 1e-15);
+  // A model inside the floor has no excess.
+  c.series[1].p = c.series[0].p;
+  for (std::size_t i = k0; i < c.t.size(); ++i) c.series[1].p[i] *= 1.01;
+  compute_metrics(c, k0);
+  EXPECT_EQ(c.series[1].metrics.excess_p, 0.0);
+}
+
 TEST(StructureStudy, SettingsNameUnknownParameters) {
   ParameterValues v("Structure");
   for (const auto& e : structure_section().entries) v.set(e.name, e.default_value);

@@ -1,0 +1,67 @@
+#!/bin/sh
+# The structure study of issue #14 on the data of run_states.sh: ONE structured_zr parameter
+# set for every state in DATA_DIR (phi*/), fitted by the global search on the jammed
+# start-ups, the unjammed start-ups + cessations and the 90-degree rotations; the reversals
+# and the 135-degree rotations of every state are held out of the fit, its start values and
+# its fixed keys. The coefficient law (ZR calibration) is tabulated over the states; each
+# state maps zeta to Z with its own measured steady Z.
+#
+#   examples/structure/run_study_states.sh BUILD_DIR DATA_DIR OUT_DIR [SEED]
+#
+# Writes OUT_DIR/scene.prm and OUT_DIR/fit/ (structure.md: parameters, identifiability,
+# the held-out tables with the noise floor, excess and band coverage; plots/).
+set -eu
+if [ $# -lt 3 ]; then
+  echo "usage: $0 BUILD_DIR DATA_DIR OUT_DIR [SEED]" >&2
+  exit 2
+fi
+bin=$1/grainflow
+data=$(cd "$2" && pwd)
+out=$3
+seed=${4:-1}
+[ -x "$bin" ] || { echo "$0: no $bin" >&2; exit 1; }
+mkdir -p "$out"
+
+list=""
+nstates=0
+for state in "$data"/phi*; do
+  [ -d "$state" ] || continue
+  n=0
+  for d in "$state"/*_s*; do
+    if [ -f "$d/summary.json" ]; then list="$list${list:+, }$d"; n=$((n + 1)); fi
+  done
+  if [ "$n" -gt 0 ]; then nstates=$((nstates + 1)); fi
+  echo "$(basename "$state"): $n runs"
+done
+[ -n "$list" ] || { echo "$0: no finished runs under $data" >&2; exit 1; }
+
+free="fabric_rate, fabric_amplitude, network_build, network_break, network_break_exponent, fabric_renewal, network_fabric_rate, network_creation_alignment, network_viscous, network_alignment"
+# One state: Z_ss is fitted; several: each state's is its measured steady Z.
+if [ "$nstates" -eq 1 ]; then free="$free, Z_ss"; fi
+f=$out/scene.prm
+{
+  echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
+  echo "subsection Sweep"
+  echo "  set Runs = $list"
+  echo "end"
+  echo "subsection Fit"
+  echo "  set Mode = steady"
+  echo "  set Power laws = false"
+  echo "  set Rest shear rate = 1e-4"
+  echo "end"
+  echo "subsection Structure"
+  echo "  set Fit = true"
+  echo "  set Free parameters = $free"
+  echo "  set Search = global"
+  echo "  set Seed = $seed"
+  # The start values of study A2 (examples/structure/README.md); network_viscous_floor
+  # 0.05 a priori (Couette flows through a reversal stay well posed).
+  for kv in network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 \
+    network_creation_alignment=2 network_viscous=1 network_alignment=1 network_viscous_floor=0.05 fabric_renewal=0.1; do
+    echo "  set ${kv%%=*} = ${kv#*=}"
+  done
+  echo "end"
+} >"$f.tmp"
+mv "$f.tmp" "$f"
+"$bin" calibrate "$f" -o "$out/fit" --quiet
+grep '^| DEM\|^| noise\|^| ZR\|^| structured_zr\|^## \|^DEM samples\|^Note' "$out/fit/structure.md"
