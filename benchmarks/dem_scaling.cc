@@ -1,8 +1,9 @@
 // Cost per particle-step of the DEM engine against system size: the seed-003 dry case
 // (phi = 0.6, mu = 0.3, e = 0.8, gamma_dot = 0.1) at N = 4 m^3 for m = 6, 12, 24, 48
-// (864 ... 110592), a fixed simulated time each. Prints wall and CPU microseconds per
-// particle-step and the ratio to N = 864 (aim: within 1.3).
-// usage: dem_scaling [END_TIME=1] [MAX_CELLS=48]
+// (864 ... 110592), a fixed simulated time each (the default 10 shears to strain 1), on
+// THREADS threads (default 1). Prints wall and CPU microseconds per particle-step and the
+// ratio to N = 864 (aim: within 1.3).
+// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1]
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -12,8 +13,9 @@
 
 int main(int argc, char** argv) {
   using namespace grainflow::dem;
-  const double end = argc > 1 ? std::atof(argv[1]) : 1.0;
+  const double end = argc > 1 ? std::atof(argv[1]) : 10.0;
   const int max_cells = argc > 2 ? std::atoi(argv[2]) : 48;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
   std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/N=864");
   double ref = 0;
   for (int m = 6; m <= max_cells; m *= 2) {
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
     s.shear.end_time = end;
     s.run.statistics = {"stress"};
     s.run.sample_interval = 0.1;
+    s.run.threads = threads;
     RunOptions o;
     o.progress = false;
     const auto dir = (std::filesystem::temp_directory_path() / ("dem_scaling_" + std::to_string(m))).string();

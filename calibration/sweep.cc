@@ -69,7 +69,6 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
           if (plan.switch_time > 0) j.scene.shear.switch_time = plan.switch_time;
           if (plan.end_time > 0) j.scene.shear.end_time = plan.end_time;
           j.scene.run.seed = base.run.seed + s;
-          j.scene.run.threads = 1;
           // The steady window of a switching run is before the switch.
           if (proto != "steady" && proto != "startup") {
             j.scene.run.average_start = 0.5 * j.scene.shear.switch_time;
@@ -94,6 +93,10 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
       pending.push_back(&j);
     }
   }
+  // Runs x threads fill the cores without oversubscribing them (dem::plan_threads): Jobs
+  // runs at once, the cores left over shared out as threads of each run.
+  const int workers = std::max(1, std::min<int>(plan.jobs, int(pending.size())));
+  const int threads = dem::plan_threads(workers, 0).threads;
   std::atomic<std::size_t> next{0};
   std::mutex mu;
   std::string error;
@@ -111,7 +114,9 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
         o.progress = false;
         o.quiet = true;
         const double t0 = wall_seconds();
-        dem::run(j.scene, j.dir, o);
+        dem::SceneConfig sc = j.scene;
+        sc.run.threads = threads;
+        dem::run(sc, j.dir, o);
         if (progress) {
           std::lock_guard<std::mutex> lock(mu);
           std::cerr << "sweep: " << j.dir << " done in " << std::fixed << std::setprecision(1) << wall_seconds() - t0
@@ -125,7 +130,7 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
     }
   };
   std::vector<std::thread> pool;
-  const int n = std::max(1, std::min<int>(plan.jobs, int(pending.size())));
+  const int n = workers;
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (!error.empty()) throw InputError("DEM sweep failed: " + error);

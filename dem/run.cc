@@ -14,6 +14,7 @@
 #include "common/run_format.h"
 #include "dem/api.h"
 #include "dem/measure/block_average.h"
+#include "dem/progress.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
 #ifdef GRAINFLOW_HAVE_LAMMPS
@@ -204,6 +205,7 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
                             ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
                             : 0;
   Progress progress("dem " + scene.shear.protocol + (resumed ? " (resumed)" : ""), double(n_total), options.progress);
+  ThroughputLine throughput("dem", long(sim.particles().size()), n_total, sim.dt(), options.progress);
   const long first = sim.step_count();
   const double w0 = wall_seconds();
   long done = 0;
@@ -220,7 +222,10 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
         write_stress(sim, out_dir);
         write_checkpoint(sim, out_dir);
       }
-      if ((done & 255) == 0) progress.update(double(sim.step_count()));
+      if ((done & 255) == 0) {
+        progress.update(double(sim.step_count()));
+        throughput.update(done, sim.step_count());
+      }
     }
   } catch (const SimulationError&) {
     write_stress(sim, out_dir);  // keep what was measured up to the failure
