@@ -496,7 +496,12 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
       }
       refit.search = "local";
       refit.starts = 1;
+      const std::string first_search = study.fit.search_method;
+      const int first_evaluations = study.fit.global_evaluations;
       study.fit = fit_structure(objective, refit);
+      // The report names the search that found the minimum; the refit only polishes it.
+      study.fit.search_method = first_search + " (then the least-squares refit with the undetermined keys fixed)";
+      study.fit.global_evaluations = first_evaluations;
       fs = refit;
       std::string list;
       for (const auto& n : study.fixed) list += (list.empty() ? "" : ", ") + n;
