@@ -199,7 +199,8 @@ void CouetteSolver::apply_jump(double t) {
 //   R_i = integral [rho (a0 u + history) phi_i + s gamma_dot(phi_i) - f phi_i] w dx.
 // Returns the largest interior residual; `scale` is the largest sum of the magnitudes of the
 // terms of an interior row (the relative tolerance refers to it).
-double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale) {
+double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale,
+                                        bool want_tangent) {
   const double rho = settings_.material.density;
   const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
   residual_ = 0;
@@ -213,7 +214,7 @@ double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficien
       point_values(qp_, history_, p, hist, dummy);
       qp_.g_trial[p] = g;
       update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p],
-                   settings_.discretization.difference_tangent ? nullptr : &dsdg_[p]);
+                   want_tangent && !settings_.discretization.difference_tangent ? &dsdg_[p] : nullptr);
       const double s = qp_.sigma_trial[p](0, 1);
       const double ut = bdf.a0 * u + hist;
       const double f = mms_.body_force ? mms_.body_force(qp_.x[p], t1) : 0.0;
@@ -325,7 +326,8 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
   for (int it = 0; it < 25; ++it) {
     double scale = 0, norm = 0;
     try {
-      norm = assemble_residual(t1, h, bdf, scale);
+      // After a negligible Newton update this residual is the last: no tangent needed.
+      norm = assemble_residual(t1, h, bdf, scale, !small_update);
       if (!std::isfinite(norm)) {
         failure_ = "non-finite residual";
         return false;

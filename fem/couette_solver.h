@@ -63,8 +63,9 @@ class CouetteSolver {
   void apply_jump(double t);
   /// Newton on one coupled step from t over h; false if it did not converge.
   bool step(double t, double h, bool bdf2);
-  /// Residual and trial stresses at u_ for the step (h, bdf, history term); returns its norm.
-  double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale);
+  /// Residual and trial stresses (with their tangent if asked) at u_ for the step (h, bdf,
+  /// history term); returns its norm.
+  double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale, bool want_tangent);
   /// Newton matrix at the trial state of the last assemble_residual.
   void assemble_matrix(double h, const BdfCoefficients& bdf);
   /// The integration step at point p to shear rate g over h; with dsdg, d sigma_xy / d gamma_dot
