@@ -10,7 +10,8 @@ build=${GRAINFLOW_BUILD_DIR:-$here/build}
 mode=${1:-demo}; shift || true
 
 packages=(cmake g++ make libdeal.ii-dev petsc-dev libsundials-dev libeigen3-dev
-          libgtest-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox)
+          libgtest-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox
+          libnlopt-dev libnlopt-cxx-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -24,6 +25,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
+# The DEM's OpenMP threads sleep when they wait instead of spinning: libgomp reads this before
+# main() runs, and spinning threads starve each other when runs share the cores (ctest -j,
+# the calibration's sweep, a busy machine).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$jobs"
 
