@@ -9,11 +9,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "common/budget.h"
 #include "common/messages.h"
 #include "common/prm_scan.h"
+#include "app/scene_subsections.h"
 
 namespace grainflow::app {
 
@@ -135,7 +137,9 @@ struct Scene::Impl {
   dealii::ParameterHandler prm;
 };
 
-Scene::Scene(std::vector<SectionSpec> specs) : impl_(std::make_unique<Impl>()), specs_(std::move(specs)) {
+// Each law's keys are declared in the subsection named after it (app/scene_subsections.h).
+Scene::Scene(std::vector<SectionSpec> specs)
+    : impl_(std::make_unique<Impl>()), specs_(split_subsections(specs)) {
   if (std::none_of(specs_.begin(), specs_.end(), [](const SectionSpec& s) { return s.path == "Budget"; }))
     specs_.push_back(budget_section());
   for (const auto& s : specs_) {
@@ -199,6 +203,16 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
+void warn_moved_key(const std::string& at, const std::string& path, const std::vector<std::string>& homes) {
+  static std::mutex m;
+  static std::set<std::string> warned;
+  std::lock_guard<std::mutex> lock(m);
+  if (!warned.insert(path).second) return;
+  std::string to;
+  for (const auto& h : homes) to += (to.empty() ? "" : " and ") + h + path.substr(path.rfind('/'));
+  std::cerr << "grainflow: warning: " << at << path << " is now " << to << " (the flat spelling is deprecated)\n";
+}
+
 }  // namespace
 
 const SectionSpec* Scene::find_section(const std::string& path) const {
@@ -215,10 +229,28 @@ void Scene::check_and_set(const std::string& section, const std::string& key, co
   if (sec)
     for (const auto& e : sec->entries)
       if (e.name == key) entry = &e;
+  if (!entry && sec) {
+    // A law's key written flat in its section, as before the split (deprecated): checked
+    // under the name the scene wrote, then set in every law that declares it.
+    const auto homes = moved_key_homes(specs_, section, key);
+    if (!homes.empty()) {
+      for (const auto& e : find_section(homes.front())->entries)
+        if (e.name == key) entry = &e;
+      try {
+        validate(*entry, path, value);
+      } catch (const InputError& e) {
+        throw InputError(at + e.what());
+      }
+      for (const auto& h : homes) check_and_set(h, key, value, at);
+      warn_moved_key(at, path, homes);
+      return;
+    }
+  }
   if (!entry) {
     std::vector<std::string> names;
     if (sec)
       for (const auto& e : sec->entries) names.push_back(e.name);
+    for (const auto& k : moved_keys(specs_, section)) names.push_back(k);
     throw InputError(at + path + " is not a parameter" +
                      (sec ? suggestion(key, names) : std::string(" (no section ") + elide(section) + ")"));
   }
@@ -327,6 +359,8 @@ void Scene::finish_loading() {
     for (std::size_t i = 0; i < parts.size(); ++i) impl_->prm.leave_subsection();
     values_[s.path] = v;
   }
+  // Material holds the keys of the selected laws flat, as the laws read them.
+  merge_selected_subsections(specs_, values_);
 }
 
 ParameterValues Scene::section(const std::string& path) const {
