@@ -193,6 +193,7 @@ def check_outputs(outdir):
 KEY_RE = re.compile(r"[A-Z][A-Za-z0-9_ ]*/[A-Za-z0-9_][A-Za-z0-9_ *()-]*")
 FILE_RE = re.compile(r"\S+\.(prm|csv|json|bin|vtu|pvd|md|txt)\b|\S+:\d+:")
 TIME_RE = re.compile(r"\bt = ")
+PATH_RE = re.compile(r"(^|\s)/\S+")  # a file or folder named by its path
 
 
 def classify(command, rc, stderr, outdir, timed_out):
@@ -217,7 +218,7 @@ def classify(command, rc, stderr, outdir, timed_out):
     # announces details is not a one-line error.
     if "<input string>" in stderr or body.rstrip().endswith(":"):
         return "unclear", first[:200]
-    if KEY_RE.search(body) or FILE_RE.search(body) or TIME_RE.search(body) or body.startswith("-s "):
+    if KEY_RE.search(body) or FILE_RE.search(body) or PATH_RE.search(body) or TIME_RE.search(body) or body.startswith("-s "):
         return "error", first[:200]
     return "unclear", first[:200]
 
