@@ -13,7 +13,7 @@
 #include "calibration/validation.h"
 #include "common/io.h"
 #include "common/shear_history.h"
-#include "calibration/report.h"
+#include "common/plot.h"
 #include "constitutive/structure/structured_zr.h"
 
 namespace grainflow::calibration {
