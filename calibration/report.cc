@@ -121,6 +121,7 @@ std::vector<std::string> write_plots(const CalibrationResult& r, const std::stri
         const auto& h = *src->ages;
         // Densities (count / bin width): bins widen with age, and an exponential is a line.
         CsvWriter csv(pdir + "/" + sname + "_ages.csv", {"age_mid", "live_density", "fit_density"}, 10);
+        csv.allow_undefined("fit_density");  // empty below the tail fit's first bin
         for (std::size_t i = 0; i < h.lo.size(); ++i) {
           if (!std::isfinite(h.hi[i])) continue;
           const double a = h.lo[i] - st.tail->tail_start, b = h.hi[i] - st.tail->tail_start;

@@ -27,9 +27,13 @@ TEST(DemoCommand, TinyChainWritesConsistentReport) {
   // 108 spheres, strain 4 of steady shear at a high rate (enough for the calibration's steady
   // window test) and 0.5 after the switch: seconds. The lattice start: 108 grains from the
   // embedded unjammed packing fluctuate too much for the steady-window test at strain 4.
+  // One thread, no re-sorting: the trajectory (chaotic, so it depends on the order of the
+  // force sums) this 108-grain chain was sized for; with re-sorting its cessation run's
+  // start-up transient fills half of the steady window and the calibration refuses it.
   const std::string cmd = std::string(GRAINFLOW_BINARY) +
                           " demo -o " + dir +
                           " -s Particles/Number=108 -s Preparation/Protocol=lattice"
+                          " -s Run/Threads=1 -s Run/Sort=false"
                           " -s 'Demo/Shear rates=0.5' -s 'Demo/Switch time=8'"
                           " -s 'Demo/End time=9' -s Demo/Jobs=2 -s 'Run/Sample interval=0.02'"
                           " -s 'Continuum/Time step=0.02' -s Continuum/Cells=16 > " + log + " 2>&1";

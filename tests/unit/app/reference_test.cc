@@ -50,9 +50,8 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<s
 // listing is deterministic, so any difference is a declaration that changed without the
 // reference (rerun scripts/make_references.sh).
 TEST(ReferenceOutput, ParameterListingsMatchTheCommands) {
-  // calibrate and demo join once their listings are regenerated after the Structure keys
-  // of the global search (scripts/make_references.sh regenerates all five).
-  for (const char* cmd : {"point", "dem", "flow"}) {
+  // scripts/make_references.sh regenerates all five.
+  for (const char* cmd : {"point", "dem", "flow", "calibrate", "demo"}) {
     std::string listing;
     ASSERT_EQ(run(std::string(cmd) + " --print-parameters", &listing), 0) << cmd;
     EXPECT_EQ(listing, read(std::string(GRAINFLOW_SOURCE_DIR) + "/docs/reference/" + cmd + ".prm"))

@@ -82,8 +82,10 @@ StructureFitSettings global_settings(const ParameterValues& truth, double start_
   s.search = "global";
   s.global.method = method;
   s.global.seed = seed;
-  s.global.samples = 48;
-  s.global.polished = 16;
+  // The floor of 16 quasi-random starts, the best 4 polished (each polish is a full
+  // Levenberg-Marquardt fit: 16 of them made this test take minutes).
+  s.global.samples = 16;
+  s.global.polished = 4;
   s.global.evaluations = 400;
   s.options.max_iterations = 40;
   return s;
