@@ -14,6 +14,7 @@
 #include "common/run_format.h"
 #include "dem/api.h"
 #include "dem/measure/block_average.h"
+#include "dem/measure/dimensionless.h"
 #include "dem/progress.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
@@ -120,21 +121,10 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
   j["steady"] = {{"window", {t0, t1}}, {"samples", series[0].size()}, {"blocks", blocks}, {"mean", mean}, {"stderr", se},
                  {"note", "t* = contact + kinetic (total) stress"}};
 
-  // Dimensionless groups (MODEL.md section 3), from the steady total stress.
-  const double g = std::abs(j["shear_rate"].get<double>());
-  const double K = sc.contact.normal_stiffness;
+  // Dimensionless groups (docs/model.md section 3), from the steady total stress.
   const double p = -(mv["txx"] + mv["tyy"] + mv["tzz"]) / 3;
-  json dim;
-  dim["B"] = g * std::sqrt(m / K);
-  dim["K_star"] = finite_or_string(K / (rho * d * d * d * g * g));
-  dim["sigma_star_xy"] = finite_or_string(mv["txy"] / (rho * d * d * g * g));
-  dim["sigma_star_p"] = finite_or_string(p / (rho * d * d * g * g));
-  dim["sigma_prime_xy"] = mv["txy"] * d / K;
-  dim["sigma_prime_p"] = p * d / K;
-  dim["inertial_number"] = finite_or_string(p > 0 ? g * d * std::sqrt(rho / p) : NAN);
-  dim["mu_effective"] = finite_or_string(mv["txy"] / (-mv["tyy"]));
-  dim["tau_f_gamma_dot"] = finite_or_string(sim.law().tau_f() * g);
-  j["dimensionless"] = dim;
+  j["dimensionless"] = dimensionless_groups(
+      {std::abs(j["shear_rate"].get<double>()), sc.contact.normal_stiffness, m, rho, d, mv["txy"], mv["tyy"], p, sim.law().tau_f()});
 
   // tau_p is fitted to ages.csv by the calibration (calibration/tail_fit.h), the one tail fit.
   if (!sim.live_ages().edges().empty()) j["contacts_ended_in_window"] = sim.lifetimes().total();

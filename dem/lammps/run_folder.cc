@@ -7,6 +7,7 @@
 #include "common/json_output.h"
 #include "common/run_format.h"
 #include "dem/measure/block_average.h"
+#include "dem/measure/dimensionless.h"
 #include "dem/scene.h"
 
 namespace grainflow::dem::lammps {
@@ -98,20 +99,9 @@ std::string summary_json(const RunRecord& rec) {
                  {"stderr", se}, {"note", "t* = contact + kinetic (total) stress"}};
 
   // Dimensionless groups (docs/model.md section 3) from the steady total stress.
-  const double g = std::abs(sc.shear.shear_rate);
-  const double K = sc.contact.normal_stiffness;
   const double p = -(mv["txx"] + mv["tyy"] + mv["tzz"]) / 3;
-  json dim;
-  dim["B"] = g * std::sqrt(m / K);
-  dim["K_star"] = number(K / (rho * d * d * d * g * g));
-  dim["sigma_star_xy"] = number(mv["txy"] / (rho * d * d * g * g));
-  dim["sigma_star_p"] = number(p / (rho * d * d * g * g));
-  dim["sigma_prime_xy"] = number(mv["txy"] * d / K);
-  dim["sigma_prime_p"] = number(p * d / K);
-  dim["inertial_number"] = number(p > 0 ? g * d * std::sqrt(rho / p) : NAN);
-  dim["mu_effective"] = number(mv["txy"] / (-mv["tyy"]));
-  dim["tau_f_gamma_dot"] = number(rec.tau_f * g);
-  j["dimensionless"] = dim;
+  j["dimensionless"] = dimensionless_groups(
+      {std::abs(sc.shear.shear_rate), sc.contact.normal_stiffness, m, rho, d, mv["txy"], mv["tyy"], p, rec.tau_f});
   if (!rec.live_ages.edges().empty()) j["contacts_ended_in_window"] = rec.lifetimes.total();
   if (!rec.preparation.is_null()) j["preparation"] = rec.preparation;
   j["performance"] = rec.performance;
