@@ -7,9 +7,9 @@
 #include "app/command.h"
 #include "app/run_budget.h"
 #include "app/scene.h"
-#include "calibration/calibrate.h"
-#include "calibration/structure_study.h"
-#include "calibration/sweep.h"
+#include "app/calibrate/pipeline.h"
+#include "app/calibrate/structure_study.h"
+#include "app/calibrate/sweep.h"
 #include "common/io.h"
 #include "common/output_set.h"
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "calibration/csv_table.h"
+#include "common/csv_table.h"
 #include "common/io.h"
 #include "common/parameters.h"
 #include "common/plot.h"
@@ -74,7 +74,7 @@ std::vector<std::string> pngs_under(const std::string& dir, const std::string& r
 bool write_profile_data(const std::string& profiles_csv, const std::string& out_dat, std::vector<double>& times,
                         const std::string& xname) {
   if (!fs::exists(profiles_csv)) return false;
-  const auto t = calibration::CsvTable::read(profiles_csv);
+  const auto t = CsvTable::read(profiles_csv);
   const auto& tt = t.column("t");
   const auto& x = t.column(xname);
   const auto& u = t.column("u");
@@ -239,7 +239,7 @@ DemoReport write_demo_report(const DemoInputs& in) {
           "set xlabel 'u / U'\nset ylabel 'y / H'\nset key top left\n";
     double H = 1, U = 1;
     {
-      const auto t = calibration::CsvTable::read(dir + "/flow_planar_reversal/profiles.csv");
+      const auto t = CsvTable::read(dir + "/flow_planar_reversal/profiles.csv");
       for (double y : t.column("y")) H = std::max(H, y);
       for (double u : t.column("u")) U = std::max(U, std::abs(u));
     }

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "calibration/calibrate.h"
-#include "calibration/structure_study.h"
+#include "app/calibrate/pipeline.h"
+#include "app/calibrate/structure_study.h"
 #include "dem/api.h"
 
 namespace grainflow::app {

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "calibration/sweep.h"
+#include "app/calibrate/sweep.h"
 #include "dem/api.h"
 #include "dem/scene.h"
 #include "fem/couette.h"

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "calibration/csv_table.h"
+#include "common/csv_table.h"
 #include "common/parameters.h"
 #include "common/run_format.h"
 #include "common/shear_history.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "calibration/csv_table.h"
+#include "common/csv_table.h"
 #include "constitutive/parameters.h"
 #include "constitutive/point_driver/point_driver.h"
 #include "constitutive/structure/structured_zr.h"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 #include "calibration/structure_fit.h"
 #include "common/parameters.h"
 

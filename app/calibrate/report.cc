@@ -1,4 +1,4 @@
-#include "calibration/report.h"
+#include "app/calibrate/report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 #include "calibration/model_series.h"
 #include "common/io.h"
 #include "common/plot.h"

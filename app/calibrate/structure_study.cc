@@ -1,4 +1,4 @@
-#include "calibration/structure_study.h"
+#include "app/calibrate/structure_study.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 
 #include "common/parameters.h"
 
-// GRAINFLOW_HAVE_DEM_API is set by calibration/CMakeLists.txt when grainflow_dem is linked.
+// GRAINFLOW_HAVE_DEM_API is set by app/CMakeLists.txt when grainflow_dem is linked.
 #ifdef GRAINFLOW_HAVE_DEM_API
 #include "dem/api.h"
 #define GRAINFLOW_CALIBRATION_HAS_DEM 1

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 #include "calibration/model_series.h"
 #include "calibration/synthetic.h"
 #include "common/io.h"

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 #include "calibration/model_series.h"
 #include "calibration/synthetic.h"
 #include "common/io.h"

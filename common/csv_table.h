@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace grainflow::calibration {
+namespace grainflow {
 
 class CsvTable {
  public:
@@ -27,4 +27,4 @@ class CsvTable {
   std::vector<std::vector<double>> data_;  // data_[column][row]
 };
 
-}  // namespace grainflow::calibration
+}  // namespace grainflow

@@ -1,4 +1,4 @@
-#include "calibration/sweep.h"
+#include "app/calibrate/sweep.h"
 
 #include <atomic>
 #include <cmath>

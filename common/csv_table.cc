@@ -1,4 +1,4 @@
-#include "calibration/csv_table.h"
+#include "common/csv_table.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 
 #include "common/parameters.h"
 
-namespace grainflow::calibration {
+namespace grainflow {
 
 CsvTable CsvTable::read(const std::string& path) {
   std::ifstream in(path);
@@ -66,4 +66,4 @@ const std::vector<double>& CsvTable::column_any(const std::vector<std::string>& 
   throw InputError(path_ + ": missing column " + list);
 }
 
-}  // namespace grainflow::calibration
+}  // namespace grainflow

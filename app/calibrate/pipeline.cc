@@ -1,4 +1,4 @@
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "calibration/model_series.h"
-#include "calibration/report.h"
+#include "app/calibrate/report.h"
 
 namespace grainflow::calibration {
 

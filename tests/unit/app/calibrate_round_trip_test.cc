@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "calibration/calibrate.h"
+#include "app/calibrate/pipeline.h"
 #include "calibration/model_series.h"
 #include "calibration/synthetic.h"
 #include "common/io.h"

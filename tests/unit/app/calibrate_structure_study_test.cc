@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "calibration/structure_study.h"
+#include "app/calibrate/structure_study.h"
 
 namespace grainflow::calibration {
 namespace {
