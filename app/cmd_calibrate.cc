@@ -1,6 +1,5 @@
 // grainflow calibrate: DEM runs -> parameters of the continuum model with uncertainties,
 // judged on the held-out reversal (calibration/, docs/calibration.md).
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -21,13 +20,6 @@ using namespace calibration;
 std::string resolve(const std::string& path, const std::string& scene_file) {
   if (path.empty() || std::filesystem::path(path).is_absolute() || scene_file.empty()) return path;
   return (std::filesystem::path(scene_file).parent_path() / path).lexically_normal().string();
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
 }
 
 int run_calibrate_command(const std::vector<std::string>& args) {
@@ -54,6 +46,9 @@ int run_calibrate_command(const std::vector<std::string>& args) {
   const StructureStudySettings structure = structure_settings(scene.section("Structure"));
   const std::string dir = cl.output_dir.empty() ? "out/calibrate" : cl.output_dir;
   const auto listed = sweep.texts("Runs");
+  if (listed.empty() && trim(sweep.text("DEM scene")).empty())
+    throw InputError("Sweep/DEM scene is empty and Sweep/Runs lists no run: give Sweep/DEM scene = FILE.prm to run the "
+                     "sweep, or Sweep/Runs = dir1, dir2, ... to calibrate on existing runs");
 #ifdef GRAINFLOW_CALIBRATION_HAS_DEM
   std::unique_ptr<dem::SceneConfig> base;
   if (listed.empty() && !sweep.text("DEM scene").empty()) {
@@ -73,14 +68,13 @@ int run_calibrate_command(const std::vector<std::string>& args) {
 
   std::vector<std::string> run_dirs;
   std::map<std::string, std::string> provenance = {{"command", "grainflow calibrate"},
-                                                   {"scene", cl.scene_file},
-                                                   {"date", utc_now()}};
+                                                   {"scene", cl.scene_file}};
+  // No date: a rerun of the same scene gives the same files (docs/reliability.md).
   if (!listed.empty()) {
     for (const auto& r : listed) run_dirs.push_back(resolve(r, cl.scene_file));
     provenance["runs"] = sweep.text("Runs");
   } else {
     const std::string dem_scene = resolve(sweep.text("DEM scene"), cl.scene_file);
-    if (dem_scene.empty()) throw InputError("Sweep: give either Runs = dir1, dir2, ... or a DEM scene to run");
 #ifdef GRAINFLOW_CALIBRATION_HAS_DEM
     run_dirs = run_sweep(*base, sweep_plan(sweep), dir, !cl.flags.count("quiet"));
     provenance["DEM scene"] = dem_scene;

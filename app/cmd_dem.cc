@@ -9,6 +9,7 @@
 #include "app/command.h"
 #include "app/run_budget.h"
 #include "app/scene.h"
+#include "common/json_output.h"
 #include "common/output_set.h"
 #include "dem/api.h"
 
@@ -17,11 +18,6 @@ namespace grainflow::app {
 int run_dem_import(const std::vector<std::string>& args);  // cmd_dem_import.cc
 
 namespace {
-
-nlohmann::json number(double v) {
-  if (std::isfinite(v)) return v;
-  return std::isnan(v) ? nlohmann::json("nan") : nlohmann::json(v > 0 ? "inf" : "-inf");
-}
 
 std::vector<SectionSpec> collide_sections() {
   auto s = dem::declare_scene_sections();
@@ -71,8 +67,8 @@ int run_collide(const std::vector<std::string>& args) {
   j["law"] = c.law;
   j["restitution"] = r.restitution;
   j["contact_time"] = r.contact_time;
-  j["tau_f"] = number(r.tau_f);
-  j["tau_f_over_contact_time"] = number(r.tau_f / r.contact_time);
+  put_number(j, "tau_f", r.tau_f);  // +inf for a law without relaxation: null and a note
+  put_number(j, "tau_f_over_contact_time", r.tau_f / r.contact_time);
   j["theory_contact_time"] = r.theory_contact_time;
   j["normal_impulse"] = r.normal_impulse;
   j["tangential_impulse"] = r.tangential_impulse;

@@ -52,8 +52,11 @@ int run_flow_command(const std::vector<std::string>& args) {
   j["steps"] = r.stats.steps;
   j["newton_iterations"] = r.stats.newton_iterations;
   j["step_cuts"] = r.stats.step_cuts;
-  j["run_seconds"] = r.stats.run_seconds;
   write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");
+  // The wall time in a file of its own: summary.json depends on the scene only (docs/reliability.md).
+  write_file_atomic(settings.output.directory + "/performance.json",
+                    nlohmann::json{{"run_seconds", r.stats.run_seconds}}.dump(2) + "\n");
+  j["run_seconds"] = r.stats.run_seconds;
   outputs.finish();
   std::cout << j.dump(2) << "\n";
   return 0;

@@ -8,6 +8,7 @@
 #include "app/calibrate/sweep.h"
 #include "dem/api.h"
 #include "dem/scene.h"
+#include "dem/threads.h"
 #include "fem/couette.h"
 
 namespace grainflow::app {
@@ -19,6 +20,10 @@ namespace {
 constexpr double kPointSecondsPerSample = 2e-6;     // one output row (cvode/exact between rows)
 constexpr double kPointSecondsPerStep = 2e-6;       // one step of a fixed-step integrator
 constexpr double kDemSecondsPerParticleStep = 4e-7; // docs/dem.md: 0.28 us wall at N = 864
+// Each thread beyond the first adds a synchronisation per step that does not shrink with N:
+// 108 particles at 2 threads on the loaded machine took 13.3 s for 13471 steps against 0.42 s
+// on one thread (9.6e-4 s per step). Small multi-threaded runs are dominated by it.
+constexpr double kDemSecondsPerStepPerExtraThread = 1e-3;
 constexpr double kFlowSecondsPerCellStep = 2e-5;    // one time step per cell (Newton, SDIRK2 stress)
 
 // Bytes held per stored row and per object (measured sizes of the structures, rounded up).
@@ -63,8 +68,9 @@ RunEstimate estimate_dem(const dem::SceneConfig& s) {
   e.steps = steps;
   e.memory_bytes = n * kDemBytesPerParticle + rows * kDemColumns * 8;
   e.output_files = 5;  // stress.csv, ages.csv, summary.json, checkpoint.bin, parameters
-  e.seconds = steps * n * kDemSecondsPerParticleStep;
-  e.basis = g3(n) + " particles, dt = " + g3(dt);
+  const int threads = s.run.threads > 0 ? s.run.threads : dem::available_threads();
+  e.seconds = steps * (n * kDemSecondsPerParticleStep + (threads - 1) * kDemSecondsPerStepPerExtraThread);
+  e.basis = g3(n) + " particles, dt = " + g3(dt) + (threads > 1 ? ", " + std::to_string(threads) + " threads" : "");
   return e;
 }
 
@@ -96,8 +102,10 @@ RunEstimate estimate_sweep(const dem::SceneConfig& base, const calibration::Swee
   dem::SceneConfig one = base;
   if (plan.end_time > 0) one.shear.end_time = plan.end_time;
   if (!plan.shear_rates.empty()) one.shear.shear_rate = *std::min_element(plan.shear_rates.begin(), plan.shear_rates.end());
-  const RunEstimate e = estimate_dem(one);
   const double jobs = std::max(1, plan.jobs);
+  // The sweep shares the cores out as threads of its concurrent runs (app/calibrate/sweep.cc).
+  one.run.threads = dem::plan_threads(int(std::min(jobs, runs)), 0).threads;
+  const RunEstimate e = estimate_dem(one);
   total.steps = e.steps * runs;
   total.memory_bytes = e.memory_bytes * std::min(jobs, runs);
   total.output_files = e.output_files * runs + 20;

@@ -41,11 +41,11 @@ gf_run() {  # threads tag
   /usr/bin/time -f "%U %S" -o "$d.time" "$GF" dem "$ROOT/examples/dem/seed003_steady.prm" \
     -s "Particles/Number=$N" -s "Shear/End time=$END" -s "Run/Average start=$AVG" -s "Run/Statistics=stress" \
     -s "Run/Checkpoint interval=0" -s "Run/Threads=$1" --no-progress -o "$d" > "$d.log"
-  python3 - "$d/summary.json" "$d.time" "$N" <<'PY'
+  python3 - "$d/performance.json" "$d.time" "$N" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1])); u, s = map(float, open(sys.argv[2]).read().split()[-2:])
-steps = j["performance"]["steps"]
-print(j["performance"]["us_per_particle_step"], 1e6 * (u + s) / (steps * int(sys.argv[3])))
+steps = j["steps"]
+print(j["us_per_particle_step"], 1e6 * (u + s) / (steps * int(sys.argv[3])))
 PY
 }
 # One LAMMPS run: prints "wall_us cpu_us" per particle-step (wall: LAMMPS's loop time).

@@ -78,12 +78,13 @@ SteadyAverage steady_average(const StressSeries& s, StressPart part, std::size_t
   if (end < begin + 4 * std::size_t(B)) {
     msg << where << ": never reached steady state: the steady window [" << (begin < end ? s.t[begin] : s.t.back()) << ", "
         << s.t[end - 1] << "] has " << (end > begin ? end - begin : 0) << " samples, fewer than 4 per block for "
-        << B << " blocks";
+        << B << " blocks (Fit/Steady start strain = " << settings.start_strain << ", Fit/Blocks = " << B
+        << "; a longer run gives more)";
     throw InputError(msg.str());
   }
   if (settings.start_strain < 0 && begin >= end / 2 - 5) {
     msg << where << ": never reached steady state: the start-up transient (MSER) fills the first half of the window "
-        << "(up to t = " << s.t[begin] << ")";
+        << "(up to t = " << s.t[begin] << "; a run longer than twice the transient, or Fit/Steady start strain >= 0, is needed)";
     throw InputError(msg.str());
   }
   SteadyAverage a;

@@ -40,8 +40,15 @@ double parse_real(const std::string& raw, const std::string& what) {
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   const bool range = errno == ERANGE;
-  if (end != s.c_str() + s.size() || range || std::isnan(v))
-    throw InputError(what + " = " + elide(s) + (range ? ": out of the range of a double" : ": not a number"));
+  // strtod also reads hexadecimal (0x1p3), which deal.II's pattern refuses: decimal only.
+  const bool hex = s.find_first_of("xX") != std::string::npos;
+  if (end != s.c_str() + s.size() || std::isnan(v) || hex) throw InputError(what + " = " + elide(s) + ": not a number");
+  // strtod flags both ends of the range: beyond +-1.8e308 (returned as +-HUGE_VAL) and so close
+  // to zero that the digits would be lost (below the smallest normal double, 2.2e-308).
+  if (range)
+    throw InputError(what + " = " + elide(s) +
+                     (std::abs(v) >= 1 ? ": too large for a double (the largest is 1.8e308)"
+                                       : ": too close to zero for a double (the smallest normal one is 2.2e-308; use 0 for zero)"));
   return v;
 }
 

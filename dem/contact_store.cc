@@ -27,7 +27,8 @@ void ContactStore::remap(const std::vector<std::uint32_t>& old_first, const std:
     const auto it = std::lower_bound(lo, hi, b);
     // A live contact is closer than the list radius, so it is always in the new list.
     if (it == hi || *it != b)
-      throw std::logic_error("contact store: a live contact is missing from the rebuilt neighbour list");
+      throw std::logic_error("Shear/Shear rate or Run/Time step too large: a pair in contact moved further than the "
+                             "neighbour-list skin (Run/Skin) in one step, so its contact is lost at the list rebuild");
     const std::size_t k = std::size_t(it - new_second.begin());
     new_active[k] = 1;
     new_history[k] = history[o];

@@ -158,10 +158,17 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
         {"start_box", rep.start_box},
         {"steps", rep.mixing_steps + rep.compression_steps + rep.relaxation_steps}};
   }
-  j["performance"] = {{"steps", perf.steps}, {"particles", perf.particles}, {"wall_seconds", perf.wall_seconds},
+  return j.dump(2) + "\n";
+}
+
+// Wall-clock figures of this invocation (a resumed run counts only its own steps): their own
+// file, so that summary.json does not depend on when or how often the run was started
+// (docs/reliability.md, "Kill and rerun").
+std::string make_performance(const Simulation& sim, const RunResult& perf) {
+  nlohmann::json j = {{"steps", perf.steps}, {"particles", perf.particles}, {"wall_seconds", perf.wall_seconds},
                       {"us_per_particle_step", perf.us_per_particle_step},
                       {"neighbour_builds", sim.neighbours().builds}};
-  if (sim.prepared()) j["performance"]["preparation_wall_seconds"] = sim.preparation().wall_seconds;
+  if (sim.prepared()) j["preparation_wall_seconds"] = sim.preparation().wall_seconds;
   return j.dump(2) + "\n";
 }
 
@@ -230,6 +237,7 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
   if (!sim.live_ages().edges().empty()) write_ages(sim, out_dir);
   res.summary_json = make_summary(sim, res);
   write_file_atomic(out_dir + "/" + run_format::kSummaryFile, res.summary_json);
+  write_file_atomic(out_dir + "/performance.json", make_performance(sim, res));
   return res;
 }
 

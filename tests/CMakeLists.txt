@@ -25,6 +25,14 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(fuzz_short PROPERTIES LABELS fuzz TIMEOUT 120)
 endif()
 
+# kill -9 and rerun (scripts/kill_rerun.sh, docs/reliability.md): one kill per command on the
+# small scenes of tests/faults/; the outputs must equal those of an uninterrupted run.
+find_program(GRAINFLOW_BC bc)
+if(GRAINFLOW_BC)
+  add_test(NAME kill_rerun_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/kill_rerun.sh $<TARGET_FILE:grainflow> 1 1)
+  set_tests_properties(kill_rerun_short PROPERTIES LABELS faults TIMEOUT 120)
+endif()
+
 # The installed tree: find_package(grainflow) from an external project that calls the point
 # driver. -DGRAINFLOW_TEST_INSTALL=OFF leaves it out (it configures and builds a project).
 option(GRAINFLOW_TEST_INSTALL "test cmake --install and find_package(grainflow)" ON)

@@ -44,7 +44,7 @@ void write_validation_csv(const CalibrationResult& r, const std::string& path) {
   auto n = [](double v) {
     std::ostringstream s;
     s << std::setprecision(8) << v;
-    return std::isnan(v) ? std::string("nan") : s.str();
+    return std::isnan(v) ? std::string() : s.str();  // undefined (a reversal never half rebuilt): empty
   };
   for (const auto& v : r.validations)
     out << n(v.phi) << ',' << n(v.gamma_dot) << ',' << v.kind << ',' << v.mode << ',' << (v.held_out ? 1 : 0) << ','

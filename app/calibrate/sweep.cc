@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -94,12 +95,15 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
     }
   }
   // Runs x threads fill the cores without oversubscribing them (dem::plan_threads): Jobs
-  // runs at once, the cores left over shared out as threads of each run.
+  // runs at once, the cores left over shared out as threads of each run. The threads follow
+  // from the whole sweep, not from what is pending: a run repeats bit for bit only at the
+  // same thread count, so a restarted sweep must give its runs the threads of the first.
   const int workers = std::max(1, std::min<int>(plan.jobs, int(pending.size())));
-  const int threads = dem::plan_threads(workers, 0).threads;
+  const int threads = dem::plan_threads(std::max(1, std::min<int>(plan.jobs, int(jobs.size()))), 0).threads;
   std::atomic<std::size_t> next{0};
   std::mutex mu;
   std::string error;
+  std::exception_ptr failure;  // the first run's exception, rethrown with its kind (exit code)
   auto worker = [&] {
     for (;;) {
       const std::size_t i = next++;
@@ -124,7 +128,7 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mu);
-        if (error.empty()) error = j.dir + ": " + e.what();
+        if (error.empty()) error = j.dir + ": " + e.what(), failure = std::current_exception();
         next = pending.size();
       }
     }
@@ -133,7 +137,18 @@ std::vector<std::string> run_sweep(const dem::SceneConfig& base, const SweepPlan
   const int n = workers;
   for (int k = 0; k < n; ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (!error.empty()) throw InputError("DEM sweep failed: " + error);
+  if (!error.empty()) {
+    const std::string what = "DEM sweep failed: " + error;
+    try {
+      std::rethrow_exception(failure);
+    } catch (const OutputError&) {
+      throw OutputError(what);  // a full disk is not bad input
+    } catch (const InputError&) {
+      throw InputError(what);
+    } catch (...) {
+      throw std::runtime_error(what);
+    }
+  }
   return dirs;
 }
 

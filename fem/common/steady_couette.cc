@@ -4,6 +4,7 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace grainflow::fem {
 
@@ -24,8 +25,12 @@ double FlowCurve::rate(double s) const {
   double lo = hi / 4;
   guard = 0;
   while (stress(lo) > target && guard++ < 400) lo /= 4;
-  if (!(stress(hi) >= target) || !(stress(lo) <= target))
-    throw constitutive::NumericalError("flow curve cannot be inverted at shear stress " + std::to_string(s));
+  if (!(stress(hi) >= target) || !(stress(lo) <= target)) {
+    std::ostringstream m;
+    m << "the steady flow curve of Material/Model (with its Material/Coefficient law) cannot be inverted at shear stress " << s
+      << ": no shear rate in [" << lo << ", " << hi << "] gives it (check the values of subsection Material)";
+    throw constitutive::NumericalError(m.str());
+  }
   auto f = [&](double x) { return stress(std::exp(x)) / target - 1.0; };
   boost::uintmax_t iters = 200;
   const auto tol = [](double a, double b) { return std::abs(a - b) <= 1e-15 * std::max(1.0, std::abs(a)); };

@@ -52,7 +52,8 @@ SHRINK = {
     "flow": {"End time": "2", "Switch time": "1", "Cells": "8", "Adaptive cycles": "1", "Time step": "0.02",
              "Profiles at": "0, 1, 2", "Interval": "0.25"},
     "point": {},
-    "calibrate": {"Jobs": "1", "Plots": "false"},
+    # The sweep of TINY_DEM: three runs of 6 time units at rate 1, steady from strain 1 on.
+    "calibrate": {"Jobs": "1", "Plots": "false", "Shear rates": "1", "Steady start strain": "1"},
 }
 TINY_DEM = """subsection Particles
   set Number = 108
@@ -65,12 +66,12 @@ subsection Contact
   set Friction = 0.3
 end
 subsection Shear
-  set Shear rate = 0.5
-  set Switch time = 1.5
-  set End time = 3
+  set Shear rate = 1
+  set Switch time = 4
+  set End time = 6
 end
 subsection Run
-  set Sample interval = 0.05
+  set Sample interval = 0.02
   set Statistics = stress, pressure, ages
 end
 """
@@ -81,7 +82,7 @@ VALUES = ["0", "-1", "1e308", "-1e308", "nan", "inf", "-inf", "", "garbage#$%", 
 SET_RE = re.compile(r"^(\s*set\s+)([^=]+?)(\s*=\s*)(.*)$")
 
 
-def shrink(text, command, workdir):
+def shrink(text, command, workdir, base_dir):
     out = []
     for line in text.splitlines():
         m = SET_RE.match(line)
@@ -91,6 +92,9 @@ def shrink(text, command, workdir):
                 line = m.group(1) + m.group(2) + m.group(3) + SHRINK[command][key]
             elif command == "calibrate" and key == "DEM scene":
                 line = m.group(1) + m.group(2) + m.group(3) + os.path.join(workdir, "tiny_dem.prm")
+            elif key == "History file":
+                # Files a scene names are found beside the example, not beside the mangled copy.
+                line = m.group(1) + m.group(2) + m.group(3) + os.path.join(base_dir, m.group(4).strip())
         out.append(line)
     return "\n".join(out) + "\n"
 
@@ -238,7 +242,10 @@ def run_one(args, case):
     cmd = [args.binary, command, scene, "-o", outdir, "-s", "Budget/Max time=%g" % (args.timeout / 3)] + FLAGS[command]
     t0 = time.time()
     timed_out = False
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    # One thread per run: --jobs runs share the cores, and a tiny DEM on two threads of a busy
+    # machine spends ~1 ms per step in synchronisation (its budget estimate says so and stops it).
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True, env=env)
     try:
         _, err = p.communicate(timeout=args.timeout)
     except subprocess.TimeoutExpired:
@@ -272,7 +279,8 @@ def main():
     weights = dict(w.split("=") for w in args.weights.split(","))
     pool = [c for c in commands for _ in range(int(weights.get(c, 1)))]
     own_workdir = args.workdir is None
-    args.workdir = args.workdir or tempfile.mkdtemp(prefix="grainflow_fuzz_")
+    args.workdir = os.path.abspath(args.workdir) if args.workdir else tempfile.mkdtemp(prefix="grainflow_fuzz_")
+    os.makedirs(args.workdir, exist_ok=True)
     with open(os.path.join(args.workdir, "tiny_dem.prm"), "w") as f:
         f.write(TINY_DEM)
     cases = []
@@ -280,7 +288,7 @@ def main():
         command = rng.choice(pool)
         base = rng.choice(BASES[command])
         with open(os.path.join(ROOT, base), encoding="utf-8") as f:
-            text = shrink(f.read(), command, args.workdir)
+            text = shrink(f.read(), command, args.workdir, os.path.dirname(os.path.join(ROOT, base)))
         text, desc = mangle(text, rng)
         cases.append((command, base, text, desc, i))
 

@@ -3,8 +3,12 @@
 // refuses non-finite values it was not told about; a rerun replaces a folder's files as a set.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_helpers.h"
 #include "common/io.h"
@@ -188,6 +192,100 @@ TEST(CommandOutputs, RerunIntoAUsedFolderReplacesTheEarlierFilesAsASet) {
     const std::string rel = fs::relative(entry.path(), d).string();
     if (entry.is_regular_file() && rel != OutputSet::list_name())
       EXPECT_NE(std::find(second.begin(), second.end(), rel), second.end()) << rel << " is not of the second run";
+  }
+}
+
+}  // namespace
+}  // namespace grainflow
+
+namespace grainflow {
+namespace {
+
+// Every command on a full disk and into a read-only folder (docs/reliability.md, "Outputs"):
+// exit 4, one line naming a file or folder and the system's reason, no temporary left, and
+// every file under its final name complete. The scenes are those of the kill-and-rerun check.
+struct FaultCase {
+  std::string command, args;
+};
+
+std::vector<FaultCase> fault_cases() {
+  const std::string scenes = std::string(GRAINFLOW_SOURCE_DIR) + "/tests/faults/";
+  return {{"point", "point -s 'Loading/End time=20' -s Output/Interval=0.001"},
+          {"dem", "dem " + scenes + "dem.prm --no-progress --resume"},
+          {"flow", "flow " + scenes + "flow.prm --quiet"},
+          {"calibrate", "calibrate " + scenes + "calibrate.prm --quiet"}};
+}
+
+// "" if every file under `dir` is complete, else the first that is not and why: CSV rows end
+// in a newline and have the header's columns, JSON parses, VTU/PVD reach their closing tag.
+std::string first_incomplete_file(const std::string& dir) {
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string path = entry.path().string(), ext = entry.path().extension().string();
+    const std::string text = read_file(path);
+    if (ext == ".csv") {
+      if (text.empty() || text.back() != '\n') return path + ": does not end with a complete row";
+      std::istringstream in(text);
+      std::string line;
+      std::getline(in, line);
+      const auto columns = std::count(line.begin(), line.end(), ',');
+      while (std::getline(in, line))
+        if (std::count(line.begin(), line.end(), ',') != columns) return path + ": a cut row: " + line;
+    } else if (ext == ".json" && !nlohmann::json::accept(text)) {
+      return path + ": not complete JSON";
+    } else if ((ext == ".vtu" || ext == ".pvd") && text.find("</VTKFile>") == std::string::npos) {
+      return path + ": no closing </VTKFile>";
+    }
+  }
+  return "";
+}
+
+// The error of a failed write: one line, `grainflow CMD: `, naming `place` and the reason.
+void expect_write_error(const std::string& err, const std::string& command, const std::string& place,
+                        const std::string& reason) {
+  EXPECT_EQ(err.rfind("grainflow " + command + ": ", 0), 0u) << err;
+  EXPECT_NE(err.find(place), std::string::npos) << err;
+  EXPECT_NE(err.find(reason), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST(CommandOutputs, EveryCommandOnAFullDiskStopsWithNoPartialFile) {
+  setenv("OMP_NUM_THREADS", "1", 1);  // the small DEM runs fastest on one thread
+  for (const auto& c : fault_cases()) {
+    SCOPED_TRACE(c.command);
+    // 32 KiB: every command's outputs need more (the DEM's stress.csv and checkpoint, the
+    // flow's VTU frames, the sweep's first run), so each fails part way, at some write.
+    test::TinyFilesystem tiny("full_" + c.command, "32k");
+    if (!tiny.mounted()) GTEST_SKIP() << "cannot mount a 32 KiB tmpfs here (needs root and mount permission)";
+    const std::string out = tiny.dir() + "/out";
+    std::string err;
+    EXPECT_EQ(test::run_grainflow(c.args + " -o " + out, nullptr, &err), 4) << err;
+    expect_write_error(err, c.command, out, "No space left on device");
+    EXPECT_EQ(test::count_temporaries(tiny.dir()), 0);
+    EXPECT_EQ(first_incomplete_file(tiny.dir()), "");
+    if (c.command == "dem" && fs::exists(out + "/checkpoint.bin")) {
+      // The checkpoint left behind is complete: the same run resumes from it elsewhere.
+      const std::string copy = ::testing::TempDir() + "/full_dem_resume_" + std::to_string(getpid());
+      fs::remove_all(copy);
+      fs::copy(out, copy, fs::copy_options::recursive);
+      EXPECT_EQ(test::run_grainflow(c.args + " -o " + copy, nullptr, &err), 0) << err;
+      EXPECT_TRUE(fs::exists(copy + "/summary.json"));
+      fs::remove_all(copy);
+    }
+  }
+}
+
+TEST(CommandOutputs, EveryCommandIntoAReadOnlyFolderStopsNamingIt) {
+  for (const auto& c : fault_cases()) {
+    SCOPED_TRACE(c.command);
+    test::TinyFilesystem ro("ro_" + c.command, "64k", true);
+    if (!ro.mounted()) GTEST_SKIP() << "cannot mount a read-only tmpfs here (needs root and mount permission)";
+    for (const std::string& out : {ro.dir() + "/out", ro.dir()}) {
+      std::string err;
+      EXPECT_EQ(test::run_grainflow(c.args + " -o " + out, nullptr, &err), 4) << err;
+      expect_write_error(err, c.command, out, "Read-only file system");
+    }
+    EXPECT_TRUE(fs::is_empty(ro.dir()));
   }
 }
 

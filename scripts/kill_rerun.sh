@@ -1,0 +1,115 @@
+#!/bin/bash
+# kill -9 at random moments, then the same command again: the outputs must equal those of an
+# uninterrupted run byte for byte (docs/reliability.md, "Kill and rerun").
+#
+# For each command (dem with checkpoints and --resume, calibrate with a small embedded DEM
+# sweep, flow) on the scenes of tests/faults/: run once uninterrupted into OUT and keep it as
+# A; then run the same command into a fresh OUT, kill it with SIGKILL at KILLS random moments
+# (uniform over the uninterrupted run's wall time), rerun it until it completes, keep that as
+# B; compare every file of A and B with cmp. Both runs write into the same folder name, so a
+# path printed into an output is the same in both.
+#
+#   scripts/kill_rerun.sh [GRAINFLOW_BINARY] [KILLS] [SEED] [COMMANDS]
+#   scripts/kill_rerun.sh build/grainflow 3 1 "dem calibrate flow"     # the full check
+#   scripts/kill_rerun.sh build/grainflow 1 1                          # ctest kill_rerun_short
+# Environment: KILL_RERUN_WORKDIR (default: a temporary folder, removed on success).
+# Exit status 0 when every file agrees, 1 otherwise (the differing files are listed).
+# Not compared: performance.json (dem, each sweep run, flow), the wall-clock time and the steps
+# of the last invocation, kept out of every other output for this reason.
+set -uo pipefail
+src="$(cd "$(dirname "$0")/.." && pwd)"
+binary="$(realpath "${1:-$src/build/grainflow}")"
+kills="${2:-3}"
+RANDOM="${3:-1}"
+commands="${4:-dem calibrate flow}"
+scenes="$src/tests/faults"
+work="${KILL_RERUN_WORKDIR:-$(mktemp -d /tmp/grainflow_kill_rerun.XXXXXX)}"
+mkdir -p "$work"
+# One thread per run: the DEM repeats bit for bit at a given thread count (docs/dem.md).
+export OMP_NUM_THREADS=1
+
+# The command line of each check (the output folder is appended).
+command_line() {
+  case "$1" in
+    dem) echo "$binary dem $scenes/dem.prm --no-progress --resume" ;;
+    calibrate) echo "$binary calibrate $scenes/calibrate.prm --quiet" ;;
+    flow) echo "$binary flow $scenes/flow.prm --quiet" ;;
+  esac
+}
+
+# Runs the command into $out; returns its exit status. Its output goes to $log.
+run_once() {
+  local cmd="$1" out="$2" log="$3"
+  $cmd -o "$out" >> "$log" 2>&1
+}
+
+# Starts the command, kills it with SIGKILL after $2 seconds (if still running).
+run_and_kill() {
+  local cmd="$1" delay="$2" out="$3" log="$4"
+  $cmd -o "$out" >> "$log" 2>&1 &
+  local pid=$!
+  sleep "$delay"
+  if kill -0 "$pid" 2> /dev/null; then
+    kill -KILL "$pid"
+    wait "$pid" 2> /dev/null
+    echo "    killed after ${delay} s" | tee -a "$log"
+  else
+    wait "$pid" 2> /dev/null
+    echo "    finished before the kill at ${delay} s" | tee -a "$log"
+  fi
+}
+
+status=0
+for c in $commands; do
+  cmd="$(command_line "$c")"
+  dir="$work/$c"
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  log="$dir/log.txt"
+  echo "$c: $cmd -o OUT"
+  t0=$(date +%s.%N)
+  if ! run_once "$cmd" "$dir/out" "$log"; then
+    echo "  the uninterrupted run failed (see $log)"
+    status=1
+    continue
+  fi
+  seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+  mv "$dir/out" "$dir/A"
+  echo "  uninterrupted: $(printf %.1f "$seconds") s"
+  for ((k = 1; k <= kills; ++k)); do
+    # A moment uniform over the uninterrupted run's wall time (1e-4 resolution).
+    delay=$(echo "scale=2; $seconds * $((RANDOM % 10000)) / 10000" | bc)
+    run_and_kill "$cmd" "0$delay" "$dir/out" "$log"
+  done
+  attempts=0
+  until run_once "$cmd" "$dir/out" "$log"; do
+    attempts=$((attempts + 1))
+    if ((attempts >= 3)); then
+      echo "  the rerun failed $attempts times (see $log)"
+      status=1
+      continue 2
+    fi
+  done
+  mv "$dir/out" "$dir/B"
+  differ=()
+  while IFS= read -r f; do
+    [[ "$(basename "$f")" == performance.json ]] && continue
+    if [[ ! -f "$dir/A/$f" || ! -f "$dir/B/$f" ]] || ! cmp -s "$dir/A/$f" "$dir/B/$f"; then differ+=("$f"); fi
+  done < <( (cd "$dir/A" && find . -type f; cd "$dir/B" && find . -type f) | sort -u)
+  files=$(cd "$dir/A" && find . -type f ! -name performance.json | wc -l)
+  if ((${#differ[@]})); then
+    echo "  DIFFERENT: ${#differ[@]} of $files files:"
+    for f in "${differ[@]}"; do
+      if [[ -f "$dir/A/$f" && -f "$dir/B/$f" ]]; then
+        echo "    $f: $(cmp "$dir/A/$f" "$dir/B/$f" 2>&1 | head -1)"
+      else
+        echo "    $f: only in $([[ -f "$dir/A/$f" ]] && echo A || echo B)"
+      fi
+    done
+    status=1
+  else
+    echo "  identical: $files files"
+  fi
+done
+if ((status == 0)) && [[ -z "${KILL_RERUN_WORKDIR:-}" ]]; then rm -rf "$work"; else echo "kept: $work"; fi
+exit $status
