@@ -79,7 +79,7 @@ State ZhangRauenzahn::steady_state(const Mat3& L, double phi) const {
   Eigen::VectorXd b;
   const Kinematics k(L);
   const Coefficients c = law_->evaluate(phi, k.gamma_eq);
-  if (!(c.inv_tau() > 0)) throw NumericalError("no steady state: tau_p and tau_f are both infinite");
+  if (!(c.inv_tau() > 0)) throw NumericalError("no steady state: tau_p and tau_f of the Material/Coefficient law are both infinite (it never relaxes)");
   const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, c.inv_tau());
   State y = rest_state(phi);
   y.head<6>() = A6.fullPivLu().solve(-to_voigt(production(phi, k, c, Mat3::Zero())));

@@ -62,13 +62,20 @@ void CouetteOutput::frame(double t, const Profile&) {
   char name[64];
   std::snprintf(name, sizeof name, "solution-%05zu.vtu", frames_.size());
   std::ostringstream vtu;
+  dealii::DataOutBase::VtkFlags flags;
+  flags.print_date_and_time = false;  // a rerun writes the same files (docs/reliability.md)
+  data_out.set_flags(flags);
   data_out.write_vtu(vtu);
   const std::string& dir = settings_.output.directory;
   write_file_atomic(dir + "/" + name, vtu.str());
   frames_.emplace_back(t, name);
   std::ostringstream pvd;
   dealii::DataOutBase::write_pvd_record(pvd, frames_);
-  write_file_atomic(dir + "/solution.pvd", pvd.str());
+  // deal.II stamps the record with the wall-clock date whatever the flags: drop that line.
+  std::string record = pvd.str();
+  const auto stamp = record.find("#This file was generated");
+  if (stamp != std::string::npos) record.erase(stamp, record.find('\n', stamp) + 1 - stamp);
+  write_file_atomic(dir + "/solution.pvd", record);
 }
 
 void CouetteOutput::close() {

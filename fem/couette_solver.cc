@@ -303,7 +303,11 @@ void CouetteSolver::solve() {
   std::map<dealii::types::global_dof_index, double> fixed = {{lower_dof_, 0.0}, {upper_dof_, 0.0}};
   du_ = 0;
   dealii::MatrixTools::apply_boundary_values(fixed, system_matrix_, du_, rhs, true);
-  direct_.initialize(system_matrix_);
+  try {
+    direct_.initialize(system_matrix_);
+  } catch (const dealii::ExceptionBase&) {  // deal.II's text is pages long: the step fails instead
+    throw NumericalError("the Newton matrix cannot be factorized (singular or not finite)");
+  }
   direct_.vmult(du_, rhs);
 }
 
@@ -337,11 +341,11 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
         return true;
       }
       assemble_matrix(h, bdf);
+      solve();
     } catch (const NumericalError& e) {
       failure_ = e.what();
       return false;
     }
-    solve();
     u_ += du_;
     const double dn = du_.linfty_norm();
     if (!std::isfinite(dn)) {
