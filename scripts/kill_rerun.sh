@@ -12,7 +12,8 @@
 #   scripts/kill_rerun.sh [GRAINFLOW_BINARY] [KILLS] [SEED] [COMMANDS]
 #   scripts/kill_rerun.sh build/grainflow 3 1 "dem calibrate flow"     # the full check
 #   scripts/kill_rerun.sh build/grainflow 1 1                          # ctest kill_rerun_short
-# Environment: KILL_RERUN_WORKDIR (default: a temporary folder, removed on success).
+# Environment: KILL_RERUN_WORKDIR (default: a temporary folder, removed on success);
+# KILL_RERUN_SHORT=1 halves the runs (DEM and sweep to t = 3, flow to t = 1.5; ctest).
 # Exit status 0 when every file agrees, 1 otherwise (the differing files are listed).
 # Not compared: performance.json (dem, each sweep run, flow), the wall-clock time and the steps
 # of the last invocation, kept out of every other output for this reason.
@@ -28,25 +29,29 @@ mkdir -p "$work"
 # One thread per run: the DEM repeats bit for bit at a given thread count (docs/dem.md).
 export OMP_NUM_THREADS=1
 
-# The command line of each check (the output folder is appended).
-command_line() {
+# The command line of each check in the array cmd (the output folder is appended).
+set_command() {
+  local short=$([[ "${KILL_RERUN_SHORT:-0}" == 1 ]] && echo 1)
   case "$1" in
-    dem) echo "$binary dem $scenes/dem.prm --no-progress --resume" ;;
-    calibrate) echo "$binary calibrate $scenes/calibrate.prm --quiet" ;;
-    flow) echo "$binary flow $scenes/flow.prm --quiet" ;;
+    dem) cmd=("$binary" dem "$scenes/dem.prm" --no-progress --resume)
+         [[ -n "$short" ]] && cmd+=(-s "Shear/Switch time=2" -s "Shear/End time=3") ;;
+    calibrate) cmd=("$binary" calibrate "$scenes/calibrate.prm" --quiet)
+         [[ -n "$short" ]] && cmd+=(-s "Sweep/Switch time=2" -s "Sweep/End time=3") ;;
+    flow) cmd=("$binary" flow "$scenes/flow.prm" --quiet)
+         [[ -n "$short" ]] && cmd+=(-s "Boundary/End time=1.5" -s "Output/Profiles at=1, 1.5") ;;
   esac
+  return 0
 }
 
-# Runs the command into $out; returns its exit status. Its output goes to $log.
+# Runs the command into $1; returns its exit status. Its output goes to $2.
 run_once() {
-  local cmd="$1" out="$2" log="$3"
-  $cmd -o "$out" >> "$log" 2>&1
+  "${cmd[@]}" -o "$1" >> "$2" 2>&1
 }
 
-# Starts the command, kills it with SIGKILL after $2 seconds (if still running).
+# Starts the command, kills it with SIGKILL after $1 seconds (if still running).
 run_and_kill() {
-  local cmd="$1" delay="$2" out="$3" log="$4"
-  $cmd -o "$out" >> "$log" 2>&1 &
+  local delay="$1" out="$2" log="$3"
+  "${cmd[@]}" -o "$out" >> "$log" 2>&1 &
   local pid=$!
   sleep "$delay"
   if kill -0 "$pid" 2> /dev/null; then
@@ -61,14 +66,14 @@ run_and_kill() {
 
 status=0
 for c in $commands; do
-  cmd="$(command_line "$c")"
+  set_command "$c"
   dir="$work/$c"
   rm -rf "$dir"
   mkdir -p "$dir"
   log="$dir/log.txt"
-  echo "$c: $cmd -o OUT"
+  echo "$c: ${cmd[*]} -o OUT"
   t0=$(date +%s.%N)
-  if ! run_once "$cmd" "$dir/out" "$log"; then
+  if ! run_once "$dir/out" "$log"; then
     echo "  the uninterrupted run failed (see $log)"
     status=1
     continue
@@ -79,10 +84,10 @@ for c in $commands; do
   for ((k = 1; k <= kills; ++k)); do
     # A moment uniform over the uninterrupted run's wall time (1e-4 resolution).
     delay=$(echo "scale=2; $seconds * $((RANDOM % 10000)) / 10000" | bc)
-    run_and_kill "$cmd" "0$delay" "$dir/out" "$log"
+    run_and_kill "0$delay" "$dir/out" "$log"
   done
   attempts=0
-  until run_once "$cmd" "$dir/out" "$log"; do
+  until run_once "$dir/out" "$log"; do
     attempts=$((attempts + 1))
     if ((attempts >= 3)); then
       echo "  the rerun failed $attempts times (see $log)"

@@ -30,7 +30,7 @@ endif()
 find_program(GRAINFLOW_BC bc)
 if(GRAINFLOW_BC)
   add_test(NAME kill_rerun_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/kill_rerun.sh $<TARGET_FILE:grainflow> 1 1)
-  set_tests_properties(kill_rerun_short PROPERTIES LABELS faults TIMEOUT 120)
+  set_tests_properties(kill_rerun_short PROPERTIES LABELS faults TIMEOUT 120 ENVIRONMENT KILL_RERUN_SHORT=1)
 endif()
 
 # The installed tree: find_package(grainflow) from an external project that calls the point
