@@ -32,7 +32,8 @@ std::map<std::string, std::string> pairs(const std::string& text, const std::str
 int run_dem_import(const std::vector<std::string>& args) {
   const std::string usage =
       "grainflow dem import lammps [SCENE.prm] [-s Section/Key=value]... --stress FILE\n"
-      "       [--branches KIND=FILE,...] [--contacts DUMP] [--map OURS=THEIRS,...] -o DIR";
+      "       [--branches KIND=FILE,...] [--branch-lead T] [--replica-of NAME] [--contacts DUMP]\n"
+      "       [--map OURS=THEIRS,...] -o DIR";
   if (args.empty() || args[0] != "lammps") {
     if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
       std::cout << usage << "\n";
@@ -41,13 +42,16 @@ int run_dem_import(const std::vector<std::string>& args) {
     throw InputError("grainflow dem import: the source must be 'lammps' (" + usage + ")");
   }
   const CommandLine cl =
-      parse_command_line(std::vector<std::string>(args.begin() + 1, args.end()), {"stress=", "branches=", "contacts=", "map="});
+      parse_command_line(std::vector<std::string>(args.begin() + 1, args.end()), {"stress=", "branches=", "contacts=", "map=", "branch-lead=", "replica-of="});
   Scene scene(dem::declare_scene_sections());
   if (cl.help || cl.print_parameters) {
     std::cout << (cl.help ? command_help(usage,
                                          "Run folders (stress.csv, summary.json, ages.csv) from LAMMPS output: a fix "
                                          "ave/time file of the stress and contact number, restart branches, dump local "
-                                         "contact snapshots (docs/lammps.md). The scene gives what the files do not.",
+                                         "contact snapshots (docs/lammps.md). The scene gives what the files do not. --branch-lead T: "
+                                         "branch folders start T before the restart in the sheared steady state "
+                                         "(initial_state steady) instead of from t = 0; --replica-of NAME: the "
+                                         "folders say they are replicas of the scene NAME (other seeds, same name).",
                                          scene)
                           : scene.reference());
     return 0;
@@ -61,6 +65,12 @@ int run_dem_import(const std::vector<std::string>& args) {
   o.contacts_file = flag("contacts");
   o.branches = pairs(flag("branches"), "branches");
   o.map = pairs(flag("map"), "map");
+  // --branch-lead T: branch folders start T before the restart, in the sheared steady state.
+  if (!flag("branch-lead").empty()) o.branch_lead = parse_real(flag("branch-lead"), "--branch-lead");
+  if (cl.flags.count("branch-lead") && !(o.branch_lead >= 0))
+    throw InputError("--branch-lead: '" + flag("branch-lead") + "' is not a time >= 0");
+  o.replica_of = flag("replica-of");
+  if (cl.flags.count("replica-of") && o.replica_of.empty()) throw InputError("--replica-of: give a name");
   const std::string dir = cl.output_dir.empty() ? "out/lammps_import" : cl.output_dir;
   OutputSet outputs(dir);
   for (const auto& [name, record] : dem::lammps::import_runs(config, o)) {

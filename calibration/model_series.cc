@@ -20,7 +20,15 @@ ProtocolSpec protocol_of(const DemRun& run) {
   p.end_time = run.stress.t.back();
   p.rotation_angle = run.protocol.rotation_angle;
   p.rate_factor = run.protocol.rate_factor;
+  p.steady_start = run.summary.initial_state == "steady";
+  start_before_switch(p);
   return p;
+}
+
+void start_before_switch(ProtocolSpec& p) {
+  // The path's jumps lie in (0, end]: the law's steady state an instant before the switch.
+  if (p.steady_start && std::isfinite(p.switch_time) && p.switch_time <= p.t0)
+    p.t0 = p.switch_time - 1e-9 * std::max(1.0, std::abs(p.end_time - p.switch_time));
 }
 
 ShearHistory point_history(const ProtocolSpec& p) {
@@ -56,7 +64,7 @@ std::vector<Vec6> model_series(const Model& model, const ProtocolSpec& p, double
   IntegrationSettings settings;
   settings.method = "auto";
   settings.time_step = std::min(1e-2 * sp.end_time, dt);
-  const PointRun run = run_point(model, *path, InitialState::rest, phi, settings, dt);
+  const PointRun run = run_point(model, *path, p.steady_start ? InitialState::steady : InitialState::rest, phi, settings, dt);
   const auto& s = run.samples;
   // Split at the switch: the sample pair with equal t there.
   std::size_t cut = s.size();

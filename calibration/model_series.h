@@ -12,8 +12,10 @@
 
 namespace grainflow::calibration {
 
-/// The protocol of a DEM run as the point driver sees it (starts from rest at t = t0 of the
-/// run; the DEM start-up is a start from rest too). Kinds and their meaning are those of
+/// The protocol of a DEM run as the point driver sees it: starts from rest at t = t0 of the
+/// run (the DEM start-up is a start from rest too), or, for a run that says initial_state =
+/// steady (a restart branch), in the law's steady state at the first rate, whose stress
+/// already holds the viscous part (no jump at t0). Kinds and their meaning are those of
 /// common/shear_history.h.
 struct ProtocolSpec {
   std::string kind = "steady";  // steady | reversal | cessation | rate_step | rotation
@@ -23,8 +25,12 @@ struct ProtocolSpec {
   double end_time = 1;  // last DEM time
   double rotation_angle = 180;  // rotation [degrees]
   double rate_factor = 1;       // rate_step
+  bool steady_start = false;    // start in the steady state at shear_rate (not from rest)
 };
 ProtocolSpec protocol_of(const DemRun& run);
+/// A run that starts sheared and switches at or before its first sample (a branch without
+/// steady rows) starts an instant before the switch.
+void start_before_switch(ProtocolSpec& p);
 /// The shear history the point driver runs for `p`: times from t0, a run without a switch
 /// (steady, or a switch at infinity) shears at the constant rate to the end.
 ShearHistory point_history(const ProtocolSpec& p);

@@ -54,11 +54,12 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   auto integrator = create_integrator(settings, model, *path);
   const bool structured = model.state_size() >= StructuredZR::kFabric + 6;
 
-  State y = model.rest_state(run.phi);
+  const bool steady_start = run.steady_start || p.steady_start;
+  State y = steady_start ? model.steady_state(path->L(0.0), run.phi) : model.rest_state(run.phi);
   // Start-up: from rest (the jump rule with c4 at rest) or from the streaming state, whose
   // grains already move with the shear profile (the DEM start): sigma_p = 0, no jump.
-  if (!integration.streaming_start) model.jump(y, Mat3::Zero(), path->L(0.0));
-  if (run.measured_start && !run.t.empty()) {
+  if (!integration.streaming_start && !steady_start) model.jump(y, Mat3::Zero(), path->L(0.0));
+  if (run.measured_start && !steady_start && !run.t.empty()) {
     // The DEM's stress at t0 is that of the packing before it is sheared: structural.
     y.head<6>() = run.stress.front();
     if (structured && !run.Z.empty()) {
@@ -72,7 +73,7 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
     }
   }
   const auto* law = dynamic_cast<const StructuredZR*>(&model);
-  if (law && run.measured_start && !run.t.empty()) {
+  if (law && run.measured_start && !steady_start && !run.t.empty()) {
     try {
       law->check_admissible(y, "at the measured start (t = " + real_text(run.t.front()) + ") of run '" + run.label + "'");
     } catch (const NumericalError& e) {
@@ -290,6 +291,8 @@ StructureRun structure_run_of(const DemRun& run, StressPart part) {
   r.t = run.stress.t;
   r.switch_index = run.protocol.switch_index;
   r.preparation = run.summary.preparation;
+  r.steady_start = run.summary.initial_state == "steady";
+  r.replica = run.replica_key();
   for (std::size_t i = 0; i < run.stress.size(); ++i) r.stress.push_back(run.stress.stress(i, part));
   r.Z = run.stress.Z;
   const CsvTable table = CsvTable::read(run.dir + "/stress.csv");

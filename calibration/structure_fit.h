@@ -39,9 +39,15 @@ struct StructureRun {
   std::vector<double> Z;         // coordination number
   std::vector<Vec6> fabric;      // fabric deviator A - tr(A)/3 I (Voigt)
   std::string preparation = "lattice";  // the DEM packing the run started from
+  /// DemRun::replica_key(): runs with the same non-empty key are averaged as replicas.
+  std::string replica;
   /// Start the law from the first sample (stress, Z, fabric) instead of its rest state: a
   /// prepared jammed packing starts under pressure with a network.
   bool measured_start = false;
+  /// Start the law in its steady state at the first rate (a run with initial_state steady, a
+  /// restart branch): the measured stress then holds the viscous part too, which a measured
+  /// start would count again as structure. Takes precedence over measured_start.
+  bool steady_start = false;
   /// The steady coordination number of the run's state, measured (NaN: the fit's Z_ss). With
   /// runs at several states each maps zeta to Z with its own state's value.
   double Z_ss = NAN;

@@ -16,20 +16,23 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
   make_directories(dir);
   std::mt19937_64 rng(spec.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
-  const long n = long(std::floor(spec.end_time / spec.dt + 1e-9)) + 1;
-  std::vector<double> t(n);
-  std::size_t switch_index = n;
-  for (long i = 0; i < n; ++i) {
-    t[i] = i * spec.dt;
-    if (spec.protocol != "steady" && switch_index == std::size_t(n) && t[i] > spec.switch_time + 1e-9 * spec.dt)
-      switch_index = i;
+  std::vector<double> t = spec.times;
+  if (t.empty()) {
+    const long count = long(std::floor((spec.end_time - spec.start_time) / spec.dt + 1e-9)) + 1;
+    for (long i = 0; i < count; ++i) t.push_back(spec.start_time + double(i) * spec.dt);
   }
+  const long n = long(t.size());
+  std::size_t switch_index = n;
+  for (long i = 0; i < n; ++i)
+    if (spec.protocol != "steady" && switch_index == std::size_t(n) && t[i] > spec.switch_time + 1e-9 * spec.dt) switch_index = i;
   ProtocolSpec p;
   p.kind = spec.protocol;
   p.shear_rate = spec.gamma_dot;
   p.switch_time = spec.protocol == "steady" ? INFINITY : spec.switch_time;
-  p.t0 = 0;
-  p.end_time = spec.end_time;
+  p.t0 = t.front();
+  p.end_time = t.back();
+  p.steady_start = spec.initial_state == "steady";
+  start_before_switch(p);
   p.rotation_angle = spec.rotation_angle;
   p.rate_factor = spec.rate_factor;
   const auto sigma = model_series(model, p, spec.phi, t, switch_index);
@@ -51,7 +54,7 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
     }
     csv.close();
   }
-  {
+  if (spec.ages) {
     // Live-contact ages: expected counts of a two-exponential mixture, Poisson sampled;
     // ended lifetimes the same shape with independent counts.
     const auto& ac = run_format::ages_columns();
@@ -77,6 +80,10 @@ void write_synthetic_run(const std::string& dir, const constitutive::Model& mode
   j["contact_law"] = cl;
   j["seed"] = spec.seed;
   j["synthetic"] = true;
+  if (!spec.preparation.empty()) j["preparation"] = {{"protocol", spec.preparation}};
+  if (spec.initial_state != "rest") j[run_format::kInitialStateKey] = spec.initial_state;
+  if (!spec.replica_of.empty()) j[run_format::kReplicaKey] = spec.replica_of;
+  if (spec.ensemble_size > 1) j[run_format::kEnsembleSizeKey] = spec.ensemble_size;
   write_file_atomic(dir + "/" + run_format::kSummaryFile, j.dump(2) + "\n");
 }
 

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "constitutive/model.h"
 
@@ -20,6 +21,13 @@ struct SyntheticRun {
   double switch_time = 50;
   double end_time = 100;
   double dt = 0.1;                 // output interval
+  std::vector<double> times;       // sample times (overrides dt; e.g. fine, then coarse)
+  std::string initial_state = "rest";  // rest (start-up) | steady (starts sheared, a restart branch)
+  double start_time = 0;           // first sample time (with dt)
+  std::string preparation = "lattice";  // written as preparation.protocol ("" : not written)
+  std::string replica_of;          // written if not empty
+  int ensemble_size = 1;           // written if > 1 (the noise is then per sample of the mean)
+  bool ages = true;                // write ages.csv
   double noise = 0.0;              // standard deviation of white noise on each contact component
   double kinetic_fraction = 0.0;   // kinetic part = fraction * model stress; contact part the rest
   unsigned long seed = 1;
@@ -35,8 +43,8 @@ struct SyntheticRun {
   std::map<std::string, double> contact_parameters;
 };
 
-/// Runs `model` along the protocol (from rest) and writes DIR/stress.csv, DIR/ages.csv and
-/// DIR/summary.json.
+/// Runs `model` along the protocol (from rest, or from its steady state) and writes
+/// DIR/stress.csv, DIR/ages.csv (if ages) and DIR/summary.json.
 void write_synthetic_run(const std::string& dir, const constitutive::Model& model, const SyntheticRun& spec);
 
 }  // namespace grainflow::calibration

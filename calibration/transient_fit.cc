@@ -48,7 +48,8 @@ TransientFit fit_transient(const std::vector<const DemRun*>& runs, StressPart pa
       }
       for (std::size_t i = 0; i < st.size(); ++i) {
         const Vec6 d = st.stress(i, part);
-        for (int k = 0; k < 4; ++k) r[o++] = w[k] * (sim[i][comps[k]] - d[comps[k]]);
+        for (int k = 0; k < 4; ++k)  // each sample by its information (dem_run.h, residual_weight)
+          r[o++] = w[k] * st.residual_weight(i, comps[k], part, noise_std[comps[k]]) * (sim[i][comps[k]] - d[comps[k]]);
       }
     }
     return r;

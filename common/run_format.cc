@@ -53,6 +53,11 @@ const std::vector<std::string>& summary_required_keys() {
   return k;
 }
 
+const std::vector<std::string>& summary_required_keys_v2() {
+  static const std::vector<std::string> k = {"contact_law", "protocol"};
+  return k;
+}
+
 const std::vector<std::string>& summary_keys() {
   // Written by dem/run.cc (schema ... performance) and calibration/synthetic.cc (synthetic);
   // switch_time and contact_parameters are accepted at the top level as the reader always did.
@@ -61,7 +66,7 @@ const std::vector<std::string>& summary_keys() {
                                              "contact_parameters", "switch_time", "particles", "box",
                                              "time_step", "contact_time", "tau_f",       "statistics",
                                              "steady",    "dimensionless", "contacts_ended_in_window",
-                                             "preparation", "performance", "synthetic",
+                                             "preparation", "performance", "synthetic", kInitialStateKey, kReplicaKey, kEnsembleSizeKey,
                                              "tau_f_nonfinite"};  // tau_f = inf: null + note (common/json_output.h)
   return k;
 }

@@ -5,7 +5,11 @@
 //
 // Versions: 2 writes "run_format_version": 2 and the protocol's rotation_angle / rate_factor;
 // a summary without the key is version 1 (the same files and columns; the version-1
-// spellings in summary_aliases_v1() and ages_aliases_v1() are accepted).
+// spellings in summary_aliases_v1() and ages_aliases_v1() are accepted). A version-2 summary
+// must state contact_law {name, parameters} and protocol {kind, ...}; version 1 may omit
+// both (the DEM wrote them, foreign files did not), and neither may give the protocol as a
+// plain string. Optional version-2 keys for runs as they come (docs/calibration.md, "Runs"):
+// initial_state, replica_of, ensemble_size.
 #pragma once
 
 #include <string>
@@ -40,9 +44,23 @@ const std::vector<std::string>& ages_columns();
 const std::vector<std::string>& ages_required_columns();  // age_lo, age_hi, live
 constexpr const char* kAgesEnded = "ended";
 
+/// summary.json "initial_state": "rest" (default: sheared from a packing at rest, the
+/// start-up) or "steady" (the run starts in the sheared steady state at its first rate, e.g.
+/// a restart branch).
+constexpr const char* kInitialStateKey = "initial_state";
+/// summary.json "replica_of": the scene the run is a replica of (the same scene except the
+/// seed); runs with the same value (and protocol) are averaged as replicas.
+constexpr const char* kReplicaKey = "replica_of";
+/// summary.json "ensemble_size": stress.csv is the mean of this many independent runs.
+constexpr const char* kEnsembleSizeKey = "ensemble_size";
+/// stress.csv: the standard error of a column of an ensemble mean is the column `<name>_se`.
+constexpr const char* kStandardErrorSuffix = "_se";
+
 /// summary.json: the keys a reader needs, every key a writer may write (top level and inside
 /// "protocol"), and version-1 spellings (alias -> key).
 const std::vector<std::string>& summary_required_keys();  // shear_rate, volume_fraction
+/// Also required from version 2 on: contact_law, protocol.
+const std::vector<std::string>& summary_required_keys_v2();
 const std::vector<std::string>& summary_keys();
 const std::vector<std::string>& protocol_keys();
 struct Alias {

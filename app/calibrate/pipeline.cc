@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "calibration/model_series.h"
+#include "constitutive/coefficient_laws/dense_slow_flow.h"
 #include "app/calibrate/report.h"
 
 namespace grainflow::calibration {
@@ -83,7 +84,10 @@ FitSettings fit_settings(const ParameterValues& fit, const ParameterValues& swee
 
 std::vector<DemRun> read_runs(const std::vector<std::string>& dirs, const FitSettings& settings) {
   std::vector<DemRun> runs;
-  for (const auto& d : dirs) runs.push_back(read_dem_run(d, settings.fixed_tau_p <= 0));
+  // ages.csv is optional per run: tau_p comes from the runs of a state that have one
+  // (calibrate_runs names the state and its runs when none has).
+  (void)settings;
+  for (const auto& d : dirs) runs.push_back(read_dem_run(d, false));
   return runs;
 }
 
@@ -181,7 +185,17 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
     fit_runs.insert(fit_runs.end(), st.cessation_runs.begin(), st.cessation_runs.end());
     if (fit_runs.empty())
       throw InputError(where + ": only reversal runs, which are held out of the fit; add a steady or cessation run");
-    for (const DemRun* r : fit_runs) {
+    // A branch that switches at (or just after) its first sample has no steady window: it
+    // enters the transient fit and the validation only.
+    std::vector<const DemRun*> window_runs;
+    for (const DemRun* r : fit_runs)
+      if (r->protocol.kind == "steady" || r->protocol.switch_index >= std::size_t(4 * settings.steady.blocks))
+        window_runs.push_back(r);
+      else
+        st.notes.push_back(r->label() + ": " + std::to_string(r->protocol.switch_index) +
+                           " samples before the switch, not in the steady average");
+    if (window_runs.empty()) window_runs = fit_runs;  // steady_average then says what is missing
+    for (const DemRun* r : window_runs) {
       const std::size_t end = r->protocol.kind == "steady" ? r->stress.size() : r->protocol.switch_index;
       st.windows.push_back(steady_average(r->stress, settings.part, end, settings.steady, r->dir));
     }
@@ -196,8 +210,17 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
     if (settings.fixed_tau_p > 0) {
       p.tau_p = {settings.fixed_tau_p, 0.0, "fixed"};
     } else {
-      auto h = summed_ages(st.steady_runs.empty() ? fit_runs : st.steady_runs);
-      if (!h) throw InputError(where + ": no ages.csv (set Sweep/Fixed tau_p to calibrate without age histograms)");
+      // The ages of every run of the state: ages.csv holds the steady window (before any
+      // switch), whatever the protocol, so reversal and branch runs count too.
+      std::vector<const DemRun*> all = fit_runs;
+      for (const auto* list : {&st.reversal_runs, &st.other_runs}) all.insert(all.end(), list->begin(), list->end());
+      auto h = summed_ages(all);
+      if (!h) {
+        std::string names;
+        for (const DemRun* r : all) names += (names.empty() ? "" : ", ") + r->dir;
+        throw InputError(where + ": none of its runs has an ages.csv (" + names +
+                         "); give one, or set Sweep/Fixed tau_p to calibrate without age histograms");
+      }
       st.tail = fit_exponential_tail(h->lo, h->hi, h->live, settings.tail, h->path + " (live ages)");
       p.tau_p = {st.tail->tau, st.tail->sigma, "estimate"};
       if (!h->ended.empty()) {
@@ -275,8 +298,8 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
           }
         };
         fit("tau_p", [&](std::size_t i) { return pts[i]->tau_p.value; }, [&](std::size_t i) { return pts[i]->tau_p.sigma; });
-        fit("kappa", [&](std::size_t i) { return pts[i]->tau_p.value * pts[i]->gamma_dot; },
-            [&](std::size_t i) { return pts[i]->tau_p.sigma * pts[i]->gamma_dot; });
+        fit("kappa", [&](std::size_t i) { return constitutive::dense_kappa(pts[i]->tau_p.value, pts[i]->gamma_dot); },
+            [&](std::size_t i) { return constitutive::dense_kappa(pts[i]->tau_p.sigma, pts[i]->gamma_dot); });
         for (int k = 0; k < 4; ++k)
           fit("c" + std::to_string(k + 1), [&](std::size_t i) { return pts[i]->c[k].value; },
               [&](std::size_t i) { return pts[i]->c[k].sigma; });

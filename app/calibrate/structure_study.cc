@@ -102,21 +102,7 @@ bool same_grid(const StructureRun& a, const StructureRun& b) {
     return false;
   for (std::size_t i = 0; i < a.t.size(); ++i)
     if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i]))) return false;
-  return a.Z.size() == b.Z.size() && a.fabric.size() == b.fabric.size();
-}
-
-// Runs of one protocol: averaged where their grids agree (seeds of one scene), else kept apart.
-std::vector<StructureRun> averaged(const std::vector<StructureRun>& runs) {
-  std::vector<std::vector<StructureRun>> groups;
-  for (const auto& r : runs) {
-    bool placed = false;
-    for (auto& g : groups)
-      if (same_grid(g.front(), r)) g.push_back(r), placed = true;
-    if (!placed) groups.push_back({r});
-  }
-  std::vector<StructureRun> out;
-  for (const auto& g : groups) out.push_back(g.size() == 1 ? g.front() : ensemble_mean(g));
-  return out;
+  return a.steady_start == b.steady_start;
 }
 
 // The state of the calibration a run belongs to: the nearest volume fraction (then rate).
@@ -160,6 +146,16 @@ StateNoise measure_noise(const std::vector<const StructureRun*>& runs, const Sta
   n.stress = window_std(sxy, t0, t1, tt);
   n.Z = window_std(Z, t0, t1, tt);
   n.fabric = ref.fabric.empty() ? 1.0 : std::max(1e-4, window_std(axy, t0, t1, tt));
+  // Fabric optional per run: its noise from the run with most window samples that has it.
+  const StructureRun* with_fabric = nullptr;
+  for (const auto* r : runs)
+    if (!r->fabric.empty() && (!with_fabric || in_window(*r) > in_window(*with_fabric))) with_fabric = r;
+  if (ref.fabric.empty() && with_fabric) {
+    std::vector<double> a, ta;
+    for (std::size_t i = 0; i < with_fabric->t.size() && i < with_fabric->switch_index; ++i)
+      a.push_back(with_fabric->fabric[i][3]), ta.push_back(with_fabric->t[i]);
+    n.fabric = std::max(1e-4, window_std(a, t0, t1, ta));
+  }
   if (!(n.stress > 0 && n.Z > 0))
     throw InputError("Structure/Fit: the steady window [" + real_text(t0) + ", " + real_text(t1) + "] of '" + ref.label +
                      "' has too few samples to measure the noise");
@@ -256,27 +252,51 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
 StructureRun ensemble_mean(const std::vector<StructureRun>& runs) {
   if (runs.empty()) throw InputError("ensemble mean of no runs");
   StructureRun m = runs.front();
+  // Each quantity over the runs that measured it (a 12-run stress series with a 2-run fabric
+  // series): the mean of what there is; the noise measured on the mean follows the count.
+  double nZ = m.Z.empty() ? 0 : 1, nA = m.fabric.empty() ? 0 : 1;
   for (std::size_t k = 1; k < runs.size(); ++k) {
     if (!same_grid(m, runs[k]))
       throw InputError("ensemble mean: run '" + runs[k].label + "' has other sample times than '" + m.label + "'");
+    const StructureRun& r = runs[k];
+    if (m.Z.empty() && !r.Z.empty()) m.Z.assign(m.t.size(), 0.0);
+    if (m.fabric.empty() && !r.fabric.empty()) m.fabric.assign(m.t.size(), Vec6::Zero());
+    nZ += r.Z.empty() ? 0 : 1, nA += r.fabric.empty() ? 0 : 1;
     for (std::size_t i = 0; i < m.t.size(); ++i) {
-      m.stress[i] += runs[k].stress[i];
-      if (!m.Z.empty()) m.Z[i] += runs[k].Z[i];
-      if (!m.fabric.empty()) m.fabric[i] += runs[k].fabric[i];
+      m.stress[i] += r.stress[i];
+      if (!r.Z.empty()) m.Z[i] += r.Z[i];
+      if (!r.fabric.empty()) m.fabric[i] += r.fabric[i];
     }
   }
   const double n = double(runs.size());
   for (std::size_t i = 0; i < m.t.size(); ++i) {
     m.stress[i] /= n;
-    if (!m.Z.empty()) m.Z[i] /= n;
-    if (!m.fabric.empty()) m.fabric[i] /= n;
+    if (!m.Z.empty()) m.Z[i] /= nZ;
+    if (!m.fabric.empty()) m.fabric[i] /= nA;
   }
   const std::string kind = runs.front().protocol.kind == "rotation"
                                ? "rotation " + real_text(runs.front().protocol.rotation_angle) + " deg"
                                : runs.front().protocol.kind;
   m.label = kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + ", phi " + real_text(m.phi) +
-            " (mean of " + std::to_string(runs.size()) + " runs)";
+            " (mean of " + std::to_string(runs.size()) + " runs" +
+            (nA > 0 && nA < n ? ", fabric of " + std::to_string(int(nA)) : "") +
+            (nZ > 0 && nZ < n ? ", Z of " + std::to_string(int(nZ)) : "") + ")";
   return m;
+}
+
+// Jammed and unjammed start-ups never merge: their replica keys differ (preparation).
+std::vector<StructureRun> average_replicas(const std::vector<StructureRun>& runs) {
+  std::vector<std::vector<StructureRun>> groups;
+  for (const auto& r : runs) {
+    bool placed = false;
+    for (auto& g : groups)
+      if (!placed && !r.replica.empty() && g.front().replica == r.replica && same_grid(g.front(), r))
+        g.push_back(r), placed = true;
+    if (!placed) groups.push_back({r});
+  }
+  std::vector<StructureRun> out;
+  for (const auto& g : groups) out.push_back(g.size() == 1 ? g.front() : ensemble_mean(g));
+  return out;
 }
 
 ComparisonSeries dem_series(const StructureRun& run) {
@@ -398,15 +418,15 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   std::vector<StructureRun> fit_runs, held_out;
   for (const auto& r : runs) {
     StructureRun s = structure_run_of(r, part);
-    s.measured_start = true;
+    s.measured_start = !s.steady_start;  // a restart branch starts in the law's steady state
     (held_out_protocol(s) ? held_out : fit_runs).push_back(std::move(s));
   }
   if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady, cessation, rate-step or rotation run to fit");
   std::vector<StructureRun> steady, cessation;
   for (auto& r : fit_runs) (r.protocol.kind == "cessation" ? cessation : steady).push_back(r);
-  std::vector<StructureRun> objective = averaged(steady);
-  for (auto& r : averaged(cessation)) objective.push_back(r);
-  held_out = averaged(held_out);
+  std::vector<StructureRun> objective = average_replicas(steady);
+  for (auto& r : average_replicas(cessation)) objective.push_back(r);
+  held_out = average_replicas(held_out);
   if (settings.fit_reversal) {
     for (const auto& r : held_out) objective.push_back(r);
     study.in_sample = true;
@@ -521,12 +541,19 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   prm << "# structured_zr fitted by grainflow calibrate (subsection Structure); Z = " << study.fit.network.Z_offset
       << " + zeta (" << study.fit.network.Z_ss << " - " << study.fit.network.Z_offset << ")\nsubsection Material\n"
       << "  set Model = structured_zr\n";
-  for (const auto& k : {"Coefficient law", "Calibration file", "Extrapolate", "Volume fraction", "fabric_rate",
-                        "fabric_amplitude", "network_build", "network_break", "network_exponent", "network_rest",
-                        "network_viscous", "network_alignment", "network_cooperative", "network_fabric_rate",
-                        "network_creation_alignment", "network_break_exponent", "network_viscous_floor", "fabric_renewal"})
+  // Each law's keys in its own subsection (docs/layout.md): the table's and structured_zr's.
+  for (const auto& k : {"Coefficient law", "Volume fraction"})
     prm << "  set " << k << " = " << study.fit.material.text(k) << "\n";
-  prm << "end\n";
+  prm << "  subsection table\n";
+  for (const auto& k : {"Calibration file", "Extrapolate"})
+    prm << "    set " << k << " = " << study.fit.material.text(k) << "\n";
+  prm << "  end\n  subsection structured_zr\n";
+  for (const auto& k : {"fabric_rate", "fabric_amplitude", "network_build", "network_break", "network_exponent",
+                        "network_rest", "network_viscous", "network_alignment", "network_cooperative",
+                        "network_fabric_rate", "network_creation_alignment", "network_break_exponent",
+                        "network_viscous_floor", "fabric_renewal"})
+    prm << "    set " << k << " = " << study.fit.material.text(k) << "\n";
+  prm << "  end\nend\n";
   study.material_prm = prm.str();
 
   // Both laws on the held-out reversals, from the streaming state as the DEM starts; CVODE

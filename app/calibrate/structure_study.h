@@ -38,7 +38,12 @@ struct StructureStudySettings {
 StructureStudySettings structure_settings(const ParameterValues& section);
 
 /// Samples-wise mean of runs with identical times and protocol; the label says how many.
+/// Stress over all runs, Z and the fabric over the runs that have them (fabric optional per run).
 StructureRun ensemble_mean(const std::vector<StructureRun>& runs);
+/// The runs with their replicas averaged: runs with the same non-empty replica key
+/// (DemRun::replica_key) and the same sample times become one ensemble mean; every other run
+/// stays alone (docs/calibration.md, "Replicas").
+std::vector<StructureRun> average_replicas(const std::vector<StructureRun>& runs);
 
 /// The numbers that characterise a reversal (strains are reversed strains |gamma_dot| (t - t_s)).
 struct ReversalMetrics {

@@ -170,6 +170,8 @@ RunRecord make_record(const SceneConfig& scene, const std::vector<std::pair<doub
     t_prev = t, g_prev = g;
   }
   rec.performance = {{"engine", "lammps (imported)"}, {"sources", sources}};
+  // The scene describes how the LAMMPS run was prepared (what makes runs replicas).
+  rec.preparation = {{"protocol", scene.preparation.protocol}};
   return rec;
 }
 
@@ -321,11 +323,20 @@ std::map<std::string, RunRecord> import_runs(const SceneConfig& scene, const Imp
     SceneConfig bs = scene;
     bs.shear.protocol = kind;
     bs.shear.end_time = b.t.back();
-    auto rows = rows_of(steady, -1.0, ts);
+    const double from = o.branch_lead >= 0 ? ts - o.branch_lead - 1e-9 * std::max(1.0, ts) : -1.0;
+    auto rows = rows_of(steady, from, ts);
     const auto tail = rows_of(b, ts, INFINITY);
     rows.insert(rows.end(), tail.begin(), tail.end());
-    out[kind] = make_record(bs, rows, steady.has_gamma_dot, steady.has_fabric, o.stress_file + " + " + file);
+    if (rows.empty()) throw InputError(file + ": no rows after the restart at Shear/Switch time = " + std::to_string(ts));
+    auto& rec = out[kind] = make_record(bs, rows, steady.has_gamma_dot, steady.has_fabric, o.stress_file + " + " + file);
+    if (o.branch_lead >= 0) {
+      rec.initial_state = "steady";
+      // The steady window inside the lead (all of it unless Run/Average start says more).
+      rec.average_start = std::max(rec.average_start, rows.front().first);
+      if (!(rec.average_end > rec.average_start)) rec.average_start = rows.front().first;
+    }
   }
+  for (auto& [name, rec] : out) rec.replica_of = o.replica_of.empty() ? "" : o.replica_of;
   return out;
 }
 

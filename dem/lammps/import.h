@@ -40,11 +40,17 @@ struct ImportOptions {
   std::map<std::string, std::string> branches;  // protocol kind -> file continuing from the restart
   std::string contacts_file;                    // dump local of the steady run (ages), optional
   std::map<std::string, std::string> map;       // our column -> their column ('-' prefix: negated)
+  /// < 0: branch folders hold the steady rows from t = 0 (complete histories, initial_state
+  /// rest); >= 0: only the steady rows of the last `branch_lead` time units before the
+  /// restart, and the folder says initial_state = steady (the run starts sheared).
+  double branch_lead = -1;
+  std::string replica_of;  // written as replica_of in every folder ("" : not written)
 };
 
 /// The run records: "steady" (the stress file alone; its scene's protocol unless branches are
-/// given, then steady) and one per branch (the steady rows up to the restart, then the branch,
-/// protocol = the branch's kind with switch_time = the restart time). Throws InputError naming
+/// given, then steady) and one per branch (the steady rows up to the restart, or of the last
+/// branch_lead before it, then the branch, protocol = the branch's kind with switch_time = the
+/// restart time). Every record states the scene's Preparation/Protocol. Throws InputError naming
 /// the file, line, column or key for anything that does not fit.
 std::map<std::string, RunRecord> import_runs(const SceneConfig& scene, const ImportOptions& options);
 

@@ -104,6 +104,8 @@ std::string summary_json(const RunRecord& rec) {
       {std::abs(sc.shear.shear_rate), sc.contact.normal_stiffness, m, rho, d, mv["txy"], mv["tyy"], p, rec.tau_f});
   if (!rec.live_ages.edges().empty()) j["contacts_ended_in_window"] = rec.lifetimes.total();
   if (!rec.preparation.is_null()) j["preparation"] = rec.preparation;
+  if (rec.initial_state != "rest") j[run_format::kInitialStateKey] = rec.initial_state;
+  if (!rec.replica_of.empty()) j[run_format::kReplicaKey] = rec.replica_of;
   j["performance"] = rec.performance;
   return j.dump(2) + "\n";
 }

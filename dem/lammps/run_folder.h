@@ -29,6 +29,8 @@ struct RunRecord {
   std::map<std::string, double> law_parameters;
   double tau_f = 0.0;
   nlohmann::json preparation;           // null: not written
+  std::string initial_state = "rest";   // steady: the folder starts in a sheared steady state (a branch)
+  std::string replica_of;               // "" : not written (common/run_format.h, kReplicaKey)
   nlohmann::json performance = nlohmann::json::object();
 };
 

@@ -160,9 +160,15 @@ TEST(CalibrationRoundTrip, FixedTauPNeedsOnlyStressAndSummary) {
   EXPECT_EQ(p.tau_p.kind, "fixed");
   EXPECT_DOUBLE_EQ(p.tau_p.value, 10.0);
   for (int i = 0; i < 4; ++i) expect_within(p.c[i], truth.point.c[i].value, 3, "c" + std::to_string(i + 1));
-  // Without Fixed tau_p the missing histogram is an error naming the file.
+  // Without Fixed tau_p the missing histograms are an error naming the runs.
   fs.fixed_tau_p = 0;
-  EXPECT_THROW(read_runs(dirs, fs), InputError);
+  try {
+    calibrate_runs(read_runs(dirs, fs), fs);
+    ADD_FAILURE() << "no ages.csv anywhere and no Fixed tau_p was accepted";
+  } catch (const InputError& e) {
+    for (const auto& d : dirs) EXPECT_NE(std::string(e.what()).find(d), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Fixed tau_p"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

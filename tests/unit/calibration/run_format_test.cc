@@ -13,36 +13,14 @@
 #include "calibration/validation.h"
 #include "common/io.h"
 #include "common/run_format.h"
+#include "run_helpers.h"
 
 namespace grainflow::calibration {
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const std::string d = (std::filesystem::temp_directory_path() / ("grainflow_run_format_" + name)).string();
-  std::filesystem::remove_all(d);
-  make_directories(d);
-  return d;
-}
-
-CalibrationPoint material() {
-  CalibrationPoint p;
-  p.phi = 0.6;
-  p.gamma_dot = 0.1;
-  p.tau_p = {10, 0, "exact"};
-  p.tau_f_model = INFINITY;
-  const double c[4] = {-0.1, 0.9, 10, 5};
-  for (int i = 0; i < 4; ++i) p.c[i] = {c[i], 0, "exact"};
-  return p;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
+using test::material;
+std::string temp_dir(const std::string& name) { return test::temp_dir("grainflow_run_format_", name); }
 
 void write_stress(const std::string& dir, const std::vector<double>& gamma_dot) {
   std::ofstream out(dir + "/stress.csv");
@@ -135,11 +113,12 @@ TEST(RunFormat, RateStepsAndRotationsAreRecognised) {
   // A rotation keeps gamma_dot: the summary must say when and by how much.
   write_stress(dir, {0.1, 0.1, 0.1, 0.1, 0.1});
   std::ofstream(dir + "/summary.json")
-      << R"({"run_format_version": 2, "shear_rate": 0.1, "volume_fraction": 0.6, "protocol": {"kind": "rotation", "switch_time": 2}})";
+      << R"({"run_format_version": 2, "shear_rate": 0.1, "volume_fraction": 0.6, "contact_law": {"name": "parallel"},
+            "protocol": {"kind": "rotation", "switch_time": 2}})";
   const std::string m = error_of([&] { read_dem_run(dir, false); });
   EXPECT_NE(m.find("rotation_angle"), std::string::npos) << m;
   std::ofstream(dir + "/summary.json") << R"({"run_format_version": 2, "shear_rate": 0.1, "volume_fraction": 0.6,
-    "protocol": {"kind": "rotation", "switch_time": 2, "rotation_angle": 90}})";
+    "contact_law": {"name": "parallel"}, "protocol": {"kind": "rotation", "switch_time": 2, "rotation_angle": 90}})";
   r = read_dem_run(dir, false);
   EXPECT_EQ(r.protocol.kind, "rotation");
   EXPECT_EQ(r.protocol.rotation_angle, 90.0);

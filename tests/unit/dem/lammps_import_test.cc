@@ -208,3 +208,32 @@ TEST(LammpsImport, ContactAgesFromDumpLocalSnapshots) {
   o.contacts_file = write(d, "broken.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n3\n");
   EXPECT_NE(error_of(import_scene(0.01), o).find("broken.dump"), std::string::npos);
 }
+
+TEST(LammpsImport, BranchLeadStartsBranchesShearedAndFoldersNameTheirReplicas) {
+  const auto d = dem_test::temp_dir("lammps_import_lead");
+  ImportOptions o;
+  o.stress_file = write(d, "steady.txt", ave_time(100, 3000, 100));
+  o.branches["reversal"] = write(d, "reversal.txt", ave_time(2000, 3000, 100, 3.0));
+  o.branch_lead = 5.0;
+  o.replica_of = "seed003";
+  auto s = import_scene(0.01);
+  s.shear.switch_time = 20.0;
+  s.preparation.protocol = "unjammed";
+  const auto runs = import_runs(s, o);
+  const auto& rev = runs.at("reversal");
+  ASSERT_EQ(rev.rows.size(), 16u) << "the steady rows of t = 15..20, then 10 of the branch";
+  EXPECT_DOUBLE_EQ(rev.rows.front()[0], 15.0);
+  EXPECT_NEAR(rev.rows.front()[15], 1.5, 1e-12) << "the strain is the run's, from its start";
+  EXPECT_EQ(rev.initial_state, "steady");
+  EXPECT_DOUBLE_EQ(rev.average_start, 15.0) << "the steady window lies inside the lead";
+  EXPECT_EQ(runs.at("steady").initial_state, "rest");
+  write_run_folder(rev, d + "/rev");
+  const auto j = nlohmann::json::parse(dem_test::read_text(d + "/rev/summary.json"));
+  EXPECT_EQ(j["initial_state"], "steady");
+  EXPECT_EQ(j["replica_of"], "seed003");
+  EXPECT_EQ(j["preparation"]["protocol"], "unjammed") << "the scene says how the LAMMPS packing was made";
+  write_run_folder(runs.at("steady"), d + "/steady");
+  const auto js = nlohmann::json::parse(dem_test::read_text(d + "/steady/summary.json"));
+  EXPECT_FALSE(js.contains("initial_state")) << "rest is the default and not written";
+  EXPECT_EQ(js["replica_of"], "seed003");
+}
