@@ -78,13 +78,13 @@ for c in $commands; do
     status=1
     continue
   fi
-  seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+  seconds=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   mv "$dir/out" "$dir/A"
-  echo "  uninterrupted: $(printf %.1f "$seconds") s"
+  echo "  uninterrupted: $seconds s"
   for ((k = 1; k <= kills; ++k)); do
     # A moment uniform over the uninterrupted run's wall time (1e-4 resolution).
-    delay=$(echo "scale=2; $seconds * $((RANDOM % 10000)) / 10000" | bc)
-    run_and_kill "0$delay" "$dir/out" "$log"
+    delay=$(awk -v s="$seconds" -v r=$((RANDOM % 10000)) 'BEGIN { printf "%.2f", s * r / 10000 }')
+    run_and_kill "$delay" "$dir/out" "$log"
   done
   attempts=0
   until run_once "$dir/out" "$log"; do

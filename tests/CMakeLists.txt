@@ -27,11 +27,8 @@ endif()
 
 # kill -9 and rerun (scripts/kill_rerun.sh, docs/reliability.md): one kill per command on the
 # small scenes of tests/faults/; the outputs must equal those of an uninterrupted run.
-find_program(GRAINFLOW_BC bc)
-if(GRAINFLOW_BC)
-  add_test(NAME kill_rerun_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/kill_rerun.sh $<TARGET_FILE:grainflow> 1 1)
-  set_tests_properties(kill_rerun_short PROPERTIES LABELS faults TIMEOUT 120 ENVIRONMENT KILL_RERUN_SHORT=1)
-endif()
+add_test(NAME kill_rerun_short COMMAND ${PROJECT_SOURCE_DIR}/scripts/kill_rerun.sh $<TARGET_FILE:grainflow> 1 1)
+set_tests_properties(kill_rerun_short PROPERTIES LABELS faults TIMEOUT 120 ENVIRONMENT KILL_RERUN_SHORT=1)
 
 # The installed tree: find_package(grainflow) from an external project that calls the point
 # driver. -DGRAINFLOW_TEST_INSTALL=OFF leaves it out (it configures and builds a project).
