@@ -2,6 +2,9 @@
 
 #include "fem/couette_cylindrical.h"
 #include "fem/couette_planar.h"
+#include "fem/couette_solver.h"
+
+#include <cmath>
 
 namespace grainflow::fem {
 
@@ -12,9 +15,34 @@ std::unique_ptr<CouetteSolver> make_couette_solver(const CouetteSettings& settin
   return std::make_unique<PlanarCouette>(settings, model, mms);
 }
 
+// Error-controlled runs estimate their error by a companion run at kCompanionRatio times the
+// tolerance (no files): the achieved error is proportional to the tolerance
+// (fem/couette_solver.cc, controlled_step), so the two differ by (ratio - 1) times the error of
+// the run asked for. It costs about 1/sqrt(ratio) of the run (steps ~ Tolerance^-1/2).
+namespace {
+constexpr double kCompanionRatio = 4.0;
+}
+
 CouetteResult run_couette(const CouetteSettings& settings, const constitutive::Model& model,
                           const ManufacturedTerms& mms) {
-  return make_couette_solver(settings, model, mms)->run();
+  auto solver = make_couette_solver(settings, model, mms);
+  if (!(settings.discretization.tolerance > 0)) return solver->run();
+  CouetteSettings loose = settings;
+  loose.discretization.tolerance *= kCompanionRatio;
+  // Its steps follow its own tolerance alone: the largest step scales like the rest (steps ~
+  // Tolerance^-1/2) and output times are not breakpoints, so where the steps of this run are
+  // capped the companion's differ too; it is interpolated at this run's step ends.
+  loose.discretization.time_step *= std::sqrt(kCompanionRatio);
+  loose.output.directory.clear();
+  loose.output.interval = 0;
+  loose.output.profiles_at.clear();
+  loose.output.progress = false;
+  const CouetteResult companion = make_couette_solver(loose, model, mms)->run();
+  solver->set_companion(companion.wall, kCompanionRatio);
+  CouetteResult r = solver->run();
+  r.stats.estimate_seconds = companion.stats.run_seconds;
+  r.stats.run_seconds += companion.stats.run_seconds;
+  return r;
 }
 
 }  // namespace grainflow::fem

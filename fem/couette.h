@@ -37,6 +37,10 @@ struct WallSample {
   double wall_work = 0;      // time integral of the wall power (trapezoid)
   double stress_work = 0;    // time integral of integral sigma_xy gamma_dot (stored + dissipated)
   double wall_impulse = 0;   // time integral of the net wall force (planar) or torque / 2 pi (cylindrical)
+  // Error-controlled runs (Discretization/Tolerance > 0): the step that ended here and the
+  // estimated error of the wall stresses (largest of both walls, fem/common/step_control.h).
+  double time_step = 0;
+  double error_estimate = 0;
 };
 
 struct Profile {
@@ -45,9 +49,10 @@ struct Profile {
 };
 
 struct CouetteStats {
-  long steps = 0, newton_iterations = 0, stress_updates = 0, step_cuts = 0;
+  long steps = 0, newton_iterations = 0, stress_updates = 0, step_cuts = 0, rejected_steps = 0;
   int cells = 0, dofs = 0;
-  double run_seconds = 0;
+  double run_seconds = 0;     // with the companion run of an error-controlled run
+  double estimate_seconds = 0;  // the companion run (the error estimate's cost)
 };
 
 struct CouetteResult {

@@ -10,17 +10,18 @@
 namespace grainflow::fem {
 
 CouetteOutput::CouetteOutput(const CouetteSettings& settings, const CouetteSolver& solver)
-    : settings_(settings), solver_(solver), cylindrical_(settings.geometry.type == CouetteGeometry::cylindrical) {
+    : settings_(settings),
+      solver_(solver),
+      cylindrical_(settings.geometry.type == CouetteGeometry::cylindrical),
+      controlled_(settings.discretization.tolerance > 0) {
   const std::string& dir = settings.output.directory;
   make_directories(dir);
-  if (cylindrical_)
-    wall_ = std::make_unique<CsvWriter>(
-        dir + "/wall.csv", std::vector<std::string>{"t", "wall_speed", "srt_inner", "srt_outer", "torque_inner",
-                                                    "torque_outer", "angular_momentum", "kinetic_energy"});
-  else
-    wall_ = std::make_unique<CsvWriter>(dir + "/wall.csv",
-                                        std::vector<std::string>{"t", "wall_speed", "sxy_bottom", "sxy_top",
-                                                                 "momentum", "kinetic_energy"});
+  std::vector<std::string> columns =
+      cylindrical_ ? std::vector<std::string>{"t", "wall_speed", "srt_inner", "srt_outer", "torque_inner",
+                                              "torque_outer", "angular_momentum", "kinetic_energy"}
+                   : std::vector<std::string>{"t", "wall_speed", "sxy_bottom", "sxy_top", "momentum", "kinetic_energy"};
+  if (controlled_) columns.insert(columns.end(), {"time_step", "wall_stress_error_estimate"});
+  wall_ = std::make_unique<CsvWriter>(dir + "/wall.csv", columns);
   profiles_ = std::make_unique<CsvWriter>(
       dir + "/profiles.csv",
       std::vector<std::string>{"t", cylindrical_ ? "r" : "y", "u", "gamma_dot", "sxx", "syy", "szz", "sxy"});
@@ -29,10 +30,13 @@ CouetteOutput::CouetteOutput(const CouetteSettings& settings, const CouetteSolve
 CouetteOutput::~CouetteOutput() { close(); }
 
 void CouetteOutput::wall(const WallSample& w) {
-  if (cylindrical_)
-    wall_->row({w.t, w.wall_speed, w.s_lower, w.s_upper, w.torque_lower, w.torque_upper, w.momentum, w.kinetic_energy});
-  else
-    wall_->row({w.t, w.wall_speed, w.s_lower, w.s_upper, w.momentum, w.kinetic_energy});
+  std::vector<double> row =
+      cylindrical_
+          ? std::vector<double>{w.t, w.wall_speed, w.s_lower, w.s_upper, w.torque_lower, w.torque_upper, w.momentum,
+                                w.kinetic_energy}
+          : std::vector<double>{w.t, w.wall_speed, w.s_lower, w.s_upper, w.momentum, w.kinetic_energy};
+  if (controlled_) row.insert(row.end(), {w.time_step, w.error_estimate});
+  wall_->row(row);
   wall_->flush();
 }
 

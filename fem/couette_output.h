@@ -31,6 +31,7 @@ class CouetteOutput {
   std::unique_ptr<CsvWriter> wall_, profiles_;
   std::vector<std::pair<double, std::string>> frames_;
   bool cylindrical_;
+  bool controlled_;  // error-controlled steps: the step and the error estimate as columns
 };
 
 }  // namespace grainflow::fem

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include "common/io.h"
@@ -29,6 +30,9 @@ namespace {
 // like sqrt(t - t_jump)), so steps proportional to that time keep the error of the layer
 // small; 2 is inside the BDF2 ratio limit 1 + sqrt(2).
 constexpr double kStepGrowth = 2.0;
+// Tolerance * this is the allowed local error per unit step: with it the achieved error of the
+// wall stress is about the tolerance (measured, docs/flow.md "Error-controlled steps").
+constexpr double kToleranceUnit = 3.0;
 }  // namespace
 
 std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {
@@ -327,6 +331,14 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
   u_[upper_dof_] = up;
   bool small_update = false;
   const double u_scale = std::max({std::abs(lo), std::abs(up), u_n_.linfty_norm(), 1e-300});
+  // Error-controlled steps stop Newton on the residual in stress units (a row is a stress
+  // times the weight) at 1e-3 of the tolerance: the test relative to the row scale, which
+  // rho u / h dominates for small h, left an error floor far above small tolerances.
+  const double tol = settings_.discretization.tolerance;
+  const double absolute =
+      tol > 0 ? 1e-3 * tol * stress_scale_ *
+                    std::max(weight(settings_.geometry.lower()), weight(settings_.geometry.upper()))
+              : 0.0;
   for (int it = 0; it < 25; ++it) {
     double scale = 0, norm = 0;
     try {
@@ -336,7 +348,7 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
         failure_ = "non-finite residual";
         return false;
       }
-      if (small_update || norm <= 1e-10 * scale) {
+      if (small_update || (tol > 0 ? norm <= absolute : norm <= 1e-10 * scale)) {
         stats_.newton_iterations += it;
         return true;
       }
@@ -364,9 +376,8 @@ WallSample CouetteSolver::wall_sample(double t) {
   WallSample w;
   w.t = t;
   const double R0 = residual_[lower_dof_], R1 = residual_[upper_dof_];
-  // Reactions: R_upper = w(x1) s(x1), R_lower = -w(x0) s(x0).
-  w.s_lower = -R0 / weight(x0);
-  w.s_upper = R1 / weight(x1);
+  std::tie(w.s_lower, w.s_upper) = wall_stresses();
+  w.time_step = h_prev_;
   if (cyl) {
     w.torque_lower = -2 * M_PI * x0 * x0 * w.s_lower;
     w.torque_upper = 2 * M_PI * x1 * x1 * w.s_upper;
@@ -392,7 +403,14 @@ WallSample CouetteSolver::wall_sample(double t) {
   last_wall_power_ = wall_power;
   last_stress_power_ = stress_power;
   last_force_ = force;
+  w.error_estimate = estimated_error(w);
   return w;
+}
+
+std::pair<double, double> CouetteSolver::wall_stresses() const {
+  // Reactions: R_upper = w(x1) s(x1), R_lower = -w(x0) s(x0).
+  return {-residual_[lower_dof_] / weight(settings_.geometry.lower()),
+          residual_[upper_dof_] / weight(settings_.geometry.upper())};
 }
 
 Profile CouetteSolver::profile(double t) const {
@@ -453,6 +471,107 @@ void CouetteSolver::accept(double t1, double h) {
   }
 }
 
+double CouetteSolver::solve_step(double t, double h) {
+  const double dt = settings_.discretization.time_step;
+  int cuts = 0;
+  while (!step(t, h, have_history_ && h / h_prev_ <= BdfCoefficients::max_ratio)) {
+    ++stats_.step_cuts;
+    // The smallest step worth trying: below it t + h no longer resolves the history.
+    if (++cuts > 30 || 0.25 * h < 1e-9 * dt) {
+      std::ostringstream m;
+      m << "the step from t = " << t << " failed down to h = " << h << ": " << failure_;
+      throw NumericalError(m.str());
+    }
+    h *= 0.25;
+  }
+  return h;
+}
+
+double CouetteSolver::fixed_step(double t, double h) {
+  h = solve_step(t, h);
+  accept(t + h, h);
+  return h;
+}
+
+// The step is solved, its local error estimated from the last three step ends (Milne's
+// device on the two wall stresses) and the step retried smaller while the error exceeds the
+// allowed one. Allowed: Tolerance * max(stress scale, |s|) (relative to the value, with the
+// steady stress as the floor: just after a jump the wall stress is many times the scale) times
+// h / (t + h - t_jump), error per unit step on the time since the last jump. Per unit step
+// makes the accumulated error proportional to the tolerance (error per step leaves it ~
+// Tolerance^(2/3) and the table of docs/flow.md off by the number of steps); on the time since
+// the jump, because there the steps grow geometrically and a fixed unit would stall them.
+// A rejection changes nothing at t_n (accept() moves the state), so the retry starts from the
+// same solution. Steps at or below the first step after a jump are accepted.
+double CouetteSolver::controlled_step(double t, double h, StepController& controller, double& next_h) {
+  const auto& d = settings_.discretization;
+  const double h_min = d.time_step / std::pow(2.0, d.switch_substeps);
+  for (;;) {
+    h = solve_step(t, h);
+    const auto [s0, s1] = wall_stresses();
+    controlled_.assign({s0, s1});
+    double err = 0;
+    if (estimate_history_.ready()) {
+      estimate_history_.local_error(t + h, controlled_, local_error_);
+      const double allowed = d.tolerance * kToleranceUnit * h / (t + h - t_jump_);
+      for (std::size_t i = 0; i < local_error_.size(); ++i)
+        err = std::max(err, std::abs(local_error_[i]) / (allowed * std::max(stress_scale_, std::abs(controlled_[i]))));
+    }
+    if (err > 1 && h > h_min) {
+      ++stats_.rejected_steps;
+      h = std::max(h_min, controller.rejected(h, err));
+      continue;
+    }
+    accept(t + h, h);
+    estimate_history_.push(t + h, controlled_);
+    next_h = controller.accepted(h, err);
+    return h;
+  }
+}
+
+void CouetteSolver::set_companion(std::vector<WallSample> samples, double ratio) {
+  companion_ = std::move(samples);
+  companion_ratio_ = ratio;
+}
+
+// The companion (the same scene at companion_ratio_ times the tolerance) at t, from its
+// samples after the last jump: exact at common step ends (the jumps and the end, which both
+// runs hit), else the cubic through its four nearest samples (its interpolation error is of
+// the order of the companion's local error, below the error estimated).
+double CouetteSolver::estimated_error(const WallSample& w) const {
+  if (companion_.empty()) return 0;
+  const double eps = 1e-12 * std::max(1.0, settings_.boundary.end_time);
+  auto it = std::lower_bound(companion_.begin(), companion_.end(), w.t - eps,
+                             [](const WallSample& c, double t) { return c.t < t; });
+  std::pair<double, double> s;
+  if (it != companion_.end() && std::abs(it->t - w.t) <= eps) {
+    s = {it->s_lower, it->s_upper};
+  } else {
+    // Samples strictly after the last jump and up to the next (the row at a jump is the left
+    // limit).
+    const auto next = std::upper_bound(jumps_.begin(), jumps_.end(), w.t - eps);
+    const double after = next == jumps_.begin() ? -INFINITY : *(next - 1) + eps;
+    const double until = next == jumps_.end() ? INFINITY : *next + eps;
+    auto by_time = [](const WallSample& c, double t) { return c.t < t; };
+    const auto first = std::lower_bound(companion_.begin(), companion_.end(), after, by_time);
+    const auto last = std::lower_bound(companion_.begin(), companion_.end(), until, by_time);
+    const std::ptrdiff_t lo = first - companion_.begin(), n = last - companion_.begin();
+    const std::ptrdiff_t m = std::min<std::ptrdiff_t>(4, n - lo);  // points of the interpolant
+    if (m < 1) return 0;
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>((it - companion_.begin()) - m / 2, lo, n - m);
+    s = {0.0, 0.0};
+    for (std::ptrdiff_t j = i; j < i + m; ++j) {
+      double l = 1;
+      for (std::ptrdiff_t k = i; k < i + m; ++k)
+        if (k != j) l *= (w.t - companion_[k].t) / (companion_[j].t - companion_[k].t);
+      s.first += l * companion_[j].s_lower;
+      s.second += l * companion_[j].s_upper;
+    }
+  }
+  // The error is proportional to the tolerance: e = (s_companion - s) / (ratio - 1).
+  return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / (companion_ratio_ - 1);
+}
+
 CouetteResult CouetteSolver::run() {
   const double start = wall_seconds();
   setup_mesh();
@@ -464,8 +583,11 @@ CouetteResult CouetteSolver::run() {
     // Absolute tolerances of cvode scale with the steady stress at the nominal shear rate.
     constitutive::IntegrationSettings integration = settings_.integration;
     try {
-      const double s = model_.steady_shear_stress(gamma_scale_, settings_.material.volume_fraction).norm();
+      const Mat3 steady = model_.steady_shear_stress(gamma_scale_, settings_.material.volume_fraction);
+      const double s = steady.norm();
       if (s > 0 && std::isfinite(s)) integration.stress_scale = s;
+      // The unit of Discretization/Tolerance: the steady shear stress at the nominal rate.
+      if (std::abs(steady(0, 1)) > 0 && std::isfinite(steady(0, 1))) stress_scale_ = std::abs(steady(0, 1));
     } catch (const std::exception&) {  // no steady state (e.g. tau infinite): scale 1
     }
     integrator_ = constitutive::create_integrator(integration);
@@ -476,6 +598,7 @@ CouetteResult CouetteSolver::run() {
   const double end = b.end_time, eps = 1e-12 * std::max(1.0, end);
   std::vector<double> jumps;
   if (!(mms_.lower_wall || mms_.upper_wall)) jumps = WallMotion(b).jumps();
+  jumps_ = jumps;
   // Breakpoints the step sequence hits exactly: jumps, output times, profile times, the end.
   std::vector<double> breaks = jumps, frames, profile_times;
   if (out.interval > 0)
@@ -511,7 +634,11 @@ CouetteResult CouetteSolver::run() {
   }
 
   const double dt = settings_.discretization.time_step;
-  double t = 0, h_goal = dt;
+  const double h_jump = dt / std::pow(2.0, settings_.discretization.switch_substeps);
+  const bool controlled = settings_.discretization.tolerance > 0;
+  // Controlled steps start like the steps after a jump: the first step has no estimate.
+  double t = 0, h_goal = controlled ? h_jump : dt;
+  StepController controller(BdfCoefficients::max_ratio);
   std::size_t next_jump = 0;
   Progress progress("flow", end, out.progress);
   try {
@@ -519,25 +646,19 @@ CouetteResult CouetteSolver::run() {
       if (next_jump < jumps.size() && std::abs(jumps[next_jump] - t) <= eps) {
         apply_jump(t);
         ++next_jump;
-        h_goal = dt / std::pow(2.0, settings_.discretization.switch_substeps);
+        h_goal = h_jump;
+        t_jump_ = t;
+        estimate_history_.clear();  // the wall stresses jump: no predictor across
+        controller.restart();
       }
       const double bp = *std::upper_bound(breaks.begin(), breaks.end(), t + eps);
       double h = std::min(h_goal, bp - t);
       if (bp - t > h && bp - t < h + 0.5 * h_goal) h = 0.5 * (bp - t);  // no sliver before a breakpoint
-      int cuts = 0;
-      while (!step(t, h, have_history_ && h / h_prev_ <= BdfCoefficients::max_ratio)) {
-        ++stats_.step_cuts;
-        // The smallest step worth trying: below it t + h no longer resolves the history.
-        if (++cuts > 30 || 0.25 * h < 1e-9 * dt) {
-          std::ostringstream m;
-          m << "the step from t = " << t << " failed down to h = " << h << ": " << failure_;
-          throw NumericalError(m.str());
-        }
-        h *= 0.25;
-      }
-      accept(t + h, h);
+      double next_h = kStepGrowth * h;
+      h = controlled ? controlled_step(t, h, controller, next_h) : fixed_step(t, h);
+      if (!controlled) next_h = kStepGrowth * h;
       t = std::abs(bp - (t + h)) <= eps ? bp : t + h;
-      h_goal = std::min(dt, kStepGrowth * h);
+      h_goal = std::min(dt, next_h);
       last_ = wall_sample(t);
       result.wall.push_back(last_);
       if (output_ && (out.interval == 0 || is_in(frames, t))) {

@@ -25,6 +25,7 @@
 
 #include "constitutive/integrators/integrator.h"
 #include "fem/common/quadrature_history.h"
+#include "fem/common/step_control.h"
 #include "fem/common/time_stepping.h"
 #include "fem/couette.h"
 
@@ -37,6 +38,9 @@ class CouetteSolver {
   CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model, const ManufacturedTerms& mms);
   virtual ~CouetteSolver();
   CouetteResult run();
+  /// Wall samples of the same scene at `ratio` times the tolerance: each sample of this run
+  /// then carries the estimate of its error (error_estimate).
+  void set_companion(std::vector<WallSample> samples, double ratio);
 
  protected:
   /// Mesh over [lower, upper] before adaptive refinement.
@@ -73,9 +77,22 @@ class CouetteSolver {
   void update_point(std::size_t p, double g, double h, constitutive::State& y, constitutive::Mat3& sigma,
                     double* dsdg = nullptr);
   void solve();
+  /// Solves the step from t of h, quartered on a Newton failure (not accepted); returns the
+  /// step solved.
+  double solve_step(double t, double h);
+  /// solve_step, accepted.
+  double fixed_step(double t, double h);
+  /// Error-controlled step from t of at most h (fem/common/step_control.h): retried smaller
+  /// while its estimated error exceeds the tolerance; returns the step taken and the next one
+  /// to try in next_h.
+  double controlled_step(double t, double h, StepController& controller, double& next_h);
+  /// Wall stresses (lower, upper) of the last residual: the reactions of the wall rows.
+  std::pair<double, double> wall_stresses() const;
   void accept(double t, double h);
   void initial_reactions();
   WallSample wall_sample(double t);
+  /// Estimated error of the wall stresses of w from the companion run (0 without one).
+  double estimated_error(const WallSample& w) const;
   Profile profile(double t) const;
 
   dealii::Triangulation<1> triangulation_;
@@ -90,6 +107,13 @@ class CouetteSolver {
   std::unique_ptr<constitutive::Integrator> integrator_;
   std::vector<double> dsdg_;  // d sigma_xy / d gamma_dot at the trial state (the Newton matrix)
   double h_prev_ = 0;
+  StepHistory estimate_history_;      // controlled steps: wall stresses and sigma_xy at past ends
+  std::vector<double> controlled_, local_error_;
+  double stress_scale_ = 1;           // steady |sigma_xy| at the nominal shear rate (tolerance unit)
+  std::vector<WallSample> companion_;  // the run at companion_ratio_ times the tolerance
+  double companion_ratio_ = 1;
+  std::vector<double> jumps_;  // times of the jumps of the wall speed
+  double t_jump_ = 0;                 // the last jump of the wall speed (or the start)
   double gamma_scale_ = 1e-300;  // typical shear rate (difference step of the tangent)
   bool have_history_ = false;
   double wall_work_ = 0, stress_work_ = 0, impulse_ = 0;

@@ -63,7 +63,13 @@ std::vector<SectionSpec> couette_sections() {
        {"Grading", "10", K::Double, 1, 1e6, "", "graded mesh: largest / smallest cell [-]"},
        {"Adaptive cycles", "3", K::Integer, 0, 20, "", "adaptive mesh: refinement cycles (30 % of cells each)"},
        {"Switch substeps", "20", K::Integer, 0, 40, "",
-        "after a jump of the wall speed the first step is Time step / 2^n, then steps double"}}};
+        "after a jump of the wall speed the first step is Time step / 2^n, then steps double"},
+       {"Tolerance", "0", K::Double, 0, 0.1, "",
+        "0: fixed steps of Time step; > 0: error-controlled steps (BDF2 with Milne's estimate of the local error "
+        "of the wall stresses, per unit step since the last jump, PI control, rejection; Time step the largest) "
+        "for an error of the wall stresses of about Tolerance times max(steady wall stress at U, |stress|); "
+        "wall.csv then has the columns time_step and wall_stress_error_estimate (from a companion run at 4 x "
+        "Tolerance) [-]"}}};
   // The stress update of each coupled step: the point driver's Integration section without
   // its Time step (the step is the coupled one) and with implicit as the default (SDIRK2 has
   // the order and L-stability of the BDF2 momentum step and an analytic consistent tangent).
@@ -124,6 +130,9 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.grading = discretization.real("Grading");
   d.adaptive_cycles = int(discretization.integer("Adaptive cycles"));
   d.switch_substeps = int(discretization.integer("Switch substeps"));
+  d.tolerance = discretization.real("Tolerance");
+  if (!(d.tolerance == 0 || (d.tolerance >= 1e-12 && d.tolerance <= 0.1)))
+    throw InputError("Discretization/Tolerance must be 0 (fixed steps) or lie in [1e-12, 0.1]");
 
   s.integration.method = integration.text("Method");
   s.integration.tolerance = integration.real("Tolerance");

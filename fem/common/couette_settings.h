@@ -54,6 +54,10 @@ struct DiscretizationSettings {
   double grading = 10.0;      // graded: largest / smallest cell
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
   int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
+  // > 0: error-controlled steps (fem/common/step_control.h, CouetteSolver::controlled_step)
+  // for a wall-stress error of about tolerance * the steady stress; time_step the largest.
+  // 0: fixed steps of time_step.
+  double tolerance = 0;
   // Newton matrix from one extra stress update per point instead of the consistent tangent
   // (the baseline of benchmarks/fem_work_precision; not a scene key).
   bool difference_tangent = false;

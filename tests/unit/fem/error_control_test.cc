@@ -1,0 +1,145 @@
+// Error-controlled time steps (Discretization/Tolerance, fem/common/step_control.h): the
+// estimate wall.csv reports against the true error, and the achieved error against the
+// tolerance, on problems with an independent reference (the Newtonian start-up series; the
+// material-point driver, which a planar gap of negligible density must reproduce).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "constitutive/point_driver/point_driver.h"
+#include "fem/common/step_control.h"
+#include "fem_test_support.h"
+
+namespace grainflow::fem::testing {
+namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+struct Achieved {
+  double error = 0, estimate = 0;  // largest over the sample times, relative to the tolerance's unit
+  long steps = 0, rejected = 0;
+  double seconds = 0;
+};
+
+// The error constants: for equal steps Milne's factor of BDF2 is (2/9) / (2/9 + 1) = 2/11.
+TEST(StepControl, MilneFactorOfEqualStepsIsTwoElevenths) {
+  EXPECT_NEAR(bdf2_milne_factor(0.1, 0.1, 0.1), 2.0 / 11, 1e-14);
+  // Exact on a cubic: y = t^3 with steps 0.3, 0.2, 0.5 (BDF2 solved for y' = 3 t^2 exactly).
+  const double t2 = 0, t1 = 0.3, t0 = 0.5, t = 1.0;
+  const double h = t - t0, h1 = t0 - t1;
+  const double w = h / h1, a0 = (1 + 2 * w) / ((1 + w) * h), a1 = -(1 + w) / h, a2 = w * w / ((1 + w) * h);
+  auto y = [](double s) { return s * s * s; };
+  const double y_bdf = (3 * t * t - a1 * y(t0) - a2 * y(t1)) / a0;  // the corrector with exact history
+  StepHistory history;
+  history.push(t2, {y(t2)});
+  history.push(t1, {y(t1)});
+  history.push(t0, {y(t0)});
+  std::vector<double> err;
+  history.local_error(t, {y_bdf}, err);
+  EXPECT_NEAR(err[0], y_bdf - y(t), 1e-12 * std::abs(y(t)));
+}
+
+// Largest error and estimate of both wall stresses at the sample times of a run against an
+// exact solution s(wall, t).
+template <typename Exact>
+Achieved achieved(const Overrides& o, double first_time, const Exact& exact) {
+  auto scene = make_scene(o);
+  const auto r = run_couette(scene.settings, *scene.model);
+  Achieved a;
+  const double every = scene.settings.output.interval;
+  for (const auto& w : r.wall)
+    if (w.t >= first_time - 1e-9 && std::abs(w.t / every - std::round(w.t / every)) < 1e-9) {
+      a.error = std::max({a.error, std::abs(w.s_upper - exact(true, w.t)), std::abs(w.s_lower - exact(false, w.t))});
+      a.estimate = std::max(a.estimate, w.error_estimate);
+    }
+  a.steps = r.stats.steps;
+  a.rejected = r.stats.rejected_steps;
+  a.seconds = r.stats.run_seconds;
+  return a;
+}
+
+void report(const char* what, double tol, const Achieved& a) {
+  std::printf("%s, Tolerance %.0e: error %.2e (%.2f x tol), estimate %.2e (%.2f x error), %ld steps, %ld rejected, "
+              "%.2f s\n",
+              what, tol, a.error, a.error / tol, a.estimate, a.estimate / a.error, a.steps, a.rejected, a.seconds);
+}
+
+// Newtonian start-up (eta = rho = H = U = 1, steady wall stress 1 = the tolerance's unit)
+// against the series, wall stresses at t = 0.1 ... 1 every 0.05. Q3, 16 cells: the space
+// error is below 1e-7 (PlanarCouette.NewtonianStartupSeries: 32 Q2 cells within 1e-6), so
+// what is measured is the time error the estimate describes.
+TEST(CouetteErrorControl, NewtonianStartupEstimateBoundsTheSeriesError) {
+  const JeffreysStartupSeries exact{1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
+  std::vector<double> errors;
+  for (const double tol : {1e-2, 1e-3, 1e-4}) {
+    Overrides o = jeffreys_material(1.0, 0.0, 1.0);
+    o["Boundary/End time"] = "1";
+    o["Output/Interval"] = "0.05";
+    o["Discretization/Degree"] = "3";
+    o["Discretization/Cells"] = "16";
+    o["Discretization/Time step"] = "0.05";
+    o["Discretization/Tolerance"] = num(tol);
+    const Achieved a =
+        achieved(o, 0.1, [&](bool upper, double t) { return exact.shear_stress(upper ? exact.H : 0.0, t); });
+    report("Newtonian start-up", tol, a);
+    EXPECT_LE(a.error, 3 * tol) << tol;
+    EXPECT_GE(a.error, tol / 30) << tol;  // not needlessly accurate (the steps follow the tolerance)
+    EXPECT_LE(a.estimate, 3 * a.error) << tol;
+    EXPECT_GE(a.estimate, a.error / 3) << tol;
+    errors.push_back(a.error);
+  }
+  // Proportional to the tolerance: a decade of tolerance is a decade of error (3 ... 30).
+  for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
+    EXPECT_GT(errors[i] / errors[i + 1], 3.0);
+    EXPECT_LT(errors[i] / errors[i + 1], 30.0);
+  }
+}
+
+// Negligible density (rho = 1e-9): the planar gap is the material-point driver (exact
+// integration of the affine co-rotational Jeffreys law, Wi = 1) on a reversal from the steady
+// state; the steady wall stress 0.55 is the tolerance's unit.
+TEST(CouetteErrorControl, NegligibleDensityEstimateBoundsThePointDriverError) {
+  Overrides o = {{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"}, {"Material/c2", "2"},
+                 {"Material/c3", "0.1"}, {"Material/c4", "0.2"}, {"Material/tau_p", "1"}, {"Material/tau_f", "inf"},
+                 {"Material/Density", "1e-9"}, {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
+                 {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"}, {"Output/Interval", "0.125"},
+                 {"Discretization/Cells", "4"}, {"Discretization/Degree", "1"}, {"Discretization/Time step", "0.125"}};
+  auto scene = make_scene(o);
+  constitutive::ShearProtocol p;
+  p.kind = "reversal";
+  p.shear_rate = 1.0;
+  p.switch_time = 1.0;
+  p.end_time = 3.0;
+  constitutive::IntegrationSettings is;
+  is.method = "exact";
+  const auto point = constitutive::run_point(*scene.model, *constitutive::make_shear_path(p),
+                                             constitutive::InitialState::steady, 0.6, is, 0.125);
+  auto exact = [&](bool, double t) {
+    for (const auto& s : point.samples)
+      if (std::abs(s.t - t) < 1e-9) return s.sigma(0, 1);
+    ADD_FAILURE() << "no point sample at t = " << t;
+    return double(NAN);
+  };
+  const double unit = std::abs(scene.model->steady_shear_stress(1.0, 0.6)(0, 1));
+  for (const double tol : {1e-3, 1e-4}) {
+    o["Discretization/Tolerance"] = num(tol);
+    Achieved a = achieved(o, 0.125, exact);
+    a.error /= unit;
+    a.estimate /= unit;
+    report("negligible density reversal", tol, a);
+    EXPECT_LE(a.error, 3 * tol) << tol;
+    EXPECT_GE(a.error, tol / 30) << tol;
+    // Here the error falls faster than the tolerance (0.19 -> 0.39 x tol) and the companion at
+    // 4 x tol overestimates: measured 2.0 and 3.2 x the error (safe side; bound 3.5).
+    EXPECT_LE(a.estimate, 3.5 * a.error) << tol;
+    EXPECT_GE(a.estimate, a.error / 3) << tol;
+  }
+}
+
+}  // namespace
+}  // namespace grainflow::fem::testing
