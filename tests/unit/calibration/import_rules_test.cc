@@ -8,6 +8,7 @@
 
 #include "calibration/dem_run.h"
 #include "calibration/model_series.h"
+#include "calibration/structure_fit.h"
 #include "calibration/synthetic.h"
 #include "common/csv_table.h"
 #include "common/io.h"
@@ -56,6 +57,19 @@ TEST(ImportRules, ARestartBranchStartsTheLawInItsSteadyStateNotFromItsMeasuredSt
   from_rest.steady_start = false;
   const auto r = model_series(*model, from_rest, 0.6, run.stress.t, run.protocol.switch_index);
   EXPECT_GT(std::abs(r[0][3] - ss[3]), 0.1 * std::abs(ss[3]));
+
+  // The structure study's integration of the same run: the steady start, not the measured
+  // stress taken as structure (which adds c4 D a second time on top of it).
+  StructureRun sr = structure_run_of(run, StressPart::contact);
+  EXPECT_TRUE(sr.steady_start);
+  sr.measured_start = true;  // the study sets it for every run; the steady start wins
+  StructureIntegration integ;
+  integ.method = "cvode";
+  const auto ms = structure_series(*model, sr, integ);
+  EXPECT_NEAR(ms.stress.front()[3], ss[3], 1e-6 * std::abs(ss[3]));
+  sr.steady_start = sr.protocol.steady_start = false;
+  const auto twice = structure_series(*model, sr, integ);
+  EXPECT_GT(std::abs(twice.stress.front()[3] - ss[3]), 0.5 * c4D) << "the old start counted c4 D again";
 
   // A branch that switches at its first sample (no steady rows kept): the rate before it is
   // the summary's, and the series after the switch is the lead run's, sample for sample.
