@@ -1,16 +1,20 @@
 // Work-precision of the Couette solvers on the planar and cylindrical reversal scenes: the
 // error of the wall stress against a converged reference versus run time, for
-//   reduced: the path the solver is built for (Q2, second order in time, mesh graded toward
-//            the moving wall; cells grow like dt^(-2/3) so the O(h^3) space error follows
-//            the O(dt^2) time error),
+//   controlled: error-controlled steps (Discretization/Tolerance = 1e-2 ... 1e-6; Q3 on a
+//            graded mesh whose cells follow the tolerance, controlled_cells), with the
+//            achieved error over the tolerance and the run's own estimate (wall.csv's
+//            wall_stress_error_estimate, both walls) over the achieved error (both walls);
+//            its run time includes the companion run of the estimate,
+//   reduced: today's best fixed-step path (Q2, second order in time, mesh graded toward the
+//            moving wall; cells grow like dt^(-2/3) so the O(h^3) space error follows the
+//            O(dt^2) time error),
 //   plain:   uniform Q1 refinement of mesh and step together (h and dt halved each level),
-// and the ratio of their run times at equal error (log-log interpolation).
+// and the ratios of their run times at equal error (log-log interpolation). Run times are
+// medians of 3 repeats (1 with --quick).
 // Scenes: co-rotational Jeffreys (c1 = -0.5, c2 = 2, c3 = 0.1, c4 = 0.2, tau = 1), rho = 1,
-// steady at U = 1 for t < 1, -U after; end 3. Error: max over t = 0.125 k (t > 0) of
-// |s - s_ref| / max |s_ref| at the moving wall. The reference is the reduced path with 96
-// cells at a quarter of the smallest step of the ladder; its own time error is estimated by
-// Richardson (second order: |ref - ref(2 dt)| / 3), its space error by the change from 64
-// cells; both are printed.
+// U = 1 for t < 1, -U after, end 3; planar from the steady state, cylindrical from rest (a
+// start-up at t = 0, then the reversal). Error: max over t = 0.125 k (t > 0) of
+// |s - s_ref| / max |s_ref| at the moving wall. The reference: see main().
 //
 // Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick | --newton]
 #include <algorithm>
@@ -21,21 +25,36 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/work_precision.h"
 #include "constitutive/model.h"
 #include "fem/couette.h"
 
 using namespace grainflow;
 using Overrides = std::map<std::string, std::string>;
+using benchmarks::time_at;
+
+// Controlled path: Q3 on max(6, 2 Tolerance^(-1/6)) graded cells keeps the space error of the
+// planar reversal below the tolerance (measured: 12 cells 5e-6, 8 cells 2e-5); the cylindrical
+// start-up from rest needs more (16 and 24 cells differ by 3.3e-4): twice as many.
+int controlled_cells(double tol, bool cylindrical) {
+  return (cylindrical ? 2 : 1) * std::max(6, int(std::ceil(2 * std::pow(tol, -1.0 / 6))));
+}
 
 namespace {
 
 struct Run {
-  std::vector<double> t, s;
-  double seconds = 0;
-  long newton_iterations = 0, stress_updates = 0;
+  std::vector<double> t, s, fixed;  // the moving and the fixed wall's stress
+  double seconds = 0, estimate = 0;  // estimate: largest wall_stress_error_estimate at the samples
+  long steps = 0, rejected = 0, newton_iterations = 0, stress_updates = 0;
 };
 
-Run run(const Overrides& o, bool difference_tangent = false) {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// One run; with repeats > 1 the run time is the median of that many runs.
+Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false) {
   std::map<std::string, ParameterValues> sec;
   for (const auto& spec : fem::couette_sections()) {
     ParameterValues v(spec.path);
@@ -48,49 +67,57 @@ Run run(const Overrides& o, bool difference_tangent = false) {
   settings.output.progress = false;
   settings.discretization.difference_tangent = difference_tangent;
   const auto model = constitutive::create_model(sec["Material"]);
-  const auto r = fem::run_couette(settings, *model);
+  std::vector<double> seconds;
+  fem::CouetteResult r;
+  for (int k = 0; k < repeats; ++k) {
+    r = fem::run_couette(settings, *model);
+    seconds.push_back(r.stats.run_seconds);
+  }
   Run out;
-  out.seconds = r.stats.run_seconds;
+  out.seconds = median(seconds);
+  out.steps = r.stats.steps;
+  out.rejected = r.stats.rejected_steps;
   out.newton_iterations = r.stats.newton_iterations;
   out.stress_updates = r.stats.stress_updates;
   for (const auto& w : r.wall)
     if (w.t > 0 && std::abs(w.t / 0.125 - std::round(w.t / 0.125)) < 1e-9) {
       out.t.push_back(w.t);
       out.s.push_back(fem::CouetteResult::moving(w, settings.geometry.type));
+      out.fixed.push_back(settings.geometry.type == fem::CouetteGeometry::planar ? w.s_lower : w.s_upper);
+      out.estimate = std::max(out.estimate, w.error_estimate);
     }
   return out;
 }
 
-double error(const Run& a, const Run& ref) {
-  double e = 0, scale = 0;
-  for (std::size_t i = 0; i < ref.t.size(); ++i) scale = std::max(scale, std::abs(ref.s[i]));
+double peak(const Run& ref) {
+  double scale = 0;
+  for (const double s : ref.s) scale = std::max(scale, std::abs(s));
+  return scale;
+}
+
+// Relative error of the moving wall's stress; with both_walls, of both (what the estimate is of).
+double error(const Run& a, const Run& ref, bool both_walls = false) {
+  double e = 0;
   for (std::size_t i = 0; i < a.t.size(); ++i)
     for (std::size_t j = 0; j < ref.t.size(); ++j)
-      if (std::abs(a.t[i] - ref.t[j]) < 1e-9) e = std::max(e, std::abs(a.s[i] - ref.s[j]));
-  return e / scale;
+      if (std::abs(a.t[i] - ref.t[j]) < 1e-9) {
+        e = std::max(e, std::abs(a.s[i] - ref.s[j]));
+        if (both_walls) e = std::max(e, std::abs(a.fixed[i] - ref.fixed[j]));
+      }
+  return e / peak(ref);
+}
+
+// Second-order Richardson extrapolation of two runs at dt and dt / 2 on the same mesh.
+Run richardson(const Run& coarse, const Run& fine) {
+  Run r = fine;
+  for (std::size_t i = 0; i < r.s.size(); ++i) r.s[i] = (4 * fine.s[i] - coarse.s[i]) / 3;
+  return r;
 }
 
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
-}
-
-struct Point {
-  double error, seconds;
-  std::string label;
-};
-
-// Run time at `target` error by log-log interpolation along a ladder (NaN outside it).
-double time_at(const std::vector<Point>& ladder, double target) {
-  for (std::size_t i = 0; i + 1 < ladder.size(); ++i) {
-    const auto &a = ladder[i], &b = ladder[i + 1];
-    if ((a.error - target) * (b.error - target) <= 0 && a.error != b.error) {
-      const double f = std::log(target / a.error) / std::log(b.error / a.error);
-      return std::exp(std::log(a.seconds) + f * std::log(b.seconds / a.seconds));
-    }
-  }
-  return NAN;
 }
 
 // The Newton matrix: the consistent tangent the integration step returns with the stress
@@ -101,14 +128,10 @@ void newton_matrix_line(const std::string& type, const Overrides& o, int repeats
   Run a, d;
   for (int k = 0; k < repeats; ++k) {
     a = run(o);
-    d = run(o, true);
+    d = run(o, 1, true);
     ta.push_back(a.seconds);
     td.push_back(d.seconds);
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   std::printf("%s Newton matrix (Q2, 20 graded, dt 0.005, median of %d): analytic tangent %.3f s, %ld Newton "
               "iterations, %ld stress updates; one extra update %.3f s, %ld iterations, %ld updates; ratio %.2f; "
               "wall stresses differ by %.1e\n",
@@ -121,6 +144,7 @@ void newton_matrix_line(const std::string& type, const Overrides& o, int repeats
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
+  const int repeats = quick ? 1 : 3;
   const Overrides material = {{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"},
                               {"Material/c2", "2"}, {"Material/c3", "0.1"}, {"Material/c4", "0.2"},
                               {"Material/tau_p", "1"}, {"Material/tau_f", "inf"}, {"Material/Density", "1"},
@@ -130,34 +154,76 @@ int main(int argc, char** argv) {
   for (const std::string type : {"planar", "cylindrical"}) {
     Overrides base = material;
     base["Geometry/Type"] = type;
-    auto reduced = [&](double dt, int cells) {
+    // The cylindrical scene starts from rest: the semi-analytic steady profile misses the wall
+    // speed by 5.5e-4 here, a wall layer at t = 0 that mesh refinement does not converge
+    // (docs/flow.md, Known limits).
+    if (type == "cylindrical") base["Boundary/Initial state"] = "rest";
+    auto graded = [&](int degree, int cells, double dt) {
       Overrides o = base;
-      o["Discretization/Degree"] = "2";
+      o["Discretization/Degree"] = std::to_string(degree);
       o["Discretization/Cells"] = std::to_string(cells);
       o["Discretization/Refinement"] = "graded";
       o["Discretization/Grading"] = "4";
       o["Discretization/Time step"] = num(dt);
       return o;
     };
+    auto controlled = [&](int degree, int cells, double tol) {
+      Overrides o = graded(degree, cells, 0.125);
+      o["Discretization/Tolerance"] = num(tol);
+      return o;
+    };
     if (newton_only) {
-      newton_matrix_line(type, reduced(0.005, 20), 7);
+      newton_matrix_line(type, graded(2, 20, 0.005), 7);
       continue;
+    }
+    // Reference: controlled Q3, 32 graded cells (48 cylindrical), at Tolerance 1e-6 and 4e-6,
+    // extrapolated in the tolerance (the error is proportional to it): s_ref = s + (s - s_4) / 3;
+    // its space error from the run on 2/3 of the cells.
+    const double ref_tol = quick ? 1e-5 : 1e-6;
+    const int ref_cells = type == "cylindrical" ? 48 : 32;
+    const Run fine = run(controlled(3, ref_cells, ref_tol)), loose = run(controlled(3, ref_cells, 4 * ref_tol)),
+              coarse_mesh = run(controlled(3, 2 * ref_cells / 3, ref_tol));
+    Run ref = fine;
+    for (std::size_t i = 0; i < ref.s.size(); ++i) {
+      ref.s[i] = fine.s[i] + (fine.s[i] - loose.s[i]) / 3;
+      ref.fixed[i] = fine.fixed[i] + (fine.fixed[i] - loose.fixed[i]) / 3;
+    }
+    std::printf("\n== %s reversal: reference Q3, %d graded cells, Tolerance %g and %g extrapolated (%.2f s, %ld "
+                "steps); the extrapolation moves it by %.1e, the run's own estimate %.1e; %d cells differ by "
+                "%.1e\n",
+                type.c_str(), ref_cells, ref_tol, 4 * ref_tol, fine.seconds + loose.seconds, fine.steps,
+                error(fine, ref), fine.estimate / peak(ref), 2 * ref_cells / 3, error(coarse_mesh, fine));
+    std::vector<benchmarks::Point> ctl, red, plain;
+    std::printf("%-10s %-30s %11s %9s %7s %9s %9s %9s\n", "path", "resolution", "rel. error", "seconds", "steps",
+                "rejected", "err/tol", "est/err");
+    const std::vector<double> tols = quick ? std::vector<double>{1e-2, 1e-3, 1e-4}
+                                           : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+    for (const double tol : tols) {
+      const int cells = controlled_cells(tol, type == "cylindrical");
+      const Run r = run(controlled(3, cells, tol), repeats);
+      const double e = error(r, ref);
+      ctl.push_back({e, r.seconds});
+      char label[64];
+      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d graded", tol, cells);
+      // err/tol: the error relative to the peak wall stress (the tolerance's unit is the steady one).
+      std::printf("%-10s %-30s %11.3e %9.3f %7ld %9ld %9.2f %9.2f\n", "controlled", label, e, r.seconds, r.steps,
+                  r.rejected, e / tol, r.estimate / peak(ref) / error(r, ref, true));
     }
     const std::vector<double> dts = quick ? std::vector<double>{0.04, 0.02, 0.01}
                                           : std::vector<double>{0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125};
-    const double dt_ref = dts.back() / 4;
-    const Run ref = run(reduced(dt_ref, 96)), ref2 = run(reduced(2 * dt_ref, 96)), ref3 = run(reduced(dt_ref, 64));
-    std::printf("\n== %s reversal: reference Q2, 96 graded cells, dt = %g (%.2f s); its time error %.1e, space "
-                "error < %.1e\n",
-                type.c_str(), dt_ref, ref.seconds, error(ref2, ref) / 3, error(ref3, ref));
-    std::vector<Point> red, plain;
-    std::printf("%-10s %-28s %12s %10s\n", "path", "resolution", "rel. error", "seconds");
+    Run finest, finest_half;
     for (std::size_t l = 0; l < dts.size(); ++l) {
       const double dt = dts[l];
       const int cells = int(std::lround(8 * std::pow(2.0, 2.0 * l / 3.0)));
-      const Run r = run(reduced(dt, cells));
-      red.push_back({error(r, ref), r.seconds, "Q2, " + std::to_string(cells) + " graded, dt " + num(dt)});
-      std::printf("%-10s %-28s %12.3e %10.3f\n", "reduced", red.back().label.c_str(), red.back().error, r.seconds);
+      const Run r = run(graded(2, cells, dt), repeats);
+      red.push_back({error(r, ref), r.seconds});
+      char label[64];
+      std::snprintf(label, sizeof label, "Q2, %d graded, dt %g", cells, dt);
+      std::printf("%-10s %-30s %11.3e %9.3f %7ld\n", "reduced", label, red.back().error, r.seconds, r.steps);
+      if (l + 1 == dts.size()) {
+        finest = r;
+        finest_half = run(graded(2, cells, dt / 2));
+      }
     }
     const int levels = quick ? 3 : 6;
     for (int l = 0; l < levels; ++l) {
@@ -167,16 +233,22 @@ int main(int argc, char** argv) {
       o["Discretization/Degree"] = "1";
       o["Discretization/Cells"] = std::to_string(cells);
       o["Discretization/Time step"] = num(dt);
-      const Run r = run(o);
-      plain.push_back({error(r, ref), r.seconds, "Q1, " + std::to_string(cells) + " uniform, dt " + num(dt)});
-      std::printf("%-10s %-28s %12.3e %10.3f\n", "plain", plain.back().label.c_str(), plain.back().error, r.seconds);
+      const Run r = run(o, repeats);
+      plain.push_back({error(r, ref), r.seconds});
+      char label[64];
+      std::snprintf(label, sizeof label, "Q1, %d uniform, dt %g", cells, dt);
+      std::printf("%-10s %-30s %11.3e %9.3f %7ld\n", "plain", label, plain.back().error, r.seconds, r.steps);
     }
+    std::printf("reference check: the finest reduced run Richardson-extrapolated in time (dt, dt/2) differs from "
+                "the reference by %.1e (its space error)\n",
+                error(richardson(finest, finest_half), ref));
     for (const double target : {1e-3, 1e-4}) {
-      const double tr = time_at(red, target), tp = time_at(plain, target);
-      std::printf("at relative error %.0e: reduced %.3f s, plain %.3f s, ratio plain/reduced %.1f\n", target, tr, tp,
-                  tp / tr);
+      const double tc = time_at(ctl, target), tr = time_at(red, target), tp = time_at(plain, target);
+      std::printf("at relative error %.0e: controlled %.3f s, reduced %.3f s, plain %.3f s; reduced/controlled %.1f, "
+                  "plain/controlled %.1f\n",
+                  target, tc, tr, tp, tr / tc, tp / tc);
     }
-    newton_matrix_line(type, reduced(0.005, 20), quick ? 3 : 7);
+    newton_matrix_line(type, graded(2, 20, 0.005), quick ? 3 : 7);
   }
   return 0;
 }
