@@ -86,11 +86,11 @@ int run_demo(const std::vector<std::string>& args) {
   // 2. Material point on the DEM protocols with the calibrated table law.
   // Rest (after the cessation) lies below the calibrated rates: the table law continues its
   // end segments down to the calibration's rest rate (Fit/Rest shear rate).
-  const auto material = prm_block("Material", {{"Model", "zhang_rauenzahn"},
-                                               {"Coefficient law", "table"},
-                                               {"Calibration file", params},
-                                               {"Extrapolate", "true"},
-                                               {"Volume fraction", fmt(phi)}});
+  // The table law's keys live in its own subsection, Material/table (docs/layout.md).
+  const auto table_subsection = prm_block("table", {{"Calibration file", params}, {"Extrapolate", "true"}});
+  const auto material = prm_block(
+      "Material", {{"Model", "zhang_rauenzahn"}, {"Coefficient law", "table"}, {"Volume fraction", fmt(phi)}},
+      table_subsection);
   for (const char* p : {"reversal", "cessation"}) {
     write_file_atomic(scenes + "/point_" + p + ".prm",
                       material + prm_block("Loading", {{"Protocol", p}, {"Shear rate", fmt(g)}, {"Switch time", fmt(ts)},
@@ -105,12 +105,12 @@ int run_demo(const std::vector<std::string>& args) {
   const double dt = cont.real("Time step"), out_dt = cont.real("Output interval");
   // The gap sees every rate from 0 to above the DEM's: the table law continues its end
   // segments (with one calibrated rate, the rate-independent dense scaling about it).
-  auto flow_material = prm_block("Material", {{"Model", "zhang_rauenzahn"},
-                                              {"Coefficient law", "table"},
-                                              {"Calibration file", params},
-                                              {"Extrapolate", "true"},
-                                              {"Volume fraction", fmt(phi)},
-                                              {"Density", cont.text("Density")}});
+  auto flow_material = prm_block("Material",
+                                 {{"Model", "zhang_rauenzahn"},
+                                  {"Coefficient law", "table"},
+                                  {"Volume fraction", fmt(phi)},
+                                  {"Density", cont.text("Density")}},
+                                 table_subsection);
   struct Flow {
     std::string name, type, protocol;
     double speed;

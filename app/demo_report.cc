@@ -123,7 +123,11 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
   md << "## Two laws on the held-out reversal: ZR and structured_zr\n\n"
         "`grainflow calibrate` (subsection Structure) fitted the structured_zr law (docs/structure.md: network "
         "density and fabric as internal state, same coefficient law) on the runs the ZR law was calibrated on, with "
-        "the DEM's Z and fabric in the objective, and ran both laws on the held-out reversal.\n\n";
+        "the DEM's Z and fabric in the objective, and ran both laws on the held-out reversal.\n\n"
+        "Protocols the law saw: the demo's start-up and cessation (fabric amplitude, network creation, Z_ss) "
+        "and, for the keys fixed in the scene's Structure section, the start-ups and cessations of the "
+        "structure calibration at phi = 0.60 in examples/structure/README.md (\"Issue 14\"). No reversal "
+        "entered any fit, start value or fixed key.\n\n";
   const std::string path = dir + "/calibration/structure.md";
   if (!fs::exists(path)) return md.str() + "(calibration/structure.md is missing)\n\n";
   std::istringstream in_md(read_text_file(path));

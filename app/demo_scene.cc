@@ -67,6 +67,10 @@ subsection Run
   set Seed = 1
   set Sample interval = 0.2
   set Statistics = stress, pressure, fabric, ages
+  # Jobs = 2 runs fill the two cores, one thread each; N = 864 fits in cache, so re-sorting
+  # buys nothing here and the runs keep the trajectory of the verified first version
+  set Threads = 1
+  set Sort = false
 end
 subsection Fit
   set Mode = both
@@ -76,35 +80,43 @@ subsection Fit
 end
 subsection Structure
   # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md).
-  # The keys only a reversal shows (network_fabric_rate, network_creation_alignment,
-  # network_viscous, network_alignment) are fixed at the values the ensemble study calibrated
-  # on the reversals of seeds 7-12 (examples/structure/README.md, study B1); so are the
-  # destruction and its exponent, which need a jammed start-up the demo does not run, and the
-  # fabric rate and renewal, whose turn (strain ~0.03) the demo's samples (every strain 0.02)
-  # do not resolve. The demo's reversal (seed 1) is in no fit. The fabric amplitude, the
-  # creation and Z_ss are fitted here on the start-up and the cessation.
+  # No fit behind these numbers saw a reversal: the keys the demo's two runs cannot determine
+  # are fixed at the values of the structure calibration at phi = 0.60 that saw only start-ups
+  # and cessations (seeds 1-4, unjammed, and one jammed start-up; every reversal held out;
+  # examples/structure/README.md, "Issue 14"): the fabric rate and renewal, the network break and
+  # its exponent, the load-bearing fabric rate, the alignment gating of creation and of the
+  # viscous part; network_viscous, which that fit could not determine, at its start value 1.
+  # The fabric amplitude, the creation and Z_ss are fitted here on the demo's start-up and
+  # cessation. The demo's reversal is in no fit.
   set Fit = true
   set Free parameters = fabric_amplitude, network_build, Z_ss
-  set fabric_rate = 18.6
-  set network_build = 111
-  set network_break = 7.6
-  set network_break_exponent = 2.44
-  set network_fabric_rate = 0.78
-  set network_creation_alignment = 1.48
-  set network_viscous = 5.6
-  set network_alignment = 0.21
+  set fabric_rate = 25.5
+  set network_build = 352
+  set network_break = 33.6
+  set network_break_exponent = 3.49
+  set network_fabric_rate = 3.47
+  set network_creation_alignment = 1.93
+  set network_viscous = 1
+  set network_alignment = 0.085
   # 5 % of the viscous part stays when the network is gone (a priori): keeps the Couette
   # flows well posed after the reversal
   set network_viscous_floor = 0.05
-  set fabric_renewal = 0.189
+  set fabric_renewal = 0.128
 end
 )";
 }
 
 std::string prm_block(const std::string& section, const std::vector<std::pair<std::string, std::string>>& entries) {
+  return prm_block(section, entries, "");
+}
+
+std::string prm_block(const std::string& section, const std::vector<std::pair<std::string, std::string>>& entries,
+                      const std::string& body) {
   std::ostringstream out;
   out << "subsection " << section << "\n";
   for (const auto& [k, v] : entries) out << "  set " << k << " = " << v << "\n";
+  std::istringstream lines(body);
+  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
   out << "end\n";
   return out.str();
 }

@@ -23,5 +23,9 @@ std::string sections_prm(const Scene& scene, const std::vector<std::string>& pat
 
 /// One `subsection` block with the given key = value lines.
 std::string prm_block(const std::string& section, const std::vector<std::pair<std::string, std::string>>& entries);
+/// The same with `body` (whole lines, e.g. another prm_block: a subsection) inside the section,
+/// indented by two spaces.
+std::string prm_block(const std::string& section, const std::vector<std::pair<std::string, std::string>>& entries,
+                      const std::string& body);
 
 }  // namespace grainflow::app

@@ -1,4 +1,4 @@
-// c1..c4 from a steady stress (MODEL.md section 2) by the constitutive module's
+// c1..c4 from a steady stress (docs/model.md, Zhang-Rauenzahn law) by the constitutive module's
 // invert_steady_shear, with the uncertainty propagated linearly from the covariance of
 // the block-averaged stress and the uncertainty of tau_p (independent of the stress).
 #pragma once

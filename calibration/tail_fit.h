@@ -1,4 +1,4 @@
-// tau_p from the exponential tail of a contact-age histogram (MODEL.md sections 1 and 4):
+// tau_p from the exponential tail of a contact-age histogram (docs/calibration.md, Extraction):
 // beyond a head of about one binary-collision time, P(age) ~ exp(-age / tau_p).
 //
 // For a tail starting at bin k the expected count of bin i >= k is

@@ -1,4 +1,4 @@
-// tau_f, the force relaxation time of contacts (MODEL.md sections 1, 3 and 4).
+// tau_f, the force relaxation time of contacts (docs/calibration.md, Extraction).
 //
 // serial (Maxwell spring-dashpot) contacts: tau_f = R/K from the contact parameters in
 // summary.json, exact; checked against the decay of sigma_xy after a cessation when such a

@@ -1,4 +1,4 @@
-// Coefficients of the Zhang-Rauenzahn law at one state (MODEL.md section 2).
+// Coefficients of the Zhang-Rauenzahn law at one state (docs/model.md, Zhang-Rauenzahn law).
 #pragma once
 
 #include <cmath>

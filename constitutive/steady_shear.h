@@ -1,4 +1,4 @@
-// Steady simple shear u_x = g*y of the Zhang-Rauenzahn law (MODEL.md section 2), both ways.
+// Steady simple shear u_x = g*y of the Zhang-Rauenzahn law (docs/model.md, Zhang-Rauenzahn law), both ways.
 // This is the only place in the project that defines the inversion; calibration calls it.
 #pragma once
 

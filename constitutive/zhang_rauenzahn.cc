@@ -2,6 +2,7 @@
 
 #include "constitutive/jaumann.h"
 #include "constitutive/steady_shear.h"
+#include "constitutive/zr_production.h"
 
 namespace grainflow::constitutive {
 
@@ -21,17 +22,7 @@ Eigen::Matrix<double, 6, 6> corotational_relaxation_operator(const Mat3& W, doub
 }
 
 Mat3 ZhangRauenzahn::production(double phi, const Kinematics& k, const Coefficients& c, const Mat3& Ldot) const {
-  const double r = c.inv_tau();
-  Mat3 p = c.c1 * Mat3::Identity() + (c.c2 - c.c4 * r) * k.D + c.c3 * k.D * k.D;
-  // dc4/dt = dc4/dgamma * dgamma/dt + dc4/dphi * dphi/dt, dgamma/dt = 2 D:Ddot / gamma.
-  double c4dot = 0;
-  if (k.gamma_eq > 0 && Ldot.squaredNorm() > 0) {
-    const Mat3 Ddot = 0.5 * (Ldot + Ldot.transpose());
-    c4dot += law_->d_dgamma(phi, k.gamma_eq).c4 * 2.0 * (k.D.array() * Ddot.array()).sum() / k.gamma_eq;
-  }
-  if (law_->depends_on_phi()) c4dot += law_->d_dphi(phi, k.gamma_eq).c4 * (-phi * k.D.trace());
-  if (c4dot != 0) p -= c4dot * k.D;
-  return p;
+  return zr_production(k, c) + c4_rate_term(*law_, phi, k, Ldot);
 }
 
 Mat3 ZhangRauenzahn::stress(const State& y, const Mat3& L) const {
@@ -100,7 +91,7 @@ void ZhangRauenzahn::jump(State& y, const Mat3& L_before, const Mat3& L_after) c
 }
 
 GRAINFLOW_REGISTER(Model, "zhang_rauenzahn",
-                   "Zhang-Rauenzahn Jaumann-rate stress evolution (MODEL.md section 2)", {},
+                   "Zhang-Rauenzahn Jaumann-rate stress evolution (docs/model.md, Zhang-Rauenzahn law)", {},
                    [](const ParameterValues& v) {
                      return std::unique_ptr<Model>(new ZhangRauenzahn(create_coefficient_law(v)));
                    })

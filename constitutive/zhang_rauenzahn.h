@@ -1,4 +1,4 @@
-// The Zhang-Rauenzahn law (MODEL.md section 2):
+// The Zhang-Rauenzahn law (docs/model.md, Zhang-Rauenzahn law):
 //   D_J sigma/Dt + sigma/tau = c1 I + c2 D + c3 D.D + c4 D_J D/Dt,  1/tau = 1/tau_p + 1/tau_f,
 // integrated through the split sigma = sigma_p + c4 D, which removes dD/dt:
 //   D_J sigma_p/Dt + sigma_p/tau = c1 I + (c2 - c4/tau) D + c3 D.D - (dc4/dt) D,

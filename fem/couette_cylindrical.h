@@ -1,5 +1,5 @@
 // Cylindrical Couette: inner cylinder R_i turning with surface speed U(t), outer R_o fixed,
-// u = u_theta(r). Co-moving polar basis (MODEL.md section 2): local simple shear at
+// u = u_theta(r). Co-moving polar basis (docs/model.md, Zhang-Rauenzahn law): local simple shear at
 // gamma_dot = r d(u/r)/dr = u' - u/r with local axes x = e_theta, y = e_r, and
 //   rho du/dt = r^-2 d(r^2 sigma_rtheta)/dr.
 // With a yield stress the steady flow localises in a band at the inner wall; `adaptive`

@@ -1,4 +1,4 @@
-// The calibration pipeline (MODEL.md section 4, docs/calibration.md): DEM runs grouped by
+// The calibration pipeline (docs/calibration.md): DEM runs grouped by
 // state (phi, gamma_dot) -> steady averages, tau_p (age tail), tau_f, c1..c4 (steady
 // inversion and/or transient fit) -> laws over gamma_eq -> validation on the held-out
 // reversal runs -> parameters.json, validation.csv, report.md, plots.

@@ -6,6 +6,7 @@
 
 #include "constitutive/coefficient_law.h"
 #include "constitutive/coefficient_laws/common_parameters.h"
+#include "constitutive/coefficient_laws/dense_slow_flow.h"
 
 namespace grainflow::constitutive {
 namespace {
@@ -28,7 +29,7 @@ class DenseLaw final : public CoefficientLaw {
     Coefficients k;
     double* c[4] = {&k.c1, &k.c2, &k.c3, &k.c4};
     for (int i = 0; i < 4; ++i) *c[i] = A_[i] * std::pow(g, n_[i]);
-    k.tau_p = kappa_ / g;
+    k.tau_p = dense_tau_p(kappa_, g);
     k.tau_f = tau_f_;
     return k;
   }
@@ -39,7 +40,7 @@ class DenseLaw final : public CoefficientLaw {
     Coefficients d;
     double* c[4] = {&d.c1, &d.c2, &d.c3, &d.c4};
     for (int i = 0; i < 4; ++i) *c[i] = A_[i] * n_[i] * std::pow(g, n_[i] - 1);
-    d.tau_p = -kappa_ / (g * g);
+    d.tau_p = dense_tau_p_derivative(kappa_, g);
     d.tau_f = 0;
     return d;
   }

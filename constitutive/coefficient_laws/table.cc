@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "constitutive/coefficient_laws/dense_slow_flow.h"
+
 namespace grainflow::constitutive {
 namespace {
 
@@ -94,7 +96,8 @@ Coefficients TableLaw::at_row(const Row& row, double gamma) const {
     const double r = std::exp(x - n[0].ln_g);
     const double scale[4] = {r, 1.0, 1.0, 1.0};
     for (int i = 0; i < 4; ++i) *c[i] = n[0].c[i] * scale[i];
-    k.tau_p = std::exp(n[0].ln_tau_p) / r;
+    // tau_p = kappa / gamma_eq with kappa = tau_p gamma at the calibrated point.
+    k.tau_p = dense_tau_p(dense_kappa(std::exp(n[0].ln_tau_p), std::exp(n[0].ln_g)), gamma);
     k.tau_f = n[0].inv_tau_f > 0 ? 1.0 / n[0].inv_tau_f : INFINITY;
     return k;
   }

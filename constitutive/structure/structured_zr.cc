@@ -6,6 +6,7 @@
 
 #include "constitutive/jaumann.h"
 #include "constitutive/zhang_rauenzahn.h"
+#include "constitutive/zr_production.h"
 
 namespace grainflow::constitutive {
 
@@ -103,21 +104,14 @@ void StructuredZR::check_admissible(const State& y, const std::string& where) co
   }
 }
 
-Mat3 StructuredZR::production(double phi, const Kinematics& k, const Coefficients& c) const {
-  (void)phi;
-  return c.c1 * Mat3::Identity() + (c.c2 - c.c4 * c.inv_tau()) * k.D + c.c3 * k.D * k.D;
+Mat3 StructuredZR::production(double, const Kinematics& k, const Coefficients& c) const {
+  return zr_production(k, c);
 }
 
 Mat3 StructuredZR::c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const {
   // The split sigma = sp + c4 D keeps sigma continuous in time only with -(dc4/dt) D in the
   // sp equation (as in the ZR law); it belongs to the viscous part, not to the network.
-  double c4dot = 0;
-  if (k.gamma_eq > 0 && Ldot.squaredNorm() > 0) {
-    const Mat3 Ddot = 0.5 * (Ldot + Ldot.transpose());
-    c4dot += law_->d_dgamma(phi, k.gamma_eq).c4 * 2.0 * (k.D.array() * Ddot.array()).sum() / k.gamma_eq;
-  }
-  if (law_->depends_on_phi()) c4dot += law_->d_dphi(phi, k.gamma_eq).c4 * (-phi * k.D.trace());
-  return -c4dot * k.D;
+  return constitutive::c4_rate_term(*law_, phi, k, Ldot);
 }
 
 double StructuredZR::viscous_factor(const State& y, const Mat3& L) const {

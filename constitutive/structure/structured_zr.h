@@ -1,4 +1,4 @@
-// `structured_zr`: the Zhang-Rauenzahn law (MODEL.md section 2) with the contact network as
+// `structured_zr`: the Zhang-Rauenzahn law (docs/model.md, Zhang-Rauenzahn law) with the contact network as
 // internal state (issue #7; derivation and limits in docs/structure.md).
 //
 // State: y[0..5] structural stress sigma_p, y[6] phi, y[7] network density zeta = Z / Z_ss

@@ -1,7 +1,7 @@
 // The pair loop shared by every contact law, templated on the law's normal and tangential
 // parts and on what is measured, so each combination compiles to a tight loop.
 //
-// Conventions (MODEL.md section 3): d = r_ij = x_i - x_j (Lees-Edwards minimum image),
+// Conventions (docs/dem.md, Physics and conventions): d = r_ij = x_i - x_j (Lees-Edwards minimum image),
 // n = d/|d|, overlap delta = a_i + a_j - |d|, f_ij = force on i by j. Relative velocity of
 // the contact points: v_i - v_j - (a_i w_i + a_j w_j) x n (j's image velocity included).
 #pragma once

@@ -1,5 +1,5 @@
 // Contact groups: connected components of the contact graph (isolated grains count as groups
-// of one). MODEL.md: mean size N / groups, max size / N.
+// of one). docs/dem.md: mean size N / groups, max size / N.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Binary collisions through the engine's contact code against closed forms and the seed
-// figures (MODEL.md section 3; seed 000 for the serial law, seed 003 for the parallel law).
+// figures (docs/dem.md, Physics and conventions; seed 000 for the serial law, seed 003 for the parallel law).
 #include <gtest/gtest.h>
 
 #include <cmath>
