@@ -2,6 +2,7 @@
 // naming the time and keeps what it wrote.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -104,6 +105,39 @@ TEST(FlowErrors, NonFiniteValuesStopTheRunAndKeepTheFiles) {
   const std::string wall = scene.settings.output.directory + "/wall.csv";
   EXPECT_EQ(count_lines(wall), 1 + 6);  // header, t = 0 ... 0.5
   std::filesystem::remove_all(scene.settings.output.directory);
+}
+
+// With a Tolerance, wall.csv carries the step and the error estimate (finite, positive after
+// t = 0); a tolerance outside [1e-12, 0.1] is an InputError naming the key.
+TEST(FlowCommand, ToleranceAddsStepAndErrorEstimateColumns) {
+  Overrides o = jeffreys_material(1.0, 0.0, 1.0);
+  o["Boundary/End time"] = "0.5";
+  o["Output/Interval"] = "0.1";
+  o["Output/VTU"] = "false";
+  o["Discretization/Tolerance"] = "1e-3";
+  auto scene = make_scene(o);
+  scene.settings.output.directory = temp_dir("tolerance");
+  const auto r = run_couette(scene.settings, *scene.model);
+  const std::string wall = scene.settings.output.directory + "/wall.csv";
+  EXPECT_EQ(first_line(wall), "t,wall_speed,sxy_bottom,sxy_top,momentum,kinetic_energy,time_step,wall_stress_error_estimate");
+  EXPECT_EQ(count_lines(wall), 1 + 6);
+  for (const auto& w : r.wall)
+    if (w.t > 0) {
+      EXPECT_TRUE(std::isfinite(w.error_estimate) && w.error_estimate > 0) << w.t;
+      EXPECT_GT(w.time_step, 0) << w.t;
+    }
+  std::filesystem::remove_all(scene.settings.output.directory);
+  for (const char* bad : {"1e-13", "-1", "0.5"}) {
+    o["Discretization/Tolerance"] = bad;
+    const auto sections = scene_sections(o);
+    try {
+      parse_couette_settings_from(sections.at("Geometry"), sections.at("Boundary"), sections.at("Material"),
+                                  sections.at("Discretization"), sections.at("Integration"), sections.at("Output"));
+      ADD_FAILURE() << "no error for Tolerance = " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("Discretization/Tolerance"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
