@@ -42,6 +42,9 @@ mkdir -p "$OUT"
 # waits for its ranks) goes to OUT/LABEL.time, the load average before it to OUT/LABEL.load
 timed() {
   local label=$1; shift
+  # a fresh folder: over an existing one the ranks of a LAMMPS run race to replace its
+  # output list (.grainflow_outputs) and one of them fails
+  rm -rf "${OUT:?}/$label"
   uptime > "$OUT/$label.load"
   /usr/bin/time -f "%e %U %S" -o "$OUT/$label.time" nice "$@" > "$OUT/$label.log" 2>&1
 }
@@ -51,8 +54,11 @@ if [ "$PART" = all ] || [ "$PART" = 1 ]; then
           -s "Run/Average end=$END" -s "Run/Statistics=stress, pressure, fabric"
           -s "Run/Checkpoint interval=0" -s Run/Engine=lammps --no-progress)
   for seed in $(seq 1 "$SEEDS"); do
-    timed np1_$seed "$GF" dem "$SCENE" "${COMMON[@]}" -s "Run/Seed=$seed" -o "$OUT/np1_$seed"
-    timed np2_$seed mpirun -n 2 "$GF" dem "$SCENE" "${COMMON[@]}" -s "Run/Seed=$seed" -o "$OUT/np2_$seed"
+    # a seed already finished in OUT is kept (SEEDS=6 after SEEDS=3 adds seeds 4-6)
+    [ -f "$OUT/np1_$seed/summary.json" ] ||
+      timed np1_$seed "$GF" dem "$SCENE" "${COMMON[@]}" -s "Run/Seed=$seed" -o "$OUT/np1_$seed"
+    [ -f "$OUT/np2_$seed/summary.json" ] ||
+      timed np2_$seed mpirun -n 2 "$GF" dem "$SCENE" "${COMMON[@]}" -s "Run/Seed=$seed" -o "$OUT/np2_$seed"
     if cmp -s "$OUT/np1_$seed/stress.csv" "$OUT/np2_$seed/stress.csv"; then
       echo "seed $seed: stress.csv of -n 1 and -n 2 bitwise equal"
     else
@@ -67,9 +73,7 @@ out, n = sys.argv[1], int(sys.argv[2])
 def numbers(d):
     j = json.load(open(f"{out}/{d}/summary.json"))
     m, e = j["steady"]["mean"], j["steady"]["stderr"]
-    p = -(m["txx"] + m["tyy"] + m["tzz"]) / 3
-    ep = math.sqrt(e["txx"] ** 2 + e["tyy"] ** 2 + e["tzz"] ** 2) / 3  # upper bound: diagonal terms taken independent
-    return {"sigma_xy": (m["txy"], e["txy"]), "p": (p, ep), "Z": (m["Z"], e["Z"]),
+    return {"sigma_xy": (m["txy"], e["txy"]), "p": (m["p"], e["p"]), "Z": (m["Z"], e["Z"]),
             "mu_eff": (j["dimensionless"]["mu_effective"], float("nan"))}
 runs = {k: [numbers(f"{k}_{s}") for s in range(1, n + 1)] for k in ("np1", "np2")}
 def mean_se(x):
@@ -112,12 +116,15 @@ for d in sorted(glob.glob(out + "/big_*_[0-9]*")):
     if not os.path.isdir(d):
         continue
     name = os.path.basename(d)
-    perf = json.load(open(d + "/summary.json"))["performance"]
-    ps = perf["steps"] * perf["particles"]
+    # the last line of the log: "N steps of P particles, dt = ..., W us per particle-step"
+    # (summary.json of the embedded engine has no performance entry); ranks print one each
+    line = [l for l in open(d + ".log") if "us per particle-step" in l][-1]
+    steps, particles = int(line.split(" steps of ")[0].split()[-1]), int(line.split(" steps of ")[1].split()[0])
+    wall = float(line.split(" us per particle-step")[0].split()[-1])
     e, u, s = map(float, open(d + ".time").read().split()[-3:])
     load = open(d + ".load").read().split("load average:")[1].split(",")[0].strip()
-    wall, cpu = perf["us_per_particle_step"], 1e6 * (u + s) / ps
-    print(f"{name:22s} {perf['steps']:6d} {wall:24.3f} {cpu:8.3f}  {load}")
+    cpu = 1e6 * (u + s) / (steps * particles)
+    print(f"{name:22s} {steps:6d} {wall:24.3f} {cpu:8.3f}  {load}")
     rows.setdefault(name.rsplit("_", 1)[0], []).append((wall, cpu))
 print("medians over the repeats (wall, CPU us per particle-step; CPU includes the set-up):")
 for k, v in rows.items():
