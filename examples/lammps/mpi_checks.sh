@@ -13,14 +13,17 @@
 #           wall (summary.json) and CPU (user + sys of the process tree / particle-steps), and
 #           the load average before it; medians over the repeats.
 #
-# Runs are niced and one at a time (the 2 cores are shared). Cost at load ~5: part 1 about
-# 30 s serial and 2-3 min on 2 ranks per seed (END=60); part 2 a few minutes.
+# Runs are niced and one at a time (the 2 cores are shared). Cost at load 3-6: part 1 35-50 s
+# serial and 100-130 s on 2 ranks per seed (END=60); part 2 about 30 s per repeat. Seeds
+# already finished in OUT are kept: SEEDS=6 after SEEDS=3 runs seeds 4-6 only. The 300 steps
+# of part 2 start from the lattice and end before the first contacts (Z = 0): they measure the
+# cost per particle without contact forces (docs/lammps.md).
 #
 # usage: examples/lammps/mpi_checks.sh [-h|--help] [OUT=out/lammps_mpi] [BUILD=build] [PART=all|1|2]
 #   env: SEEDS=3 END=60 START=20 BIG_STEPS=300 REPEATS=1
 set -euo pipefail
 if [ "${1:-}" = -h ] || [ "${1:-}" = --help ]; then
-  sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 HERE="$(cd "$(dirname "$0")" && pwd)"
