@@ -2,8 +2,10 @@
 // runs a sheared periodic box; `grainflow dem collide [-s ...]` runs a binary collision
 // through the same contact code and prints JSON.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/command.h"
@@ -18,6 +20,27 @@ namespace grainflow::app {
 int run_dem_import(const std::vector<std::string>& args);  // cmd_dem_import.cc
 
 namespace {
+
+// Under `mpirun -n K` every rank runs this command. The LAMMPS engine writes the run folder on
+// rank 0 only (dem/lammps/engine.cc), so only rank 0 replaces an earlier run's files and prints
+// the summary line; two ranks replacing the same output list would race. The embedded engine
+// parallelises with threads (Run/Threads), not ranks: K copies would write the same files.
+int launcher_rank(int* size = nullptr) {
+  int rank = 0, n = 1;
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* e = std::getenv(v)) {
+      rank = std::atoi(e);
+      break;
+    }
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* e = std::getenv(v)) {
+      n = std::atoi(e);
+      break;
+    }
+  if (size) *size = n;
+  return rank;
+}
+
 
 std::vector<SectionSpec> collide_sections() {
   auto s = dem::declare_scene_sections();
@@ -106,13 +129,21 @@ int run_dem(const std::vector<std::string>& args) {
   }
   const std::string dir = cl.output_dir.empty() ? "out/dem" : cl.output_dir;
   if (!guard_run(estimate_dem(config), scene, cl)) return 0;  // docs/reliability.md, Budgets
+  int ranks = 1;
+  const bool root = launcher_rank(&ranks) == 0;
+  if (ranks > 1 && config.run.engine != "lammps")
+    throw InputError("Run/Engine = " + config.run.engine + " under mpirun with " + std::to_string(ranks) +
+                     " ranks: the embedded engine uses threads (Run/Threads), not MPI ranks; run it without mpirun "
+                     "or set Run/Engine = lammps");
   dem::RunOptions opt;
   opt.resume = cl.flags.count("resume") > 0;
-  opt.progress = cl.flags.count("no-progress") == 0;
-  OutputSet outputs(dir, opt.resume ? std::vector<std::string>{"*"} : std::vector<std::string>{});
+  opt.progress = root && cl.flags.count("no-progress") == 0;
+  std::optional<OutputSet> outputs;
+  if (root) outputs.emplace(dir, opt.resume ? std::vector<std::string>{"*"} : std::vector<std::string>{});
   if (!config.run.seeds.empty()) {  // Run/Seeds: an ensemble, runs x threads filling the cores
     const auto ens = dem::run_ensemble(config, config.run.seeds, dir, opt);
-    outputs.finish();
+    if (!root) return 0;
+    outputs->finish();
     std::cout << "grainflow dem: " << ens.dirs.size() << " seeds, " << ens.plan.concurrent << " at a time with "
               << ens.plan.threads << " thread(s) each, " << ens.wall_seconds << " s, "
               << double(ens.particle_steps) / ens.wall_seconds << " particle-steps/s; wrote " << dir
@@ -120,7 +151,8 @@ int run_dem(const std::vector<std::string>& args) {
     return 0;
   }
   const auto res = dem::run(config, dir, opt);
-  outputs.finish();
+  if (!root) return 0;
+  outputs->finish();
   std::cout << "grainflow dem: " << res.steps << " steps of " << res.particles << " particles, dt = " << res.time_step
             << ", " << res.us_per_particle_step << " us per particle-step; wrote " << dir
             << "/{stress.csv,ages.csv,summary.json}\n";
