@@ -45,8 +45,7 @@ mkdir -p "$OUT"
 # waits for its ranks) goes to OUT/LABEL.time, the load average before it to OUT/LABEL.load
 timed() {
   local label=$1; shift
-  # a fresh folder: over an existing one the ranks of a LAMMPS run race to replace its
-  # output list (.grainflow_outputs) and one of them fails
+  # a fresh folder for every repeat (each timing starts from the same empty state)
   rm -rf "${OUT:?}/$label"
   uptime > "$OUT/$label.load"
   /usr/bin/time -f "%e %U %S" -o "$OUT/$label.time" nice "$@" > "$OUT/$label.log" 2>&1
