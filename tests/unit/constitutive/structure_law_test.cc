@@ -302,9 +302,11 @@ ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, doub
     const double strain = g * (s.t - t_switch);
     const double pr = pressure(s.sigma);
     if (pr < r.p_min) r.p_min = pr, r.strain_p_min = strain;
-    // The ZR law has no network (its state ends at phi): zeta stays 1.
-    if (s.y.size() > StructuredZR::kZeta) r.zeta_min = std::min(r.zeta_min, s.y[StructuredZR::kZeta]);
-    if (std::isnan(r.strain_fabric_flip) && fabric_angle_deg(s.y) > 0) r.strain_fabric_flip = strain;
+    // The ZR law has neither network nor fabric (its state ends at phi): zeta stays 1 and the
+    // fabric flip is undefined (NaN); reading those entries of its state would read past it.
+    const bool structured_state = s.y.size() >= StructuredZR::kFabric + 6 && s.y.size() > StructuredZR::kZeta;
+    if (structured_state) r.zeta_min = std::min(r.zeta_min, s.y[StructuredZR::kZeta]);
+    if (structured_state && std::isnan(r.strain_fabric_flip) && fabric_angle_deg(s.y) > 0) r.strain_fabric_flip = strain;
     if (std::isnan(r.strain_sxy_zero) && s.sigma(0, 1) < 0) r.strain_sxy_zero = strain;
     if (std::isnan(r.strain_p90) && strain > r.strain_p_min && pr > r.p_min + 0.9 * (r.p_ss - r.p_min))
       r.strain_p90 = strain;
