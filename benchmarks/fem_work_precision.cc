@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,12 @@ struct Run {
   long steps = 0, rejected = 0, newton_iterations = 0, stress_updates = 0;
 };
 
+double thread_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -70,8 +77,11 @@ Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false) {
   std::vector<double> seconds;
   fem::CouetteResult r;
   for (int k = 0; k < repeats; ++k) {
+    // CPU time of this thread (the solver is serial): on a shared machine the wall time of a
+    // run counts the other processes too, its CPU time is what one core spends on it.
+    const double cpu0 = thread_cpu_seconds();
     r = fem::run_couette(settings, *model);
-    seconds.push_back(r.stats.run_seconds);
+    seconds.push_back(thread_cpu_seconds() - cpu0);
   }
   Run out;
   out.seconds = median(seconds);

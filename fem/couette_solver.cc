@@ -464,11 +464,14 @@ void CouetteSolver::accept(double t1, double h) {
       m << "non-finite velocity at t = " << t1 << ", dof " << i;
       throw NumericalError(m.str());
     }
-  for (std::size_t p = 0; p < qp_.size(); ++p) {
-    std::ostringstream where;
-    where << "at t = " << t1 << ", x = " << qp_.x[p];
-    constitutive::check_finite(qp_.y[p], where.str());
-  }
+  // The message is built only for a point that fails (formatting it for every point cost
+  // a tenth of a run).
+  for (std::size_t p = 0; p < qp_.size(); ++p)
+    if (!qp_.y[p].allFinite()) {
+      std::ostringstream where;
+      where << "at t = " << t1 << ", x = " << qp_.x[p];
+      constitutive::check_finite(qp_.y[p], where.str());
+    }
 }
 
 double CouetteSolver::solve_step(double t, double h) {

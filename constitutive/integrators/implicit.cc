@@ -37,20 +37,13 @@ class ImplicitIntegrator final : public Integrator {
         Ldot = path.Ldot(tt);
       }
     };
-    Sensitivity S;
-    if (tangent) S.start(model, path, t0, t1, *tangent);
-    sdirk2::StageData s1, s2;
+    if (tangent) sensitivity_.start(model, path, t0, t1, *tangent);
     for (int s = 0; s < steps; ++s) {
       const double t = t0 + s * k, hs = s + 1 == steps ? t1 - t : k;
-      if (!tangent) {
-        y = sdirk2::step(model, y, t, hs, at, stats_);
-        continue;
-      }
-      const State y_new = sdirk2::step(model, y, t, hs, at, stats_, &s1, &s2);
-      S.propagate(model, t, hs, s1, s2);
-      y = y_new;
+      sdirk2::step(model, y, t, hs, at, stats_, scratch_, tangent != nullptr);
+      if (tangent) sensitivity_.propagate(model, t, hs, scratch_.s1, scratch_.s2);
     }
-    if (tangent) S.finish(model, y, *tangent);
+    if (tangent) sensitivity_.finish(model, y, *tangent);
   }
 
  private:
@@ -70,9 +63,11 @@ class ImplicitIntegrator final : public Integrator {
       L1 = path.L_before(b);
       t0 = a;
       H = b - a;
+      cols.clear();
       for (int c = 0; c < 9; ++c)
         if (tangent.wants(c)) cols.push_back(c);
-      S.assign(cols.size(), State::Zero(model.state_size()));
+      S.resize(cols.size());
+      for (auto& v : S) v.setZero(model.state_size());
     }
     Mat3 unit(int c) const {
       Mat3 E = Mat3::Zero();
@@ -80,26 +75,29 @@ class ImplicitIntegrator final : public Integrator {
       return E;
     }
     double eps() const { return 1e-6 * std::max(1.0, L1.cwiseAbs().maxCoeff()); }
-    // d f / d p_c at stage value Y and time t, by central differences of the linear path.
-    State df(const Model& model, const State& Y, double t, int c) const {
+    // d f / d p_c at stage value Y and time t into out, by central differences of the linear path.
+    void df(const Model& model, const State& Y, double t, int c, State& out) {
       const double e = eps(), s = (t - t0) / H;
       const Mat3 E = unit(c) * e;
-      State fp, fm;
       const Mat3 dL = L1 - L0;
       model.rate(Y, L0 + s * (dL + E), (dL + E) / H, fp);
       model.rate(Y, L0 + s * (dL - E), (dL - E) / H, fm);
-      return (fp - fm) / (2 * e);
+      out = (fp - fm) / (2 * e);
     }
     void propagate(const Model& model, double t, double h, const sdirk2::StageData& s1, const sdirk2::StageData& s2) {
       const double g = sdirk2::gamma, gh = g * h;
       for (std::size_t i = 0; i < cols.size(); ++i) {
-        const State df1 = df(model, s1.Y, t + gh, cols[i]);
-        const State df2 = df(model, s2.Y, t + h, cols[i]);
-        const State dY1 = s1.lu.solve(S[i] + gh * df1);
-        const State dk1 = s1.J * dY1 + df1;
-        S[i] = s2.lu.solve(S[i] + (1.0 - g) * h * dk1 + gh * df2);
+        df(model, s1.Y, t + gh, cols[i], df1);
+        df(model, s2.Y, t + h, cols[i], df2);
+        rhs = S[i] + gh * df1;
+        dY1 = s1.lu.solve(rhs);
+        dk1 = s1.J * dY1 + df1;
+        rhs = S[i] + (1.0 - g) * h * dk1 + gh * df2;
+        S[i] = s2.lu.solve(rhs);
       }
     }
+    // Scratch reused from step to step (no allocation per stress update).
+    State fp, fm, df1, df2, dY1, dk1, rhs;
     // d sigma = d stress/dy . S + d stress/dL (both by differences of stress()).
     void finish(const Model& model, const State& y, Tangent& tangent) const {
       const Vec6 sigma = to_voigt(model.stress(y, L1));
@@ -118,6 +116,8 @@ class ImplicitIntegrator final : public Integrator {
     }
   };
   double dt_;
+  sdirk2::StepScratch scratch_;
+  Sensitivity sensitivity_;
 };
 
 }  // namespace

@@ -19,6 +19,17 @@ struct StageData {
   State Y;                // stage value
   Eigen::MatrixXd J;      // d f / d y at the stage
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of I - gamma h J
+  // Scratch of the stage solve, kept with the stage so that a caller reusing its StageData
+  // (one per integrator) allocates nothing per step: at a Couette quadrature point the heap
+  // traffic of fresh temporaries was a fifth of the stress update.
+  Eigen::MatrixXd M;      // I - gamma h J
+  Eigen::VectorXd b, f, r, dY;
+};
+
+/// The step's other scratch (stage 1 slope, stage 2 base), reused like StageData's.
+struct StepScratch {
+  StageData s1, s2;
+  State k1, base2;
 };
 
 /// Solves Y = base + gamma h f(Y, L, Ldot) by Newton (direct solve when the rate is affine).
@@ -28,9 +39,9 @@ void solve_stage(const Model& model, const State& base, double gh, const Mat3& L
                  const State& guess, StageData& out, IntegratorStats& stats, const char* where,
                  bool jacobian_at_solution = false);
 
-/// One step from t to t + h; returns the new state, fills the two stages if asked (their
-/// Jacobians then taken at the converged stage values).
-State step(const Model& model, const State& y, double t, double h, const PathAt& path, IntegratorStats& stats,
-           StageData* s1 = nullptr, StageData* s2 = nullptr);
+/// One step from t to t + h: y becomes the new state; with_jacobians, the two stages of
+/// `scratch` carry their Jacobians at the converged stage values (for tangents).
+void step(const Model& model, State& y, double t, double h, const PathAt& path, IntegratorStats& stats,
+          StepScratch& scratch, bool with_jacobians = false);
 
 }  // namespace grainflow::constitutive::sdirk2
