@@ -174,6 +174,9 @@ int run_demo(const std::vector<std::string>& args) {
   in.stress_part = scene.section("Fit").text("Stress");
   in.scene_file = scene_file.empty() ? "(embedded default)" : scene_file;
   in.structured = structured;
+  in.metric_strain = scene.section("Structure").real("Metric strain");
+  const ParameterValues fit = scene.section("Fit");
+  in.steady = {fit.real("Steady start strain"), int(fit.integer("Blocks")), fit.real("Drift tolerance")};
   in.run_seconds = wall_seconds() - t0;
   const DemoReport report = write_demo_report(in);
   std::cout << report.terminal_table;

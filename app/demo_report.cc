@@ -9,6 +9,10 @@
 #include <sstream>
 #include <vector>
 
+#include "app/calibrate/structure_study.h"
+#include "app/demo_scene.h"
+#include "calibration/mu_i_fit.h"
+#include "calibration/validation.h"
 #include "common/csv_table.h"
 #include "common/io.h"
 #include "common/parameters.h"
@@ -159,6 +163,93 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
   return md.str();
 }
 
+// mu(I) beside the two laws (docs/model.md, "mu(I) law"): calibrated on the demo's steady runs
+// (calibration/mu_i_fit.h), run on the held-out reversals with both definitions of the report:
+// calibration/validation.h (the rows of "Model against DEM") and the structure study's metrics
+// (the table of the two laws, same window and noise floor). It adds a section and changes no
+// other number of the report.
+std::string mu_i_section_md(const std::string& dir, const DemoInputs& in, std::ostringstream& term) {
+  using namespace calibration;
+  std::ostringstream md;
+  md << "## mu(I) beside them: a law without memory\n\n";
+  std::vector<DemRun> runs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir + "/calibration/runs", ec))
+    if (fs::exists(e.path() / "summary.json")) runs.push_back(read_dem_run(e.path().string(), false));
+  std::sort(runs.begin(), runs.end(), [](const DemRun& a, const DemRun& b) { return a.dir < b.dir; });
+  const StressPart part = stress_part(in.stress_part);
+  std::vector<MuIPoint> points;
+  for (const auto& r : runs)
+    if (r.protocol.kind == "steady") points.push_back(mu_i_point(r, part, in.steady));
+  if (points.empty()) return md.str() + "(no steady run under calibration/runs: no mu(I) calibration)\n\n";
+  const MuIFit fit = fit_mu_i(points, constitutive::MuIParameters());
+  const constitutive::MuIParameters mp = fit.parameters();
+  const constitutive::MuI law(mp);
+  make_directories(dir + "/mu_i");
+  write_file_atomic(dir + "/mu_i/parameters.json", mu_i_json(fit).dump(2) + "\n");
+  write_file_atomic(dir + "/mu_i/material.prm",
+                    "# the calibrated mu_i law (mu_i/parameters.json): a Material section for grainflow point and flow\n" +
+                        prm_block("Material", {{"Model", "mu_i"}, {"Volume fraction", num(in.phi, 12)}},
+                                  prm_block("mu_i", {{"mu_s", num(mp.mu_s, 12)},
+                                                     {"mu_2", num(mp.mu_2, 12)},
+                                                     {"I0", num(mp.I_0, 12)},
+                                                     {"phi_max", num(mp.phi_max, 12)},
+                                                     {"phi_slope", num(mp.phi_slope, 12)},
+                                                     {"grain_diameter", num(mp.grain_diameter, 12)},
+                                                     {"grain_density", num(mp.grain_density, 12)}})));
+  md << "`mu_i` (I = gamma_dot d sqrt(rho_s/p), mu(I) = mu_s + (mu_2 - mu_s)/(1 + I0/I), phi(I) = phi_max - b I) "
+        "calibrated on the steady run(s) of the demo (`calibration/mu_i_fit.h`; `mu_i/parameters.json`, "
+        "`mu_i/material.prm`). Held keys (kind assumed) are those these points cannot determine (notes below). At "
+        "fixed phi the law has one I for every rate (phi(I) inverted), so its p grows as gamma_dot^2.\n\n"
+        "| key | value | kind |\n|---|---|---|\n";
+  const std::vector<std::pair<std::string, const Estimate*>> keys = {
+      {"mu_s", &fit.friction.mu_s}, {"mu_2", &fit.friction.mu_2}, {"I0", &fit.friction.I_0},
+      {"phi_max", &fit.dilatancy.phi_max}, {"phi_slope (b)", &fit.dilatancy.b}};
+  for (const auto& [k, e] : keys) md << "| " << k << " | " << pm(*e) << " | " << e->kind << " |\n";
+  for (const auto& q : points)
+    md << "\nSteady point " << fs::path(q.source).filename().string() << ": I = " << num(q.I) << " +- "
+       << num(q.sigma_I, 2) << ", mu_e = " << num(q.mu) << " +- " << num(q.sigma_mu, 2) << ", p = " << num(q.pressure)
+       << " +- " << num(q.sigma_pressure, 2) << ".\n";
+  md << "\nOn the held-out reversal mu(I) flips sigma_xy at the switch with |sigma_xy| and p unchanged.\n\n";
+  md << "| definition | NRMS sxy | NRMS p | noise floor sxy | noise floor p | jump model |\n|---|---|---|---|---|---|\n";
+  term << "\nmu_i on the held-out reversal (mu_s " << num(mp.mu_s) << ", I " << num(mp.inertial_number(in.phi))
+       << ")\n";
+  for (const auto& r : runs) {
+    if (r.protocol.kind != "reversal") continue;
+    const Validation v = validate(r, law, part, "mu_i", true);
+    md << "| as \"Model against DEM\" (" << r.label() << ") | " << num(v.nrms_sxy, 3) << " | "
+       << num(v.nrms_pressure, 3) << " | " << num(v.floor_sxy, 3) << " | " << num(v.floor_pressure, 3) << " | "
+       << num(v.model.jump_fraction, 3) << " |\n";
+    term << "  as Model against DEM:    NRMS(sxy) " << num(v.nrms_sxy, 3) << "  NRMS(p) " << num(v.nrms_pressure, 3)
+         << "\n";
+  }
+  if (in.structured) {
+    std::vector<StructureRun> sruns;
+    for (const auto& r : runs) sruns.push_back(structure_run_of(r, part));
+    StructureIntegration integ;
+    integ.method = "exact";  // nothing to integrate but phi
+    for (const auto& r : average_replicas(sruns)) {
+      if (!held_out_protocol(r)) continue;
+      ReversalComparison c;
+      c.switch_time = r.protocol.switch_time;
+      c.shear_rate = r.protocol.shear_rate;
+      c.t = r.t;
+      c.metric_strain = in.metric_strain;
+      c.series.push_back(dem_series(r));
+      // mu(I) has no network: no Z to compare (NAN).
+      c.series.push_back(model_series("mu_i", law, r, NetworkScale{NAN, 0}, integ));
+      compute_metrics(c, r.switch_index);
+      const ReversalMetrics& m = c.series[1].metrics;
+      md << "| as the two-law table (" << r.label << ", strain 0.." << num(in.metric_strain) << ") | "
+         << num(m.nrms_sxy, 3) << " | " << num(m.nrms_p, 3) << " | " << num(c.floor_sxy, 3) << " | "
+         << num(c.floor_p, 3) << " | |\n";
+      term << "  as the two-law table:    NRMS(sxy) " << num(m.nrms_sxy, 3) << "  NRMS(p) " << num(m.nrms_p, 3) << "\n";
+    }
+  }
+  for (const auto& n : fit.notes) md << "\nNote: " << n << "\n";
+  return md.str() + "\n";
+}
+
 }  // namespace
 
 DemoReport write_demo_report(const DemoInputs& in) {
@@ -226,6 +317,11 @@ DemoReport write_demo_report(const DemoInputs& in) {
          << (num(cell(r, "dem_residual_fraction"), 3) + "/" + num(cell(r, "model_residual_fraction"), 3)) << "\n";
   }
   if (in.structured) md << structure_section_md(dir, in, term);
+  try {
+    md << mu_i_section_md(dir, in, term);
+  } catch (const std::exception& e) {  // the rest of the report stands without it
+    md << "## mu(I) beside them\n\nNot calibrated: " << e.what() << "\n\n";
+  }
   md << "\nThe calibration's own report, with every number and its uncertainty: "
         "[calibration/report.md](calibration/report.md).\n\n";
   md << "## Plots\n\n";
@@ -280,6 +376,7 @@ DemoReport write_demo_report(const DemoInputs& in) {
         "- `point_reversal/`, `point_cessation/`: the material point (point.csv, summary.json)\n"
         "- `calibration/structure.md`, `structure.prm`, `structure_comparison.csv`: the structured_zr fit and the "
         "two-law comparison (when Structure/Fit is on)\n"
+        "- `mu_i/`: parameters.json and material.prm of the mu(I) law calibrated on the steady runs\n"
         "- `flow_*/`: Couette flows (wall.csv, profiles.csv, VTU/PVD for ParaView)\n- `scenes/`: every step's scene "
         "file; rerun one with e.g. `grainflow flow scenes/flow_planar_reversal.prm -o flow_planar_reversal`\n";
   write_file_atomic(dir + "/report.md", md.str());

@@ -4,12 +4,16 @@
 
 #include <string>
 
+#include "calibration/steady_window.h"
+
 namespace grainflow::app {
 
 struct DemoInputs {
   std::string dir, title, reductions, stress_part, scene_file;
   double shear_rate = 0, switch_time = 0, end_time = 0, phi = 0, run_seconds = 0;
   bool structured = false;  // the structured_zr study ran (calibration/structure.md)
+  double metric_strain = 3;  // Structure/Metric strain: the window of the two-law table
+  calibration::SteadySettings steady;  // Fit/Steady start strain, Blocks, Drift tolerance
 };
 
 struct DemoReport {

@@ -152,19 +152,38 @@ MuIFriction fit_mu_i_friction(const std::vector<MuIPoint>& points, const MuIPara
   f.free = int(std::min<std::size_t>(3, distinct(Is)));
   // Parameters (mu_s, mu_2 - mu_s, ln I_0): the box keeps mu_2 >= mu_s and I_0 > 0.
   const double mu_min = std::min_element(points.begin(), points.end(), [](auto& a, auto& b) { return a.mu < b.mu; })->mu;
-  const int n = f.free;
-  const HeldFit h = fit_leading(
-      Eigen::Vector3d(mu_min, assumed.mu_2 - assumed.mu_s, std::log(assumed.I_0)), n,
-      [&](const Eigen::VectorXd& x) {
-        MuIParameters m;
-        m.mu_s = x[0];
-        m.mu_2 = x[0] + x[1];
-        m.I_0 = std::exp(x[2]);
-        Eigen::VectorXd r(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) r[i] = (m.friction(points[i].I) - points[i].mu) / points[i].sigma_mu;
-        return r;
-      },
-      Eigen::Vector3d(0, 0, std::log(1e-8)), Eigen::Vector3d(10, 10, std::log(1e4)), Eigen::Vector3d(0.3, 0.3, 1.0));
+  const char* names[3] = {"mu_s", "mu_2 - mu_s", "I0"};
+  auto fit_with = [&](int n) {
+    return fit_leading(
+        Eigen::Vector3d(mu_min, assumed.mu_2 - assumed.mu_s, std::log(assumed.I_0)), n,
+        [&](const Eigen::VectorXd& x) {
+          MuIParameters m;
+          m.mu_s = x[0];
+          m.mu_2 = x[0] + x[1];
+          m.I_0 = std::exp(x[2]);
+          Eigen::VectorXd r(points.size());
+          for (std::size_t i = 0; i < points.size(); ++i)
+            r[i] = (m.friction(points[i].I) - points[i].mu) / points[i].sigma_mu;
+          return r;
+        },
+        Eigen::Vector3d(0, 0, std::log(1e-8)), Eigen::Vector3d(10, 10, std::log(1e4)), Eigen::Vector3d(0.3, 0.3, 1.0));
+  };
+  // A fit that stops at a bound has keys the points push out of the mu(I) shape (a saturated
+  // or flat curve over the sampled I): it is redone with the last free key held (I0, then
+  // mu_2 - mu_s) until no key sits at a bound.
+  int n = f.free;
+  HeldFit h = fit_with(n);
+  while (n > 1) {
+    int bound = -1;
+    for (int k = 0; k < n; ++k)
+      if (h.result.at_bound[k]) bound = k;
+    if (bound < 0) break;
+    notes.push_back(std::string("mu(I) fit: with ") + std::to_string(n) + " free keys " + names[bound] +
+                    " stops at its bound (the points do not follow the full mu(I) shape); fitted again with " +
+                    names[n - 1] + " held at its assumed value");
+    h = fit_with(--n);
+  }
+  f.free = n;
   const LeastSquaresResult& r = h.result;
   const Eigen::VectorXd& x = h.x;
   f.dof = h.dof;
@@ -185,15 +204,15 @@ MuIFriction fit_mu_i_friction(const std::vector<MuIPoint>& points, const MuIPara
   f.initial_slope = estimate(s, gs.dot(C * gs), n >= 2);
   for (int k = 0; k < n; ++k)
     if (r.at_bound[k])
-      notes.push_back(std::string("mu(I) fit: ") + (k == 0 ? "mu_s" : k == 1 ? "mu_2 - mu_s" : "I0") +
-                      " stopped at its bound (the points do not follow the mu(I) shape there)");
-  if (n < 3)
+      notes.push_back(std::string("mu(I) fit: ") + names[k] + " stopped at its bound");
+  if (n >= 2) note_undetermined("mu(I) fit: mu_2 - mu_s", estimate(x[1], C(1, 1), true), notes);
+  if (distinct(Is) < 3)
     notes.push_back("mu(I) fit: " + std::to_string(distinct(Is)) + " distinct I: " +
-                    (n == 1 ? "only mu(I) at that I is determined; mu_2 - mu_s and I0 are assumed"
-                            : "mu_s and the slope (mu_2 - mu_s)/I0 are determined; I0 is assumed"));
-  note_undetermined("mu_s", f.mu_s, notes);
-  note_undetermined("mu_2", f.mu_2, notes);
-  note_undetermined("I0", f.I_0, notes);
+                    (distinct(Is) == 1 ? "only mu(I) at that I is determined; mu_2 - mu_s and I0 are assumed"
+                                       : "mu_s and the slope (mu_2 - mu_s)/I0 are determined; I0 is assumed"));
+  note_undetermined("mu(I) fit: mu_s", f.mu_s, notes);
+  note_undetermined("mu(I) fit: mu_2", f.mu_2, notes);
+  note_undetermined("mu(I) fit: I0", f.I_0, notes);
   if (n == 3 && f.initial_slope.sigma < std::abs(s) && !(f.I_0.sigma < I0))
     notes.push_back("mu(I) fit: the points lie at I << I0: they determine mu_s and the initial slope (mu_2 - mu_s)/I0 = " +
                     str(s) + " +- " + str(f.initial_slope.sigma) + ", not mu_2 and I0 separately");
@@ -250,8 +269,8 @@ MuIDilatancy fit_mu_i_dilatancy(const std::vector<MuIPoint>& points, const MuIPa
     notes.push_back("phi(I) fit: chi2/dof = " + str(r.rss / d.dof) +
                     ": the points scatter beyond their standard errors (covariance scaled by chi2/dof)");
   }
-  note_undetermined("phi_max", d.phi_max, notes);
-  note_undetermined("b", d.b, notes);
+  note_undetermined("phi(I) fit: phi_max", d.phi_max, notes);
+  note_undetermined("phi(I) fit: b", d.b, notes);
   return d;
 }
 

@@ -48,6 +48,12 @@ Mat3 MuI::stress(const State& y, const Mat3& L) const {
   if (!(k.gamma_eq > 0)) return Mat3::Zero();
   const double I = p_.inertial_number(y[kPhi]);
   const double p = p_.pressure(k.gamma_eq, I);
+  if (!std::isfinite(p)) {
+    std::ostringstream m;
+    m << "mu_i: the pressure rho_s (gamma_eq d / I)^2 overflows at gamma_eq = " << k.gamma_eq << ", I = " << I
+      << " (check Material/mu_i/grain_diameter, grain_density, phi_slope)";
+    throw NumericalError(m.str());
+  }
   const Mat3 Dd = k.D - (k.D.trace() / 3.0) * Mat3::Identity();
   const double g_dev = std::sqrt(2.0 * Dd.squaredNorm());
   Mat3 sigma = -p * Mat3::Identity();

@@ -131,6 +131,32 @@ TEST(MuIFit, OnePhiDeterminesOnePointOfTheDilatancyLine) {
   EXPECT_EQ(f.friction.dof, 0);
 }
 
+// The three steady points of the demo's rate sweep (phi = 0.6, gamma_dot = 0.1, 0.2, 0.4;
+// docs/calibration.md): mu_e barely rises over I = 0.011..0.040, and the three-key fit runs
+// mu_s to its bound 0 with I0 -> 2e-4 (a curve saturated before the first point). The fit is
+// redone with I0 held; then no key sits at a bound, the points are matched (chi2 0.21) and the
+// rise mu_2 - mu_s = 0.054 +- 0.063 is reported as not determined.
+TEST(MuIFit, AFitAtABoundIsRedoneWithTheLastKeyHeld) {
+  const std::vector<MuIPoint> pts = {point(0.6, 0.010550, 0.00045, 0.359203, 0.005803),
+                                     point(0.6, 0.020697, 0.00062, 0.364164, 0.004474),
+                                     point(0.6, 0.039931, 0.00083, 0.365406, 0.002792)};
+  const MuIFit f = fit_mu_i(pts, MuIParameters());
+  EXPECT_EQ(f.friction.free, 2);
+  EXPECT_EQ(f.friction.I_0.kind, "assumed");
+  // Weighted linear least squares in (mu_s, mu_2 - mu_s) with I0 = 0.279 (done by hand):
+  // mu_s = 0.35890 +- 0.00665, mu_2 - mu_s = 0.0538 +- 0.0634; 1e-4 covers the iteration.
+  EXPECT_NEAR(f.friction.mu_s.value, 0.35890, 1e-4);
+  EXPECT_NEAR(f.friction.mu_s.sigma, 0.00665, 1e-4);
+  EXPECT_NEAR(f.friction.mu_2.value - f.friction.mu_s.value, 0.0538, 1e-3);
+  bool refit = false, undetermined = false;
+  for (const auto& n : f.notes) {
+    refit = refit || n.find("I0 held") != std::string::npos;
+    undetermined = undetermined || n.find("mu_2 - mu_s = ") != std::string::npos;
+  }
+  EXPECT_TRUE(refit);
+  EXPECT_TRUE(undetermined);
+}
+
 // One rate: mu_2 - mu_s and I0 are held at the assumed values, mu_s makes mu(I) pass through
 // the point exactly.
 TEST(MuIFit, OneRateHoldsTheShapeAndMatchesThePoint) {
