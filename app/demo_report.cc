@@ -163,6 +163,44 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
   return md.str();
 }
 
+// The steady points with the fitted mu(I) and the law's p at their rates, and the first
+// held-out reversal with mu(I) on it: one PNG.
+std::string mu_i_plot_md(const std::string& dir, const calibration::MuIFit& fit, const constitutive::MuI& law,
+                         const calibration::Validation* reversal) {
+  make_directories(dir + "/plots");
+  std::ostringstream pts, rev;
+  pts << std::setprecision(10);
+  for (const auto& q : fit.points)
+    pts << q.I << ' ' << q.sigma_I << ' ' << q.mu << ' ' << q.sigma_mu << ' ' << std::abs(q.gamma_dot) << ' '
+        << q.pressure << ' ' << q.sigma_pressure << ' '
+        << -law.steady_shear_stress(std::abs(q.gamma_dot), q.phi).trace() / 3 << '\n';
+  write_file_atomic(dir + "/plots/mu_i_points.dat", pts.str());
+  const constitutive::MuIParameters& p = law.parameters();
+  std::ostringstream gp;
+  gp << std::setprecision(12) << "set datafile separator whitespace\nset multiplot layout " << (reversal ? "2,2" : "1,2")
+     << " title 'mu(I) calibrated on the steady runs'\nset grid\nset key top left\n"
+     << "mu(x) = " << p.mu_s << " + (" << p.mu_2 - p.mu_s << ")/(1 + " << p.I_0 << "/x)\n"
+     << "set xlabel 'I'\nset ylabel 'mu_e = sigma_xy / p'\nset logscale x\n"
+     << "plot 'mu_i_points.dat' using 1:3:2:4 with xyerrorbars pt 7 title 'DEM steady', mu(x) lw 2 title 'mu(I)'\n"
+     << "set xlabel 'gamma_dot'\nset ylabel 'p'\nset logscale y\n"
+     << "plot 'mu_i_points.dat' using 5:6:7 with yerrorbars pt 7 title 'DEM steady', '' using 5:8 with linespoints lw 2 "
+        "title 'mu_i at phi (p ~ gamma_dot^2)'\n";
+  if (reversal) {
+    const auto& v = *reversal;
+    rev << std::setprecision(10);
+    for (std::size_t i = 0; i < v.t.size(); ++i)
+      rev << v.t[i] << ' ' << v.dem_stress[i][3] << ' ' << v.model_stress[i][3] << '\n';
+    write_file_atomic(dir + "/plots/mu_i_reversal.dat", rev.str());
+    gp << "unset logscale\nset xlabel 't'\nset ylabel 'sigma_xy'\nset key bottom left\n"
+          "plot 'mu_i_reversal.dat' using 1:2 with lines lc rgb 'gray' title 'DEM (held out)', '' using 1:3 with "
+          "lines lw 2 title 'mu_i'\n";
+  }
+  gp << "unset multiplot\n";
+  PlotSet plots(dir + "/plots", "plots/");
+  plots.plot("mu_i_flow_curve", gp.str());
+  return plots.markdown();
+}
+
 // mu(I) beside the two laws (docs/model.md, "mu(I) law"): calibrated on the demo's steady runs
 // (calibration/mu_i_fit.h), run on the held-out reversals with both definitions of the report:
 // calibration/validation.h (the rows of "Model against DEM") and the structure study's metrics
@@ -214,9 +252,10 @@ std::string mu_i_section_md(const std::string& dir, const DemoInputs& in, std::o
   md << "| definition | NRMS sxy | NRMS p | noise floor sxy | noise floor p | jump model |\n|---|---|---|---|---|---|\n";
   term << "\nmu_i on the held-out reversal (mu_s " << num(mp.mu_s) << ", I " << num(mp.inertial_number(in.phi))
        << ")\n";
+  std::vector<Validation> reversals;
   for (const auto& r : runs) {
     if (r.protocol.kind != "reversal") continue;
-    const Validation v = validate(r, law, part, "mu_i", true);
+    const Validation& v = reversals.emplace_back(validate(r, law, part, "mu_i", true));
     md << "| as \"Model against DEM\" (" << r.label() << ") | " << num(v.nrms_sxy, 3) << " | "
        << num(v.nrms_pressure, 3) << " | " << num(v.floor_sxy, 3) << " | " << num(v.floor_pressure, 3) << " | "
        << num(v.model.jump_fraction, 3) << " |\n";
@@ -247,6 +286,7 @@ std::string mu_i_section_md(const std::string& dir, const DemoInputs& in, std::o
     }
   }
   for (const auto& n : fit.notes) md << "\nNote: " << n << "\n";
+  md << "\n" << mu_i_plot_md(dir, fit, law, reversals.empty() ? nullptr : &reversals.front());
   return md.str() + "\n";
 }
 
