@@ -67,5 +67,25 @@ TEST(MuICouette, SteadyInitialStateIsTheFlowCurveStress) {
   }
 }
 
+// Cylindrical Couette from the steady flow curve (fem/common/steady_couette.h inverts
+// sigma = mu(I) rho_s d^2 gamma_dot^2 / I^2): the torque is the same on both walls,
+// s_inner R_i^2 = s_outer R_o^2 (R_o/R_i = 2: a ratio of 4), and stays so (steady).
+// 1e-6 relative: the tabulated steady profile is interpolated onto 16 cells (measured 3e-11 in
+// a grainflow flow run of this scene with Time step 0.05).
+TEST(MuICouette, CylindricalSteadyProfileCarriesOneTorque) {
+  auto o = mu_i_flow("steady", "auto");
+  o["Geometry/Type"] = "cylindrical";
+  o["Geometry/Inner radius"] = "1";
+  o["Geometry/Outer radius"] = "2";
+  o["Boundary/End time"] = "1";
+  auto scene = make_scene(o);
+  const CouetteResult r = run_couette(scene.settings, *scene.model);
+  ASSERT_FALSE(r.wall.empty());
+  for (const auto& w : {r.wall.front(), r.wall.back()}) {
+    EXPECT_NEAR(w.s_lower / w.s_upper, 4.0, 1e-6 * 4) << "t = " << w.t;
+    EXPECT_GT(std::abs(w.s_lower), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace grainflow::fem::testing
