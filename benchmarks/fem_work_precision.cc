@@ -34,13 +34,6 @@ using namespace grainflow;
 using Overrides = std::map<std::string, std::string>;
 using benchmarks::time_at;
 
-// Controlled path: Q3 on max(6, 2 Tolerance^(-1/6)) graded cells keeps the space error of the
-// planar reversal below the tolerance (measured: 12 cells 5e-6, 8 cells 2e-5); the cylindrical
-// start-up from rest needs more (16 and 24 cells differ by 3.3e-4): twice as many.
-int controlled_cells(double tol, bool cylindrical) {
-  return (cylindrical ? 2 : 1) * std::max(6, int(std::ceil(2 * std::pow(tol, -1.0 / 6))));
-}
-
 namespace {
 
 struct Run {
@@ -152,22 +145,44 @@ void newton_matrix_line(const std::string& type, const Overrides& o, int repeats
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line into a log (the full run takes minutes)
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
   const int repeats = quick ? 1 : 3;
-  const Overrides material = {{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"},
+  const Overrides common = {{"Material/Density", "1"}, {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"},
+                            {"Output/Interval", "0.125"}, {"Output/VTU", "false"}};
+  // Co-rotational Jeffreys (affine, constant coefficients, Wi = 1).
+  const Overrides jeffreys = {{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"},
                               {"Material/c2", "2"}, {"Material/c3", "0.1"}, {"Material/c4", "0.2"},
-                              {"Material/tau_p", "1"}, {"Material/tau_f", "inf"}, {"Material/Density", "1"},
-                              {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
-                              {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"},
-                              {"Output/Interval", "0.125"}, {"Output/VTU", "false"}};
-  for (const std::string type : {"planar", "cylindrical"}) {
-    Overrides base = material;
+                              {"Material/tau_p", "1"}, {"Material/tau_f", "inf"}};
+  // The dense law (tau_p = kappa / gamma_eq: a yield stress 0.5, steady s = 0.5 (1 + gamma_dot),
+  // examples/flow/cylindrical_band.prm): stiff, rate-dependent, a rigid zone in the wide gap.
+  const Overrides dense = {{"Material/Coefficient law", "dense"}, {"Material/c1", "0"},
+                           {"Material/c2", "2"}, {"Material/c3", "0"}, {"Material/c4", "2"},
+                           {"Material/kappa", "1"}, {"Material/tau_f", "inf"},
+                           {"Material/gamma_min", "1e-6"}};
+  struct Scene {
+    std::string name, type;
+    Overrides material, boundary;
+  };
+  // The Jeffreys cylindrical scene starts from rest: its flow curve is not monotone, so the
+  // semi-analytic steady profile misses the wall speed (docs/flow.md, Known limits).
+  const std::vector<Scene> scenes = {
+      {"planar reversal (Jeffreys, from steady)", "planar", jeffreys,
+       {{"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"}}},
+      {"cylindrical start-up + reversal (Jeffreys, from rest)", "cylindrical", jeffreys,
+       {{"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "rest"}}},
+      {"planar start-up + cessation (dense law, from rest)", "planar", dense,
+       {{"Boundary/Protocol", "cessation"}, {"Boundary/Initial state", "rest"}}},
+      {"cylindrical start-up + cessation (dense law, from rest, R_o = 3)", "cylindrical", dense,
+       {{"Boundary/Protocol", "cessation"}, {"Boundary/Initial state", "rest"}, {"Geometry/Outer radius", "3"}}},
+  };
+  for (const Scene& scene : scenes) {
+    const std::string type = scene.type;
+    Overrides base = common;
+    for (const auto* o : {&scene.material, &scene.boundary})
+      for (const auto& [k, v] : *o) base[k] = v;
     base["Geometry/Type"] = type;
-    // The cylindrical scene starts from rest: the semi-analytic steady profile misses the wall
-    // speed by 5.5e-4 here, a wall layer at t = 0 that mesh refinement does not converge
-    // (docs/flow.md, Known limits).
-    if (type == "cylindrical") base["Boundary/Initial state"] = "rest";
     auto graded = [&](int degree, int cells, double dt) {
       Overrides o = base;
       o["Discretization/Degree"] = std::to_string(degree);
@@ -177,40 +192,49 @@ int main(int argc, char** argv) {
       o["Discretization/Time step"] = num(dt);
       return o;
     };
-    auto controlled = [&](int degree, int cells, double tol) {
-      Overrides o = graded(degree, cells, 0.125);
+    // cells 0: chosen from the tolerance (fem::cells_for_tolerance)
+    auto controlled = [&](int cells, double tol) {
+      Overrides o = graded(3, cells, 0.125);
       o["Discretization/Tolerance"] = num(tol);
       return o;
     };
+    const bool jeffreys_scene = scene.material.at("Material/Coefficient law") == "constant";
     if (newton_only) {
-      newton_matrix_line(type, graded(2, 20, 0.005), 7);
+      if (jeffreys_scene) newton_matrix_line(type, graded(2, 20, 0.005), 7);
       continue;
     }
-    // Reference: controlled Q3, 32 graded cells (48 cylindrical), at Tolerance 1e-6 and 4e-6,
-    // extrapolated in the tolerance (the error is proportional to it): s_ref = s + (s - s_4) / 3;
-    // its space error from the run on 2/3 of the cells.
-    const double ref_tol = quick ? 1e-5 : 1e-6;
-    const int ref_cells = type == "cylindrical" ? 48 : 32;
-    const Run fine = run(controlled(3, ref_cells, ref_tol)), loose = run(controlled(3, ref_cells, 4 * ref_tol)),
-              coarse_mesh = run(controlled(3, 2 * ref_cells / 3, ref_tol));
+    // Reference: controlled, cells from the tolerance, at ref_tol and 4 ref_tol (each on the
+    // cells of its tolerance), extrapolated (space and time error both ~ the tolerance):
+    // s_ref = s + (s - s_4) / 3. Checks: how far the extrapolation moves it, and the run at
+    // 4 ref_tol on 1.5 x the reference's cells against the one on the cells of 4 ref_tol (the
+    // same time error: their difference is the space error at that tolerance's mesh, an upper
+    // bound of the reference's).
+    const double ref_tol = quick ? 1e-6 : 1e-7;
+    const int ref_cells = fem::cells_for_tolerance(ref_tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical
+                                                                                  : fem::CouetteGeometry::planar);
+    const Run fine = run(controlled(0, ref_tol)), loose = run(controlled(0, 4 * ref_tol)),
+              more_cells = run(controlled(3 * ref_cells / 2, 4 * ref_tol));
     Run ref = fine;
     for (std::size_t i = 0; i < ref.s.size(); ++i) {
       ref.s[i] = fine.s[i] + (fine.s[i] - loose.s[i]) / 3;
       ref.fixed[i] = fine.fixed[i] + (fine.fixed[i] - loose.fixed[i]) / 3;
     }
-    std::printf("\n== %s reversal: reference Q3, %d graded cells, Tolerance %g and %g extrapolated (%.2f s, %ld "
-                "steps); the extrapolation moves it by %.1e, the run's own estimate %.1e; %d cells differ by "
-                "%.1e\n",
-                type.c_str(), ref_cells, ref_tol, 4 * ref_tol, fine.seconds + loose.seconds, fine.steps,
-                error(fine, ref), fine.estimate / peak(ref), 2 * ref_cells / 3, error(coarse_mesh, fine));
+    std::printf("\n== %s: reference Q3, %d graded cells, Tolerance %g and %g extrapolated (%.1f s CPU, %ld steps); "
+                "the extrapolation moves it by %.1e; at %g, %d cells differ from %d by %.1e\n",
+                scene.name.c_str(), ref_cells, ref_tol, 4 * ref_tol, fine.seconds + loose.seconds, fine.steps,
+                error(fine, ref), 4 * ref_tol, 3 * ref_cells / 2,
+                fem::cells_for_tolerance(4 * ref_tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical
+                                                                           : fem::CouetteGeometry::planar),
+                error(more_cells, loose));
     std::vector<benchmarks::Point> ctl, red, plain;
     std::printf("%-10s %-30s %11s %9s %7s %9s %9s %9s\n", "path", "resolution", "rel. error", "seconds", "steps",
                 "rejected", "err/tol", "est/err");
     const std::vector<double> tols = quick ? std::vector<double>{1e-2, 1e-3, 1e-4}
                                            : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
     for (const double tol : tols) {
-      const int cells = controlled_cells(tol, type == "cylindrical");
-      const Run r = run(controlled(3, cells, tol), repeats);
+      const int cells = fem::cells_for_tolerance(
+          tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical : fem::CouetteGeometry::planar);
+      const Run r = run(controlled(0, tol), repeats);
       const double e = error(r, ref);
       ctl.push_back({e, r.seconds});
       char label[64];
@@ -258,7 +282,7 @@ int main(int argc, char** argv) {
                   "plain/controlled %.1f\n",
                   target, tc, tr, tp, tr / tc, tp / tc);
     }
-    newton_matrix_line(type, graded(2, 20, 0.005), quick ? 3 : 7);
+    if (jeffreys_scene) newton_matrix_line(type, graded(2, 20, 0.005), quick ? 3 : 7);
   }
   return 0;
 }

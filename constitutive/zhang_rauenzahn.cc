@@ -12,12 +12,20 @@ Coefficients ZhangRauenzahn::coefficients(const State& y, const Mat3& L) const {
   return law_->evaluate(y[kPhi], Kinematics(L).gamma_eq);
 }
 
+// The Voigt matrix of a -> spin_terms(a, W) - inv_tau a on symmetric a, written out: with
+// W_xy = p, W_xz = q, W_yz = r, spin_terms(a, W) = W a + (W a)^T has xx = 2 (p a_xy + q a_xz),
+// xy = p (a_yy - a_xx) + q a_yz + r a_xz, and so on. Every entry is one product of the
+// unit-vector construction (column j = to_voigt(spin_terms(E_j, W) - inv_tau E_j)), so the two
+// agree bit for bit (constitutive tests); written out it costs no 3 x 3 products.
 Eigen::Matrix<double, 6, 6> corotational_relaxation_operator(const Mat3& W, double inv_tau) {
+  const double p = W(0, 1), q = W(0, 2), r = W(1, 2), t = inv_tau;
   Eigen::Matrix<double, 6, 6> A;
-  for (int j = 0; j < 6; ++j) {
-    const Mat3 E = from_voigt(Vec6::Unit(j));
-    A.col(j) = to_voigt(spin_terms(E, W) - inv_tau * E);
-  }
+  A << -t, 0, 0, 2 * p, 2 * q, 0,   //
+      0, -t, 0, -2 * p, 0, 2 * r,   //
+      0, 0, -t, 0, -2 * q, -2 * r,  //
+      -p, p, 0, -t, r, q,           //
+      -q, 0, q, -r, -t, p,          //
+      0, -r, r, -q, -p, -t;
   return A;
 }
 

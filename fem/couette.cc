@@ -33,6 +33,10 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   // Tolerance^-1/2) and output times are not breakpoints, so where the steps of this run are
   // capped the companion's differ too; it is interpolated at this run's step ends.
   loose.discretization.time_step *= std::sqrt(kCompanionRatio);
+  // Cells from the tolerance: the companion is the run its own tolerance gives, so its space
+  // error too is ratio times this run's (both ~ Tolerance) and the estimate covers both.
+  if (settings.discretization.cells_from_tolerance)
+    loose.discretization.cells = cells_for_tolerance(loose.discretization.tolerance, settings.geometry.type);
   loose.output.directory.clear();
   loose.output.interval = 0;
   loose.output.profiles_at.clear();

@@ -90,10 +90,11 @@ class ImplicitIntegrator final : public Integrator {
         df(model, s1.Y, t + gh, cols[i], df1);
         df(model, s2.Y, t + h, cols[i], df2);
         rhs = S[i] + gh * df1;
-        dY1 = s1.lu.solve(rhs);
-        dk1 = s1.J * dY1 + df1;
+        s1.solve(rhs, dY1);
+        dk1.noalias() = s1.J * dY1;
+        dk1 += df1;
         rhs = S[i] + (1.0 - g) * h * dk1 + gh * df2;
-        S[i] = s2.lu.solve(rhs);
+        s2.solve(rhs, S[i]);
       }
     }
     // Scratch reused from step to step (no allocation per stress update).

@@ -4,33 +4,50 @@
 
 namespace grainflow::constitutive::sdirk2 {
 
+void StageData::factor(double gh) {
+  fixed7_ = J.rows() == 7;
+  if (fixed7_) {
+    Mat7 M = -gh * J;
+    M.diagonal().array() += 1.0;
+    lu7_.compute(M);
+    return;
+  }
+  M_ = -gh * J;
+  M_.diagonal().array() += 1.0;
+  lu_.compute(M_);
+}
+
+void StageData::solve(const State& rhs, State& out) const {
+  if (fixed7_)
+    out = lu7_.solve(rhs);
+  else
+    out = lu_.solve(rhs);
+}
+
 void solve_stage(const Model& model, const State& base, double gh, const Mat3& L, const Mat3& Ldot,
                  const State& guess, StageData& out, IntegratorStats& stats, const char* where,
                  bool jacobian_at_solution) {
-  // M = I - gh J, formed in place.
-  auto factor = [&](const Eigen::MatrixXd& J) {
-    out.M = -gh * J;
-    out.M.diagonal().array() += 1.0;
-    out.lu.compute(out.M);
+  auto factor = [&] {
+    out.factor(gh);
     ++stats.factorizations;
   };
   if (model.affine_rate(base[Model::kPhi], L, Ldot, out.J, out.b)) {
     // Affine rate: (I - gh A) Y = base + gh b, no iteration.
-    factor(out.J);
+    factor();
     out.r = base + gh * out.b;
-    out.Y = out.lu.solve(out.r);
+    out.solve(out.r, out.Y);
     return;
   }
   out.Y = guess;
   for (int refresh = 0; refresh < 3; ++refresh) {
     model.rate_jacobian(out.Y, L, Ldot, out.J);
     ++stats.jacobian_evaluations;
-    factor(out.J);
+    factor();
     for (int it = 0; it < 12; ++it) {
       model.rate(out.Y, L, Ldot, out.f);
       ++stats.rate_evaluations;
-      out.r = out.Y - base - gh * out.f;
-      out.dY = out.lu.solve(-out.r);
+      out.r = -(out.Y - base - gh * out.f);  // minus the residual
+      out.solve(out.r, out.dY);
       out.Y += out.dY;
       if (!out.dY.allFinite()) break;
       if (out.dY.norm() <= 1e-12 * (1.0 + out.Y.norm())) {
@@ -39,7 +56,7 @@ void solve_stage(const Model& model, const State& base, double gh, const Mat3& L
         if (jacobian_at_solution) {
           model.rate_jacobian(out.Y, L, Ldot, out.J);
           ++stats.jacobian_evaluations;
-          factor(out.J);
+          factor();
         }
         return;
       }

@@ -18,12 +18,23 @@ using PathAt = std::function<void(double t, Mat3& L, Mat3& Ldot)>;
 struct StageData {
   State Y;                // stage value
   Eigen::MatrixXd J;      // d f / d y at the stage
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of I - gamma h J
+  /// Factorizes I - gh J (J: this stage's Jacobian) for solve().
+  void factor(double gh);
+  /// out = (I - gh J)^-1 rhs.
+  void solve(const State& rhs, State& out) const;
   // Scratch of the stage solve, kept with the stage so that a caller reusing its StageData
   // (one per integrator) allocates nothing per step: at a Couette quadrature point the heap
   // traffic of fresh temporaries was a fifth of the stress update.
-  Eigen::MatrixXd M;      // I - gamma h J
   Eigen::VectorXd b, f, r, dY;
+
+ private:
+  // The ZR state (7 entries) is factorized at fixed size (unrolled, on the stack: the
+  // dynamic-size LU of a 7 x 7 matrix was a tenth of a Couette run); other sizes dynamically.
+  using Mat7 = Eigen::Matrix<double, 7, 7>;
+  bool fixed7_ = false;
+  Eigen::PartialPivLU<Mat7> lu7_;
+  Eigen::MatrixXd M_;  // I - gh J
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
 /// The step's other scratch (stage 1 slope, stage 2 base), reused like StageData's.
@@ -34,7 +45,7 @@ struct StepScratch {
 
 /// Solves Y = base + gamma h f(Y, L, Ldot) by Newton (direct solve when the rate is affine).
 /// Throws NumericalError naming `where` if Newton does not converge. With
-/// jacobian_at_solution, out.J and out.lu belong to the converged Y (for tangents).
+/// jacobian_at_solution, out.J and its factorization belong to the converged Y (for tangents).
 void solve_stage(const Model& model, const State& base, double gh, const Mat3& L, const Mat3& Ldot,
                  const State& guess, StageData& out, IntegratorStats& stats, const char* where,
                  bool jacobian_at_solution = false);

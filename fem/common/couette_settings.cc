@@ -1,10 +1,18 @@
 #include "fem/common/couette_settings.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "constitutive/parameters.h"
 
 namespace grainflow::fem {
+
+namespace {
+// cells_for_tolerance: C such that C 1e-4^(-1/4) graded Q3 cells meet 1e-4 on the benchmark's
+// reversal scenes (docs/flow.md, "Error-controlled steps").
+constexpr double kPlanarCells = 1.0, kCylindricalCells = 2.8;
+}  // namespace
 
 const ShearHistoryKeys& boundary_keys() {
   static const ShearHistoryKeys k = [] {
@@ -54,7 +62,9 @@ std::vector<SectionSpec> couette_sections() {
 
   SectionSpec discretization{
       "Discretization",
-      {{"Cells", "32", K::Integer, 1, 1e6, "", "number of cells across the gap (before adaptive refinement)"},
+      {{"Cells", "32", K::Integer, 0, 1e6, "",
+        "number of cells across the gap (before adaptive refinement); 0: chosen from Tolerance (C Tolerance^(-1/4), "
+        "for Degree 3 on a graded mesh, docs/flow.md)"},
        {"Degree", "2", K::Integer, 1, 6, "", "polynomial degree of the continuous Lagrange velocity element"},
        {"Time step", "0.01", K::Double, 1e-300, inf, "", "time step (BDF2 momentum, SDIRK2 stress) [time]"},
        {"Refinement", "uniform", K::Selection, 0, 0, "uniform|graded|adaptive",
@@ -133,6 +143,12 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.tolerance = discretization.real("Tolerance");
   if (!(d.tolerance == 0 || (d.tolerance >= 1e-12 && d.tolerance <= 0.1)))
     throw InputError("Discretization/Tolerance must be 0 (fixed steps) or lie in [1e-12, 0.1]");
+  if (d.cells == 0) {
+    if (!(d.tolerance > 0))
+      throw InputError("Discretization/Cells = 0 (cells chosen from the tolerance) needs Discretization/Tolerance > 0");
+    d.cells_from_tolerance = true;
+    d.cells = cells_for_tolerance(d.tolerance, s.geometry.type);
+  }
 
   s.integration.method = integration.text("Method");
   s.integration.tolerance = integration.real("Tolerance");
@@ -145,6 +161,11 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   s.output.profiles_at = output.reals("Profiles at");
   s.output.vtu = output.boolean("VTU");
   return s;
+}
+
+int cells_for_tolerance(double tolerance, CouetteGeometry type) {
+  const double c = type == CouetteGeometry::cylindrical ? kCylindricalCells : kPlanarCells;
+  return std::max(6, int(std::ceil(c * std::pow(tolerance, -0.25))));
 }
 
 }  // namespace grainflow::fem

@@ -48,6 +48,9 @@ enum class Refinement { uniform, graded, adaptive };
 
 struct DiscretizationSettings {
   int cells = 32;
+  // Cells = 0 in the scene: the cells follow the tolerance (cells_for_tolerance), and the
+  // error estimate's companion run takes the cells of its own tolerance.
+  bool cells_from_tolerance = false;
   int degree = 2;
   double time_step = 1e-2;
   Refinement refinement = Refinement::uniform;
@@ -62,6 +65,13 @@ struct DiscretizationSettings {
   // (the baseline of benchmarks/fem_work_precision; not a scene key).
   bool difference_tangent = false;
 };
+
+/// Cells of a graded (Grading 4) Q3 mesh whose space error of the wall stress stays below
+/// `tolerance` on the reversal scenes of benchmarks/fem_work_precision: C tolerance^(-1/4), the
+/// fourth order of Q3 (measured 3.4-3.5 on both geometries, docs/flow.md), C from the run that
+/// just meets 1e-4. The cylindrical start-up from rest needs about three times the planar cells
+/// (the wall layers of the start and of the reversal form on the curved inner wall).
+int cells_for_tolerance(double tolerance, CouetteGeometry type);
 
 struct OutputSettings {
   std::string directory;            // empty: nothing written

@@ -69,6 +69,18 @@ void report(const char* what, double tol, const Achieved& a) {
               what, tol, a.error, a.error / tol, a.estimate, a.estimate / a.error, a.steps, a.rejected, a.seconds);
 }
 
+// The Newtonian start-up scene (eta = rho = H = U = 1) on Q3, to t = 1, samples every 0.05.
+Overrides newtonian_startup(double tol, int cells) {
+  Overrides o = jeffreys_material(1.0, 0.0, 1.0);
+  o["Boundary/End time"] = "1";
+  o["Output/Interval"] = "0.05";
+  o["Discretization/Degree"] = "3";
+  o["Discretization/Cells"] = std::to_string(cells);
+  o["Discretization/Time step"] = "0.05";
+  o["Discretization/Tolerance"] = num(tol);
+  return o;
+}
+
 // Newtonian start-up (eta = rho = H = U = 1, steady wall stress 1 = the tolerance's unit)
 // against the series, wall stresses at t = 0.1 ... 1 every 0.05. Q3, 16 cells: the space
 // error is below 1e-7 (PlanarCouette.NewtonianStartupSeries: 32 Q2 cells within 1e-6), so
@@ -77,13 +89,7 @@ TEST(CouetteErrorControl, NewtonianStartupEstimateBoundsTheSeriesError) {
   const JeffreysStartupSeries exact{1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
   std::vector<double> errors;
   for (const double tol : {1e-2, 1e-3, 1e-4}) {
-    Overrides o = jeffreys_material(1.0, 0.0, 1.0);
-    o["Boundary/End time"] = "1";
-    o["Output/Interval"] = "0.05";
-    o["Discretization/Degree"] = "3";
-    o["Discretization/Cells"] = "16";
-    o["Discretization/Time step"] = "0.05";
-    o["Discretization/Tolerance"] = num(tol);
+    const Overrides o = newtonian_startup(tol, 16);
     const Achieved a =
         achieved(o, 0.1, [&](bool upper, double t) { return exact.shear_stress(upper ? exact.H : 0.0, t); });
     report("Newtonian start-up", tol, a);
@@ -138,6 +144,39 @@ TEST(CouetteErrorControl, NegligibleDensityEstimateBoundsThePointDriverError) {
     // 4 x tol overestimates: measured 2.0 and 3.2 x the error (safe side; bound 3.5).
     EXPECT_LE(a.estimate, 3.5 * a.error) << tol;
     EXPECT_GE(a.estimate, a.error / 3) << tol;
+  }
+}
+
+// Cells = 0: the mesh follows the tolerance (fem::cells_for_tolerance) and the estimate's
+// companion takes the mesh of its own tolerance, so the estimate covers the space error too.
+// Newtonian start-up as above but Q3 on the graded mesh the tolerance gives (6, 6, 10 cells):
+// achieved error and estimate within 3 of the tolerance and of the error; the rule grows the
+// mesh like Tolerance^(-1/4); Cells = 0 without a tolerance is refused naming the key.
+TEST(CouetteErrorControl, CellsFromToleranceKeepTheErrorAndTheEstimateWithinThree) {
+  const JeffreysStartupSeries exact{1.0, 1.0, 1.0, 0.0, 1.0, 1.0};
+  for (const double tol : {1e-2, 1e-3, 1e-4}) {
+    Overrides o = newtonian_startup(tol, 0);
+    o["Discretization/Refinement"] = "graded";
+    o["Discretization/Grading"] = "4";
+    EXPECT_EQ(make_scene(o).settings.discretization.cells, cells_for_tolerance(tol, CouetteGeometry::planar));
+    const Achieved a =
+        achieved(o, 0.1, [&](bool upper, double t) { return exact.shear_stress(upper ? exact.H : 0.0, t); });
+    report("Newtonian start-up, cells from the tolerance", tol, a);
+    EXPECT_LE(a.error, 3 * tol) << tol;
+    EXPECT_LE(a.estimate, 3 * a.error) << tol;
+    EXPECT_GE(a.estimate, a.error / 3) << tol;
+  }
+  // Fourth order of Q3: 1e4 times the tolerance, 10 times the cells (to the rounding up).
+  EXPECT_NEAR(double(cells_for_tolerance(1e-8, CouetteGeometry::cylindrical)) /
+                  cells_for_tolerance(1e-4, CouetteGeometry::cylindrical),
+              10.0, 0.5);
+  Overrides o = jeffreys_material(1.0, 0.0, 1.0);
+  o["Discretization/Cells"] = "0";
+  try {
+    make_scene(o);
+    ADD_FAILURE() << "Cells = 0 without a tolerance was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("Discretization/Cells"), std::string::npos) << e.what();
   }
 }
 
