@@ -1,7 +1,8 @@
 # The grainflow executable: one file per subcommand (cmd_*.cc), registered by name, and the
 # orchestration above the modules: app/calibrate/ runs the DEM sweeps and the structure study of
 # `grainflow calibrate` through calibration/'s fits and writes their reports.
-file(GLOB GF_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/*.cc)
+file(GLOB GF_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/map/*.cc)
 list(FILTER GF_APP_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
 add_library(grainflow_app ${GF_APP_SOURCES})
 target_link_libraries(grainflow_app PUBLIC grainflow_fem grainflow_calibration grainflow_dem grainflow_constitutive grainflow_common

@@ -1,0 +1,153 @@
+// grainflow map (docs/map.md): the grid keys and their errors, K* set exactly through the
+// shear rate, resumed grids keeping finished points, and the rate index on synthetic data.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "app/map/map_plan.h"
+#include "app/map/map_table.h"
+#include "app/scene.h"
+#include "common/io.h"
+#include "dem/measure/dimensionless.h"
+
+namespace grainflow::map {
+namespace {
+
+ParameterValues map_values(const std::vector<std::string>& overrides) {
+  app::Scene scene({map_section()});
+  scene.load_text("", overrides);
+  return scene.section("Map");
+}
+
+std::string error_of(const std::vector<std::string>& overrides) {
+  try {
+    map_plan(map_values(overrides));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Map, GridParsesAndBadKeysAreNamed) {
+  const MapPlan p = map_plan(map_values({"Map/Volume fractions=0.40, 0.44, 0.48", "Map/Stiffness numbers=1e2,1e3",
+                                         "Map/Friction=0.1", "Map/Restitution=1", "Map/Particles=500"}));
+  EXPECT_EQ(p.volume_fractions, (std::vector<double>{0.40, 0.44, 0.48}));
+  EXPECT_EQ(p.stiffness_numbers, (std::vector<double>{1e2, 1e3}));
+  EXPECT_EQ(p.friction, 0.1);
+  EXPECT_EQ(p.restitution, 1.0);
+  EXPECT_EQ(p.particles, 500);
+  EXPECT_NE(error_of({"Map/Volume fractions=0.5, 0.45"}).find("Map/Volume fractions"), std::string::npos);
+  EXPECT_NE(error_of({"Map/Volume fractions=0.5, 0.8"}).find("Map/Volume fractions"), std::string::npos);
+  EXPECT_NE(error_of({"Map/Stiffness numbers="}).find("Map/Stiffness numbers"), std::string::npos);
+  EXPECT_NE(error_of({"Map/Stiffness numbers=1e3, 1e3"}).find("Map/Stiffness numbers"), std::string::npos);
+  EXPECT_NE(error_of({"Map/Strain=1", "Map/Sample strain=0.1"}).find("Map/Sample strain"), std::string::npos);
+  // Keys the section does not have, and values outside a key's bounds, are the scene's errors.
+  try {
+    map_values({"Map/Stiffnes numbers=1e2"});
+    ADD_FAILURE() << "misspelt key accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Stiffnes numbers"), std::string::npos) << e.what();
+  }
+  try {
+    map_values({"Map/Restitution=1.5"});
+    ADD_FAILURE() << "restitution 1.5 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Restitution"), std::string::npos) << e.what();
+  }
+}
+
+#ifdef GRAINFLOW_CALIBRATION_HAS_DEM
+TEST(Map, ShearRateGivesTheStiffnessNumberTheDemReports) {
+  dem::SceneConfig s;
+  s.particles.radius = 0.7, s.particles.mass = 2.3, s.contact.normal_stiffness = 1234;
+  for (double k : {1e2, 3e4, 1e7}) {
+    const double g = shear_rate_for(s, k);
+    const double a = s.particles.radius;
+    const double rho = s.particles.mass / (4.0 / 3.0 * M_PI * a * a * a);
+    const auto dim = dem::dimensionless_groups({g, s.contact.normal_stiffness, s.particles.mass, rho, 2 * a, 0, -1, 1, 0});
+    // The DEM's own K* of that rate: equal up to a few roundings.
+    EXPECT_NEAR(dim["K_star"].get<double>() / k, 1.0, 1e-13) << k;
+  }
+}
+
+TEST(Map, ResumedGridKeepsFinishedPoints) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("grainflow_map_" + std::to_string(getpid()))).string();
+  std::filesystem::remove_all(dir);
+  MapPlan plan = map_plan(map_values({"Map/Volume fractions=0.5, 0.55", "Map/Stiffness numbers=1e2",
+                                      "Map/Particles=108", "Map/Strain=0.4", "Map/Sample strain=0.02",
+                                      // Two runs at once, one thread each: no thread barriers on a loaded machine.
+                                      "Map/Jobs=2"}));
+  const dem::SceneConfig base;
+  const auto runs = run_map(base, plan, dir, false);
+  ASSERT_EQ(runs.size(), 2u);
+  const std::string kept = read_text_file(runs[0] + "/summary.json");
+  const auto kept_time = std::filesystem::last_write_time(runs[0] + "/summary.json");
+  std::filesystem::remove(runs[1] + "/summary.json");  // as if interrupted before the second point finished
+  const auto again = run_map(base, plan, dir, false);
+  EXPECT_EQ(again, runs);
+  EXPECT_EQ(std::filesystem::last_write_time(runs[0] + "/summary.json"), kept_time) << "finished point was rerun";
+  EXPECT_EQ(read_text_file(runs[0] + "/summary.json"), kept);
+  ASSERT_TRUE(std::filesystem::exists(runs[1] + "/summary.json")) << "missing point was not run";
+  const MapPoint p = read_map_point(runs[1]);
+  EXPECT_EQ(p.C, 0.55);
+  EXPECT_NEAR(p.K_star / 1e2, 1.0, 1e-12);
+  EXPECT_TRUE(std::isfinite(p.Z.value) && std::isfinite(p.tau_star.value) && std::isfinite(p.m_prime.value));
+  // A changed material is a different run: the point is redone, not reused.
+  plan.friction = 0.3;
+  run_map(base, plan, dir, false);
+  EXPECT_NE(read_text_file(runs[0] + "/summary.json"), kept);
+  std::filesystem::remove_all(dir);
+}
+#endif
+
+MapPoint point(double c, double k, double tau, double se) {
+  MapPoint p;
+  p.C = c, p.K_star = k, p.tau_star = {tau, se};
+  return p;
+}
+
+TEST(Map, RateIndexHasTheGasAndSolidLimits) {
+  // Row C = 0.4: tau* independent of K* (Bagnold, gas-like): c = 1. Row C = 0.6: tau* ~ K*
+  // (rate-independent stress, solid-like): c = 0. Row C = 0.5: tau* ~ K*^0.3: c = 0.7.
+  // Shuffled and interleaved: rows are found by C and ordered by K*.
+  std::vector<MapPoint> pts;
+  for (double k : {1e6, 1e2, 1e4, 1e3, 1e5}) {
+    pts.push_back(point(0.6, k, 0.02 * k, 0.0));
+    pts.push_back(point(0.4, k, 7.0, 0.07));
+    pts.push_back(point(0.5, k, 3 * std::pow(k, 0.3), 0.0));
+  }
+  pts.push_back(point(0.7, 1e3, 5.0, 0.1));  // a single K*: no slope
+  rate_indices(pts);
+  for (const auto& p : pts) {
+    // Exact power laws: central and one-sided differences agree to rounding (1e-12 is a
+    // thousand times the rounding of the logarithms).
+    if (p.C == 0.4) { EXPECT_NEAR(p.rate_index.value, 1.0, 1e-12) << p.K_star; }
+    if (p.C == 0.5) { EXPECT_NEAR(p.rate_index.value, 0.7, 1e-12) << p.K_star; }
+    if (p.C == 0.6) { EXPECT_NEAR(p.rate_index.value, 0.0, 1e-12) << p.K_star; }
+    if (p.C == 0.7) { EXPECT_TRUE(std::isnan(p.rate_index.value)); }
+    // se: two independent 1 % errors over a span of ln 100 (central) or ln 10 (ends).
+    if (p.C == 0.4) {
+      const bool end = p.K_star == 1e2 || p.K_star == 1e6;
+      EXPECT_NEAR(p.rate_index.se, std::sqrt(2.0) * 0.01 / std::log(end ? 10.0 : 100.0), 1e-12) << p.K_star;
+    }
+  }
+}
+
+TEST(Map, RateIndexFollowsALocalSlope) {
+  // A crossover from gas-like (slope 0) to solid-like (slope 1) at K* = 1e4: the points
+  // whose neighbours lie on one branch see that branch's index; the kink sees the mean.
+  std::vector<MapPoint> pts;
+  for (double k : {1e2, 1e3, 1e4, 1e5, 1e6}) pts.push_back(point(0.58, k, k <= 1e4 ? 10.0 : 10.0 * k / 1e4, 0.1));
+  rate_indices(pts);
+  EXPECT_NEAR(pts[0].rate_index.value, 1.0, 1e-12);
+  EXPECT_NEAR(pts[1].rate_index.value, 1.0, 1e-12);
+  EXPECT_NEAR(pts[2].rate_index.value, 0.5, 1e-12);
+  EXPECT_NEAR(pts[3].rate_index.value, 0.0, 1e-12);
+  EXPECT_NEAR(pts[4].rate_index.value, 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace grainflow::map
