@@ -5,7 +5,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${1:-$here/build/grainflow}
 mkdir -p "$here/docs/reference"
-for cmd in point dem calibrate flow demo; do
+for cmd in point dem calibrate flow demo map; do
   "$bin" "$cmd" --print-parameters > "$here/docs/reference/$cmd.prm.tmp"
   mv "$here/docs/reference/$cmd.prm.tmp" "$here/docs/reference/$cmd.prm"
 done
