@@ -3,12 +3,12 @@
 #
 #   part 1  the same seed-003 steady scene (N = 864) serially and under mpirun -n 2, SEEDS
 #           seeds each, steady window [START, END]: per seed and as seed means, sigma_xy, p,
-#           Z, mu_eff with standard errors and their difference in combined standard errors;
-#           the scatter of the seed means against the block errors (are they honest?). The two
+#           Z, mu_eff with standard errors and their difference in combined standard errors,
+#           unpaired and paired by seed; the scatter of the seed means against the block errors (are they honest?). The two
 #           rank counts sum the forces in different orders, so the trajectories part through
 #           round-off and only the statistics can agree; the script also says whether
 #           stress.csv is bitwise equal.
-#   part 2  N = 110592 (48^3 fcc cells) at the time step of seed 003: LAMMPS on 2 ranks, the
+#   part 2  N = BIG_N = 110592 (48^3) at the time step of seed 003: LAMMPS on 2 ranks, the
 #           embedded engine on 2 threads, then 1 rank / 1 thread of each, alternated REPEATS
 #           times (A B C D A B C D ...); per run: us per particle-step wall (the run loop) and
 #           CPU (user + sys of the process tree / particle-steps), and the load average before
@@ -21,13 +21,13 @@
 #           long run's stress.csv. BIG_START=lattice: BIG_STEPS steps from the lattice, which
 #           end before the first contact (Z = 0) for BIG_STEPS < ~4000.
 #
-# Runs are niced and one at a time (the 2 cores are shared). Cost at load 3-6: part 1 35-50 s
-# serial and 100-130 s on 2 ranks per seed (END=60); part 2 (sheared) ~5-8 min per repeat.
+# Runs are niced and one at a time (the 2 cores are shared). Cost at load 2-9: part 1 28-45 s
+# serial and 40-160 s on 2 ranks per seed (END=60); part 2 (sheared) ~9 min per repeat at load 3-9.
 # Seeds already finished in OUT are kept: SEEDS=6 after SEEDS=3 runs seeds 4-6 only.
 #
 # usage: examples/lammps/mpi_checks.sh [-h|--help] [OUT=out/lammps_mpi] [BUILD=build] [PART=all|1|2]
-#   env: SEEDS=3 END=60 START=20 REPEATS=3 BIG_START=sheared PRE_STEPS=1800 WINDOW_STEPS=1350
-#        BIG_STEPS=300 (lattice) BIG_CELLS=48 (N = 4 BIG_CELLS^3)
+#   env: SEEDS=3 END=60 START=20 REPEATS=3 BIG_START=sheared PRE_STEPS=1575 WINDOW_STEPS=900
+#        BIG_STEPS=300 (lattice) BIG_N=110592
 set -euo pipefail
 if [ "${1:-}" = -h ] || [ "${1:-}" = --help ]; then
   sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'
@@ -44,9 +44,9 @@ START=${START:-20}
 BIG_STEPS=${BIG_STEPS:-300}
 REPEATS=${REPEATS:-3}
 BIG_START=${BIG_START:-sheared}
-PRE_STEPS=${PRE_STEPS:-1800}
-WINDOW_STEPS=${WINDOW_STEPS:-1350}
-BIG_CELLS=${BIG_CELLS:-48}
+PRE_STEPS=${PRE_STEPS:-1575}
+WINDOW_STEPS=${WINDOW_STEPS:-900}
+BIG_N=${BIG_N:-110592}
 SCENE="$ROOT/examples/dem/seed003_steady.prm"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 [ -x "$GF" ] || { echo "mpi_checks.sh: no executable $GF (give the build directory as 2nd argument)" >&2; exit 1; }
@@ -102,6 +102,17 @@ for key in ("sigma_xy", "p", "Z", "mu_eff"):
     a = mean_se([r[key][0] for r in runs["np1"]])
     b = mean_se([r[key][0] for r in runs["np2"]])
     print(f"  {key:8s} -n 1 {a[0]:9.4g} +- {a[1]:7.2g}   -n 2 {b[0]:9.4g} +- {b[1]:7.2g}   d/se {(b[0] - a[0]) / math.hypot(a[1], b[1]):+5.2f}")
+# -n 1 and -n 2 of one seed start from the same packing and stay equal for ~4 time units: if
+# the seed's start leaves a state that outlasts that, the two are correlated and the paired
+# differences (their mean and its standard error from their own scatter) are the sharper test.
+print("paired by seed (-n 2 minus -n 1; r = correlation of the two seed means over the seeds):")
+for key in ("sigma_xy", "p", "Z", "mu_eff"):
+    a, b = [r[key][0] for r in runs["np1"]], [r[key][0] for r in runs["np2"]]
+    dm, dse = mean_se([y - x for x, y in zip(a, b)])
+    ma, mb = sum(a) / n, sum(b) / n
+    cov = sum((x - ma) * (y - mb) for x, y in zip(a, b))
+    r = cov / math.sqrt(sum((x - ma) ** 2 for x in a) * sum((y - mb) ** 2 for y in b)) if n > 1 else float("nan")
+    print(f"  {key:8s} {dm:+9.4g} +- {dse:7.2g}   d/se {dm / dse:+5.2f}   r {r:+.2f}")
 print("  -n 2 above -n 1 in: " + ", ".join(
     f"{key} {sum(runs['np2'][s][key][0] > runs['np1'][s][key][0] for s in range(n))}/{n}" for key in ("sigma_xy", "p", "Z", "mu_eff")) + " seeds")
 # If each seed's block error is honest, the seed means scatter by it: sd over the seeds /
@@ -120,12 +131,12 @@ PY
 fi
 
 if [ "$PART" = all ] || [ "$PART" = 2 ]; then
-  # BIG_CELLS^3 (48^3) fcc cells at phi = 0.6 (Particles/Number = 4 n^3 for the lattice start); the time
+  # BIG_N = 110592 = 48^3 grains on the fcc lattice at phi = 0.6; the time
   # step of seed 003 (auto = t_c/50, as in its summary.json) written out so that the run
   # lengths are whole steps; stress and pressure only.
   DT=0.00022270381053747683
   at() { python3 -c "print(repr($1 * $DT))"; }
-  BIG=(-s "Particles/Number=$((4 * BIG_CELLS ** 3))" -s "Run/Time step=$DT" -s "Run/Statistics=stress, pressure"
+  BIG=(-s "Particles/Number=$BIG_N" -s "Run/Time step=$DT" -s "Run/Statistics=stress, pressure"
        -s "Run/Checkpoint interval=0" --no-progress --yes)
   if [ "$BIG_START" = lattice ]; then
     # BIG_STEPS from the lattice, samples every 50 steps; one run per configuration
