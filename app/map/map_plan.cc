@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "common/io.h"
 
@@ -107,7 +108,11 @@ std::vector<std::string> run_map(const dem::SceneConfig& base, const MapPlan& pl
   // One sweep per K* row (its End time and Sample interval follow the row's shear rate).
   for (double k : plan.stiffness_numbers) {
     const MapRow row = map_row(scene, plan, k);
-    if (progress) std::cerr << std::defaultfloat << "map: K* = " << k << ", gamma_dot = " << row.scene.shear.shear_rate << "\n";
+    if (progress) {
+      std::ostringstream line;  // its own stream: run_sweep leaves std::cerr in fixed notation
+      line << "map: K* = " << k << ", gamma_dot = " << row.scene.shear.shear_rate << "\n";
+      std::cerr << line.str();
+    }
     for (auto& d : calibration::run_sweep(row.scene, row.sweep, dir, progress)) dirs.push_back(d);
   }
   return dirs;
