@@ -34,9 +34,11 @@ std::vector<double> increasing(const ParameterValues& map, const std::string& ke
   const std::vector<double> v = map.reals(key);
   if (v.empty()) throw InputError("Map/" + key + ": empty (give at least one value)");
   for (std::size_t i = 1; i < v.size(); ++i)
-    if (!(v[i] > v[i - 1]))
-      throw InputError("Map/" + key + ": values must increase (" + std::to_string(v[i - 1]) + " then " +
-                       std::to_string(v[i]) + ")");
+    if (!(v[i] > v[i - 1])) {
+      std::ostringstream m;
+      m << "Map/" << key << ": values must increase (" << v[i - 1] << " then " << v[i] << ")";
+      throw InputError(m.str());
+    }
   return v;
 }
 
@@ -48,16 +50,23 @@ MapPlan map_plan(const ParameterValues& map) {
   p.stiffness_numbers = increasing(map, "Stiffness numbers");
   // Random close packing of spheres is ~0.64; an FCC start cannot exceed 0.74.
   for (double c : p.volume_fractions)
-    if (!(c > 0 && c < 0.74)) throw InputError("Map/Volume fractions: " + std::to_string(c) + " is not in (0, 0.74)");
+    if (!(c > 0 && c < 0.74)) {
+      std::ostringstream m;
+      m << "Map/Volume fractions: " << c << " is not in (0, 0.74)";
+      throw InputError(m.str());
+    }
   p.friction = map.real("Friction");
   p.restitution = map.real("Restitution");
   p.polydispersity = map.real("Polydispersity");
   p.particles = map.integer("Particles");
   p.strain = map.real("Strain");
   p.sample_strain = map.real("Sample strain");
-  if (p.sample_strain * 20 > p.strain)
-    throw InputError("Map/Sample strain: " + std::to_string(p.sample_strain) +
-                     " leaves fewer than 10 rows in the steady half of Map/Strain = " + std::to_string(p.strain));
+  if (p.sample_strain * 20 > p.strain) {
+    std::ostringstream m;
+    m << "Map/Sample strain: " << p.sample_strain << " leaves fewer than 10 rows in the steady half of Map/Strain = "
+      << p.strain;
+    throw InputError(m.str());
+  }
   p.seeds = int(map.integer("Seeds"));
   p.jobs = int(map.integer("Jobs"));
   return p;
