@@ -307,12 +307,20 @@ void CouetteSolver::solve() {
   std::map<dealii::types::global_dof_index, double> fixed = {{lower_dof_, 0.0}, {upper_dof_, 0.0}};
   du_ = 0;
   dealii::MatrixTools::apply_boundary_values(fixed, system_matrix_, du_, rhs, true);
-  try {
-    direct_.initialize(system_matrix_);
-  } catch (const dealii::ExceptionBase&) {  // deal.II's text is pages long: the step fails instead
-    throw NumericalError("the Newton matrix cannot be factorized (singular or not finite)");
-  }
-  direct_.vmult(du_, rhs);
+  // Band LU: the bandwidths from the nonzero entries (the wall rows and columns are
+  // eliminated above), the matrix copied into band storage.
+  int kl = 0, ku = 0;
+  for (auto e = system_matrix_.begin(); e != system_matrix_.end(); ++e)
+    if (e->value() != 0) {
+      kl = std::max(kl, int(e->row()) - int(e->column()));
+      ku = std::max(ku, int(e->column()) - int(e->row()));
+    }
+  direct_.reset(int(system_matrix_.m()), kl, ku);
+  for (auto e = system_matrix_.begin(); e != system_matrix_.end(); ++e)
+    if (e->value() != 0) direct_.set(int(e->row()), int(e->column()), e->value());
+  if (!direct_.factorize()) throw NumericalError("the Newton matrix cannot be factorized (singular or not finite)");
+  du_ = rhs;
+  direct_.solve(du_.begin());
 }
 
 bool CouetteSolver::step(double t, double h, bool bdf2) {

@@ -16,7 +16,6 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/grid/tria.h>
-#include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
@@ -24,6 +23,7 @@
 #include <memory>
 
 #include "constitutive/integrators/integrator.h"
+#include "fem/common/banded_lu.h"
 #include "fem/common/quadrature_history.h"
 #include "fem/common/step_control.h"
 #include "fem/common/time_stepping.h"
@@ -100,7 +100,7 @@ class CouetteSolver {
   dealii::DoFHandler<1> dof_handler_;
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> system_matrix_;
-  dealii::SparseDirectUMFPACK direct_;
+  BandedLU direct_;  // the Newton matrix's factorization
   dealii::Vector<double> u_, u_n_, u_nm1_, history_, residual_, du_;
   unsigned int lower_dof_ = 0, upper_dof_ = 0;
   QuadratureHistory qp_;
