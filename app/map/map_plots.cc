@@ -100,7 +100,7 @@ std::string write_map_plots(const std::vector<MapPoint>& points, const std::stri
   };
   against_c("m_prime_against_C", "m''", 2,
             "set arrow 1 from 0.586, graph 0 to 0.586, graph 1 nohead dt 2\nset label 1 'seed 004: C = 0.586, m'' ~ 10' "
-            "at 0.588, 10\n");
+            "at 0.586, 10 point pt 6 ps 3 offset 1.5, -1.5\n");
   against_c("tau_p_gamma_dot_against_C", "tau_p gamma_dot (live contact ages)", 4, "");
   return plots.markdown();
 }
