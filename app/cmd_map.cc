@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/command.h"
+#include "app/map/map_coefficients.h"
 #include "app/map/map_plan.h"
 #include "app/map/map_plots.h"
 #include "app/map/map_table.h"
@@ -64,6 +65,13 @@ int run_map_command(const std::vector<std::string>& args) {
   }
   map::rate_indices(points);
   map::write_map_table(points, dir + "/map.csv");
+  const std::string table = trim(section.text("Table file"));
+  if (!table.empty()) {
+    // From map.csv as written, so that the table is the one a user can rebuild from the file.
+    const std::string path = table.front() == '/' ? table : dir + "/" + table;
+    constitutive::write_parameters_file(path, map::map_parameters(map::read_map_table(dir + "/map.csv"), dir + "/map.csv"));
+    if (!cl.flags.count("quiet")) std::cout << "grainflow map: wrote the coefficient table " << path << "\n";
+  }
   const std::string plots = map::write_map_plots(points, dir + "/plots");
   outputs.finish();
   if (!cl.flags.count("quiet"))

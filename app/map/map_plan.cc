@@ -25,7 +25,10 @@ SectionSpec map_section() {
            {"Strain", "5", K::Double, 1e-6, 1e300, "", "strain of every run; steady averages over its second half"},
            {"Sample strain", "0.02", K::Double, 1e-9, 1e300, "", "strain between stress.csv rows"},
            {"Seeds", "1", K::Integer, 1, 1000, "", "independent runs per grid point (standard errors between them)"},
-           {"Jobs", "1", K::Integer, 1, 1024, "", "DEM runs at the same time (the cores left over become threads)"}}};
+           {"Jobs", "1", K::Integer, 1, 1024, "", "DEM runs at the same time (the cores left over become threads)"},
+           {"Table file", "", K::Text, 0, 0, "",
+            "if not empty: also write the grid's coefficient table for the `table` coefficient law (a "
+            "parameters.json, relative to the output directory; docs/map.md)"}}};
 }
 
 namespace {

@@ -10,6 +10,7 @@
 
 #include "calibration/dem_run.h"
 #include "calibration/tail_fit.h"
+#include "common/csv_table.h"
 #include "common/io.h"
 #include "common/parameters.h"
 #include "common/run_format.h"
@@ -67,6 +68,8 @@ MapPoint read_map_point(const std::string& dir) {
   p.tau_star = {std::abs(txy.value) / scale, txy.se / scale};
   p.p_star = {pr.value / scale, pr.se / scale};
   p.mu_e = ratio(p.tau_star, p.p_star);
+  p.sigma_xx = steady(s, "txx", where), p.sigma_yy = steady(s, "tyy", where);
+  p.sigma_zz = steady(s, "tzz", where), p.sigma_xy = txy;
   p.group_max = steady(s, "group_max", where);
   const calibration::AgeHistogram h = calibration::read_ages_csv(dir + "/" + run_format::kAgesFile);
   const double t_binary = number(j, "contact_time", where);
@@ -96,7 +99,8 @@ MapPoint combine_seeds(const std::vector<MapPoint>& runs) {
     return m;
   };
   for (auto q : {&MapPoint::Z, &MapPoint::tau_star, &MapPoint::p_star, &MapPoint::mu_e, &MapPoint::m_prime,
-                 &MapPoint::group_max, &MapPoint::tau_p_gamma_dot})
+                 &MapPoint::group_max, &MapPoint::tau_p_gamma_dot, &MapPoint::sigma_xx, &MapPoint::sigma_yy,
+                 &MapPoint::sigma_zz, &MapPoint::sigma_xy})
     p.*q = over(q);
   return p;
 }
@@ -122,15 +126,40 @@ void rate_indices(std::vector<MapPoint>& points) {
 void write_map_table(const std::vector<MapPoint>& points, const std::string& path) {
   std::ostringstream o;
   o << "C,K_star,gamma_dot,seeds,Z,Z_se,mu_e,mu_e_se,p_star,p_star_se,tau_star,tau_star_se,rate_index,rate_index_se,"
-       "m_prime,m_prime_se,group_max,group_max_se,tau_p_gamma_dot,tau_p_gamma_dot_se\n";
+       "m_prime,m_prime_se,group_max,group_max_se,tau_p_gamma_dot,tau_p_gamma_dot_se,sigma_xx,sigma_xx_se,sigma_yy,"
+       "sigma_yy_se,sigma_zz,sigma_zz_se,sigma_xy,sigma_xy_se\n";
   o << std::setprecision(6);
   for (const auto& p : points) {
     o << p.C << "," << p.K_star << "," << p.gamma_dot << "," << p.seeds;
     for (const Measured& m : {p.Z, p.mu_e, p.p_star, p.tau_star, p.rate_index, p.m_prime, p.group_max, p.tau_p_gamma_dot})
       o << "," << m.value << "," << m.se;
-    o << "\n";
+    // The stress with more digits: the coefficient table is inverted from it.
+    o << std::setprecision(12);
+    for (const Measured& m : {p.sigma_xx, p.sigma_yy, p.sigma_zz, p.sigma_xy}) o << "," << m.value << "," << m.se;
+    o << std::setprecision(6) << "\n";
   }
   write_file_atomic(path, o.str());
+}
+
+std::vector<MapPoint> read_map_table(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  std::vector<MapPoint> points(t.rows());
+  auto fill = [&](const std::string& name, Measured MapPoint::*q) {
+    const auto &v = t.column(name), &se = t.column(name + "_se");
+    for (std::size_t i = 0; i < v.size(); ++i) points[i].*q = {v[i], se[i]};
+  };
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    points[i].C = t.column("C")[i];
+    points[i].K_star = t.column("K_star")[i];
+    points[i].gamma_dot = t.column("gamma_dot")[i];
+    points[i].seeds = int(t.column("seeds")[i]);
+  }
+  fill("Z", &MapPoint::Z), fill("mu_e", &MapPoint::mu_e), fill("p_star", &MapPoint::p_star);
+  fill("tau_star", &MapPoint::tau_star), fill("rate_index", &MapPoint::rate_index);
+  fill("m_prime", &MapPoint::m_prime), fill("group_max", &MapPoint::group_max);
+  fill("tau_p_gamma_dot", &MapPoint::tau_p_gamma_dot), fill("sigma_xx", &MapPoint::sigma_xx);
+  fill("sigma_yy", &MapPoint::sigma_yy), fill("sigma_zz", &MapPoint::sigma_zz), fill("sigma_xy", &MapPoint::sigma_xy);
+  return points;
 }
 
 }  // namespace grainflow::map

@@ -26,6 +26,9 @@ struct MapPoint {
   Measured group_max;  // largest contact group / N
   Measured tau_p_gamma_dot;  // tail time of the live contact ages times gamma_dot
   Measured rate_index;       // c = 1 - d ln tau* / d ln K* (rate_indices)
+  // The steady total (contact + kinetic) stress itself, tension positive, in the DEM's units:
+  // what the coefficient table of the map (map_coefficients.h) is inverted from.
+  Measured sigma_xx, sigma_yy, sigma_zz, sigma_xy;
 };
 
 /// The steady state of one run directory (summary.json, ages.csv) in the map's variables.
@@ -42,5 +45,9 @@ void rate_indices(std::vector<MapPoint>& points);
 
 /// Writes the table as CSV (columns in docs/map.md).
 void write_map_table(const std::vector<MapPoint>& points, const std::string& path);
+
+/// Reads a map.csv written by write_map_table; throws InputError naming the file and a
+/// missing column.
+std::vector<MapPoint> read_map_table(const std::string& path);
 
 }  // namespace grainflow::map

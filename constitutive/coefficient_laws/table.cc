@@ -27,6 +27,12 @@ double blend_coefficient(double x0, double y0, double x1, double y1, double x) {
   return (1 - w) * y0 + w * y1;
 }
 
+// The range checks admit the finite-difference probes of the default derivatives
+// (constitutive/coefficient_law.cc: phi +- 1e-7, gamma_eq (1 + 1e-6)), so that a state at the
+// edge of the table has derivatives; within these margins the end segment is continued.
+constexpr double kPhiTolerance = 1e-6;     // in phi
+constexpr double kGammaTolerance = 1e-5;   // in ln gamma_eq
+
 }  // namespace
 
 TableLaw::TableLaw(const ParametersFile& file, bool extrapolate, std::string where)
@@ -84,7 +90,7 @@ double TableLaw::gamma_last() const {
 Coefficients TableLaw::at_row(const Row& row, double gamma) const {
   const double x = std::log(gamma);
   const auto& n = row.nodes;
-  const double tol = 1e-9;
+  const double tol = kGammaTolerance;
   if (!extrapolate_ && (x < n.front().ln_g - tol || x > n.back().ln_g + tol))
     throw InputError(where_ + ": gamma_eq = " + str(gamma) + " is outside the calibrated range [" +
                      str(std::exp(n.front().ln_g)) + ", " + str(std::exp(n.back().ln_g)) + "] at phi = " + str(row.phi) +
@@ -122,7 +128,7 @@ Coefficients TableLaw::at_row(const Row& row, double gamma) const {
 Coefficients TableLaw::evaluate(double phi, double gamma_eq) const {
   const double g = std::max(gamma_eq, gamma_min_);
   if (rows_.size() == 1) return at_row(rows_[0], g);
-  const double tol = 1e-9;
+  const double tol = kPhiTolerance;
   if (!extrapolate_ && (phi < rows_.front().phi - tol || phi > rows_.back().phi + tol))
     throw InputError(where_ + ": phi = " + str(phi) + " is outside the calibrated range [" + str(rows_.front().phi) +
                      ", " + str(rows_.back().phi) + "] (set Extrapolate = true)");

@@ -9,7 +9,8 @@
 // At a tabulated rate the law returns the tabulated numbers exactly. Between tabulated phi
 // the two interpolants are blended linearly in phi.
 // Outside [g_first, g_last] (or the phi range) the law throws InputError unless
-// `Extrapolate = true`; it then continues the end segment. A table with one rate at some phi
+// `Extrapolate = true`; it then continues the end segment. (The check admits 1e-6 in phi and
+// 1e-5 relative in gamma_eq, the margins of the derivatives' finite-difference probes.) A table with one rate at some phi
 // extrapolates with the dense law of seed 001, tau_p = kappa/gamma_eq (kappa = tau_p gamma_dot
 // of the point), c1 ~ gamma_eq (so the isotropic stress c1 tau at rest stays that of the
 // point) and c2, c3, c4 held at the point's values (c4 ~ 1/gamma_eq would make the start-up

@@ -7,10 +7,13 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "app/map/map_coefficients.h"
 #include "app/map/map_plan.h"
 #include "app/map/map_table.h"
 #include "app/scene.h"
 #include "common/io.h"
+#include "constitutive/coefficient_laws/table.h"
+#include "constitutive/steady_shear.h"
 #include "dem/measure/dimensionless.h"
 
 namespace grainflow::map {
@@ -147,6 +150,62 @@ TEST(Map, RateIndexFollowsALocalSlope) {
   EXPECT_NEAR(pts[2].rate_index.value, 0.5, 1e-12);
   EXPECT_NEAR(pts[3].rate_index.value, 0.0, 1e-12);
   EXPECT_NEAR(pts[4].rate_index.value, 0.0, 1e-12);
+}
+
+std::vector<MapPoint> stress_grid() {
+  // A 2 x 3 grid of made-up steady stresses (tension positive, sigma_xy > 0 as the DEM gives
+  // it) with at most 10 significant digits, so that map.csv (12 digits) holds them exactly.
+  std::vector<MapPoint> pts;
+  int k = 0;
+  for (double g : {0.457646, 1.4472, 4.57646})
+    for (double c : {0.58, 0.62}) {
+      MapPoint p;
+      p.C = c, p.gamma_dot = g, p.K_star = 1e4 * 1.4472 * 1.4472 / (g * g), p.seeds = 1;
+      p.sigma_xx = {-300.0 - 17 * k, 5.0};
+      p.sigma_yy = {-310.5 - 11 * k, 4.0};
+      p.sigma_zz = {-250.25 - 13 * k, 3.0};
+      p.sigma_xy = {120.125 + 7 * k, 2.0};
+      p.tau_p_gamma_dot = {0.3 + 0.01 * k, 0.003};
+      pts.push_back(p);
+      ++k;
+    }
+  return pts;
+}
+
+TEST(Map, CoefficientTableGivesBackTheSteadyStressOfEveryGridPoint) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "grainflow_map_table").string();
+  std::filesystem::create_directories(dir);
+  const std::vector<MapPoint> input = stress_grid();
+  write_map_table(input, dir + "/map.csv");
+  const constitutive::TableLaw law(map_parameters(read_map_table(dir + "/map.csv"), "map.csv"), false, "map.csv");
+  for (const MapPoint& p : input) {
+    const auto s = constitutive::steady_shear_stress(law.evaluate(p.C, p.gamma_dot), p.gamma_dot);
+    // The inversion is exact algebra: only rounding remains (1e-9 relative is 1e6 times it).
+    EXPECT_NEAR(s.sxx, p.sigma_xx.value, 1e-9 * std::abs(p.sigma_xx.value)) << p.C << " " << p.gamma_dot;
+    EXPECT_NEAR(s.syy, p.sigma_yy.value, 1e-9 * std::abs(p.sigma_yy.value)) << p.C << " " << p.gamma_dot;
+    EXPECT_NEAR(s.szz, p.sigma_zz.value, 1e-9 * std::abs(p.sigma_zz.value)) << p.C << " " << p.gamma_dot;
+    EXPECT_NEAR(s.sxy, p.sigma_xy.value, 1e-9 * std::abs(p.sigma_xy.value)) << p.C << " " << p.gamma_dot;
+  }
+  // Outside the grid the law refuses, naming the variable and the range.
+  try {
+    law.evaluate(0.64, 1.4472);
+    ADD_FAILURE() << "no error outside the grid";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("phi = 0.64 is outside the calibrated range [0.58, 0.62]"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Map, CoefficientTableNamesAGridPointWithoutTauP) {
+  std::vector<MapPoint> pts = stress_grid();
+  pts[3].tau_p_gamma_dot = {};
+  try {
+    map_parameters(pts, "map.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("C = 0.62, K* = 10000 has no tau_p"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

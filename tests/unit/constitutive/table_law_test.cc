@@ -168,4 +168,33 @@ TEST(TableLaw, SingleRateExtrapolatesWithTheDenseLaw) {
 }
 
 }  // namespace
+TEST(TableLaw, RangeErrorsNameTheVariableAndTheRangeAndEdgesHaveDerivatives) {
+  ParametersFile f = two_rate_table();
+  ParametersFile g = two_rate_table();
+  for (auto& p : g.points) p.phi = 0.62;
+  f.points.insert(f.points.end(), g.points.begin(), g.points.end());
+  const TableLaw law(f, false, "p.json");
+  auto message = [&](double phi, double gamma) {
+    try {
+      law.evaluate(phi, gamma);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(0.59, 1.0).find("phi = 0.59 is outside the calibrated range [0.6, 0.62]"), std::string::npos)
+      << message(0.59, 1.0);
+  EXPECT_EQ(message(0.61, 1.0), "");  // inside: no error
+  EXPECT_NE(message(0.63, 1.0).find("phi = 0.63 is outside the calibrated range [0.6, 0.62]"), std::string::npos)
+      << message(0.63, 1.0);
+  EXPECT_NE(message(0.61, 1.5).find("gamma_eq = 1.5 is outside the calibrated range [0.01, 1]"), std::string::npos)
+      << message(0.61, 1.5);
+  // At a corner of the table the finite-difference probes of the derivatives stay inside the
+  // admitted margin (table.h), so a state on the edge is usable.
+  EXPECT_NO_THROW(law.d_dphi(0.6, 1.0));
+  EXPECT_NO_THROW(law.d_dgamma(0.62, 1.0));
+  // ...but the margin is small: 1e-5 in phi is outside.
+  EXPECT_THROW(law.evaluate(0.6 - 1e-5, 1.0), InputError);
+}
+
 }  // namespace grainflow::constitutive
