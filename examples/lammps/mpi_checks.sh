@@ -4,16 +4,16 @@
 #   part 1  the same seed-003 steady scene (N = 864) serially and under mpirun -n 2, SEEDS
 #           seeds each, steady window [START, END]: per seed and as seed means, sigma_xy, p,
 #           Z, mu_eff with standard errors and their difference in combined standard errors,
-#           unpaired and paired by seed; the scatter of the seed means against the block errors (are they honest?). The two
-#           rank counts sum the forces in different orders, so the trajectories part through
-#           round-off and only the statistics can agree; the script also says whether
-#           stress.csv is bitwise equal.
+#           unpaired and paired by seed; the scatter of the seed means against the block
+#           errors (are they honest?). The two rank counts sum the forces in different orders,
+#           so the trajectories part through round-off and only the statistics can agree; the
+#           script also says whether stress.csv is bitwise equal.
 #   part 2  N = BIG_N = 110592 (48^3) at the time step of seed 003: LAMMPS on 2 ranks, the
 #           embedded engine on 2 threads, then 1 rank / 1 thread of each, alternated REPEATS
 #           times (A B C D A B C D ...); per run: us per particle-step wall (the run loop) and
 #           CPU (user + sys of the process tree / particle-steps), and the load average before
 #           it; medians over the repeats. BIG_START=sheared (default): the cost with contacts.
-#           The lattice is sheared at 10 gamma_dot for 1350 steps (strain 0.3: it jams, Z ~ 5),
+#           The lattice is sheared at 10 gamma_dot for 1350 steps (strain 0.3: it jams),
 #           then at gamma_dot (Shear/Protocol = rate_step, the homogeneous velocity switch);
 #           each configuration runs to step PRE_STEPS and, right after, to PRE_STEPS +
 #           WINDOW_STEPS from the same start: the difference of the two costs is the cost of
