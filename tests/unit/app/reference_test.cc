@@ -50,8 +50,8 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<s
 // listing is deterministic, so any difference is a declaration that changed without the
 // reference (rerun scripts/make_references.sh).
 TEST(ReferenceOutput, ParameterListingsMatchTheCommands) {
-  // scripts/make_references.sh regenerates all five.
-  for (const char* cmd : {"point", "dem", "flow", "calibrate", "demo"}) {
+  // scripts/make_references.sh regenerates all six.
+  for (const char* cmd : {"point", "dem", "flow", "calibrate", "demo", "map"}) {
     std::string listing;
     ASSERT_EQ(run(std::string(cmd) + " --print-parameters", &listing), 0) << cmd;
     EXPECT_EQ(listing, read(std::string(GRAINFLOW_SOURCE_DIR) + "/docs/reference/" + cmd + ".prm"))
