@@ -7,21 +7,26 @@
 #     run by a separate `grainflow map` and not in the table: z = (table - DEM) / se with
 #     se^2 = se_DEM^2 + se_table^2, se_table the bilinear weights (in C and ln gamma_dot, as
 #     the law interpolates) applied to the standard errors of the four bracketing grid points.
-# Usage: [SEEDS=n] examples/map/table_check.sh [GRAINFLOW_BINARY] [OUTPUT_DIR]
+# Usage: [SEEDS=n] [GRID_C="0.58, 0.60, 0.62"] [HELD_C="0.59, 0.61"] examples/map/table_check.sh
+#        [GRAINFLOW_BINARY] [OUTPUT_DIR]
+# GRID_C, HELD_C: the tabulated and the held-out solid fractions (a finer GRID_C tests the
+# linear interpolation in C on a finer table).
 # Finished DEM runs are kept (rerun after deleting OUTPUT_DIR to remake everything).
 set -euo pipefail
 GF=${1:-build/grainflow}
 OUT=${2:-out/map_table_check}
 SEEDS=${SEEDS:-1}  # runs per state (grid and held-out); the errors are then the seeds' spread
+GRID_C=${GRID_C:-0.58, 0.60, 0.62}
+HELD_C=${HELD_C:-0.59, 0.61}
 export OMP_NUM_THREADS=1  # one thread per run: see docs/map.md, "Cores"
 mkdir -p "$OUT"
 start=$(date +%s)
 
 # 1. The grid and its table (OUT/grid/table.json, read by the `table` law).
-"$GF" map --quiet -s "Map/Volume fractions=0.58, 0.60, 0.62" -s "Map/Stiffness numbers=1e3, 1e4, 1e5" \
+"$GF" map --quiet -s "Map/Volume fractions=$GRID_C" -s "Map/Stiffness numbers=1e3, 1e4, 1e5" \
   -s "Map/Particles=256" -s "Map/Strain=5" -s "Map/Seeds=$SEEDS" -s "Map/Jobs=1" -s "Map/Table file=table.json" -o "$OUT/grid"
 # 2. The held-out states: the same DEM scene, not in the table.
-"$GF" map --quiet -s "Map/Volume fractions=0.59, 0.61" -s "Map/Stiffness numbers=3162.2776601683795" \
+"$GF" map --quiet -s "Map/Volume fractions=$HELD_C" -s "Map/Stiffness numbers=3162.2776601683795" \
   -s "Map/Particles=256" -s "Map/Strain=5" -s "Map/Seeds=$SEEDS" -s "Map/Jobs=1" -o "$OUT/heldout"
 
 # 3. The table law in steady shear at every DEM state (grid and held-out).
