@@ -29,7 +29,9 @@ TEST(CommandErrors, OneLineNamingFileLineAndKeyInEveryCommand) {
   };
   const Case cases[] = {
       {"point", "subsection Material\n  set tau_p = -3\nend\n", "grainflow point: " + dir + "/scene.prm:2: Material/tau_p = -3: must be >= 0"},
-      {"flow", "subsection Discretization\n  set Cells = 0\nend\n", "grainflow flow: " + dir + "/scene.prm:2: Discretization/Cells = 0: must be in [1, 1e+06]"},
+      {"flow", "subsection Discretization\n  set Cells = -1\nend\n", "grainflow flow: " + dir + "/scene.prm:2: Discretization/Cells = -1: must be in [0, 1e+06]"},
+      // Cells = 0 asks for the cells of the tolerance: without one it is refused at its line.
+      {"flow", "subsection Discretization\n  set Cells = 0\nend\n", "grainflow flow: " + dir + "/scene.prm:2: Discretization/Cells = 0 (cells chosen from the tolerance) needs Discretization/Tolerance > 0"},
       {"dem", "subsection Particles\n  set Radius = -1\nend\n", "grainflow dem: " + dir + "/scene.prm:2: Particles/Radius = -1: must be >= 1e-12"},
       {"calibrate", "subsection Fit\n  set Mode = bogus\n", "grainflow calibrate: " + dir + "/scene.prm:1: subsection Fit is not closed by 'end' (is the file complete?)"},
   };
