@@ -1,19 +1,20 @@
-// Work-precision of the Couette solvers on the planar and cylindrical reversal scenes: the
-// error of the wall stress against a converged reference versus run time, for
-//   controlled: error-controlled steps (Discretization/Tolerance = 1e-2 ... 1e-6; Q3 on a
-//            graded mesh whose cells follow the tolerance, controlled_cells), with the
+// Work-precision of the Couette solvers (docs/flow.md, "Work-precision"): the error of the
+// moving wall's stress against a converged reference versus CPU time, for
+//   controlled: error-controlled steps (Discretization/Tolerance = 1e-2 ... 1e-6) on the mesh
+//            the tolerance gives (Cells = 0: fem::cells_for_tolerance, Q3, graded), with the
 //            achieved error over the tolerance and the run's own estimate (wall.csv's
 //            wall_stress_error_estimate, both walls) over the achieved error (both walls);
-//            its run time includes the companion run of the estimate,
-//   reduced: today's best fixed-step path (Q2, second order in time, mesh graded toward the
-//            moving wall; cells grow like dt^(-2/3) so the O(h^3) space error follows the
-//            O(dt^2) time error),
+//            its time includes the companion run of the estimate,
+//   reduced: the best fixed-step path before error control (Q2, second order in time, mesh
+//            graded toward the moving wall; cells grow like dt^(-2/3) so the O(h^3) space
+//            error follows the O(dt^2) time error),
 //   plain:   uniform Q1 refinement of mesh and step together (h and dt halved each level),
-// and the ratios of their run times at equal error (log-log interpolation). Run times are
-// medians of 3 repeats (1 with --quick).
-// Scenes: co-rotational Jeffreys (c1 = -0.5, c2 = 2, c3 = 0.1, c4 = 0.2, tau = 1), rho = 1,
-// U = 1 for t < 1, -U after, end 3; planar from the steady state, cylindrical from rest (a
-// start-up at t = 0, then the reversal). Error: max over t = 0.125 k (t > 0) of
+// and the ratios of their times at equal error (log-log interpolation). Times are CPU seconds
+// of the solver's thread, medians of 3 repeats (1 with --quick).
+// Scenes (main()): co-rotational Jeffreys (c1 = -0.5, c2 = 2, c3 = 0.1, c4 = 0.2, tau = 1)
+// planar reversal from the steady state and cylindrical start-up from rest + reversal; the
+// dense law (examples/flow/cylindrical_band.prm) planar and cylindrical start-up + cessation.
+// rho = 1, U = 1 switched at t = 1, end 3. Error: max over t = 0.125 k (t > 0) of
 // |s - s_ref| / max |s_ref| at the moving wall. The reference: see main().
 //
 // Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick | --newton]
