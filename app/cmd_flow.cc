@@ -1,4 +1,5 @@
 // grainflow flow: continuum Couette flows (planar or cylindrical) with the constitutive model.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -52,6 +53,15 @@ int run_flow_command(const std::vector<std::string>& args) {
   j["steps"] = r.stats.steps;
   j["newton_iterations"] = r.stats.newton_iterations;
   j["step_cuts"] = r.stats.step_cuts;
+  if (settings.discretization.tolerance > 0) {
+    // Error-controlled steps: what the controller did and the largest estimated error of the
+    // wall stresses over the run (wall.csv has it per row; docs/flow.md).
+    j["tolerance"] = settings.discretization.tolerance;
+    j["rejected_steps"] = r.stats.rejected_steps;
+    double estimate = 0;
+    for (const auto& w : r.wall) estimate = std::max(estimate, w.error_estimate);
+    j["wall_stress_error_estimate_max"] = estimate;
+  }
   write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");
   // The wall time in a file of its own: summary.json depends on the scene only (docs/reliability.md).
   write_file_atomic(settings.output.directory + "/performance.json",

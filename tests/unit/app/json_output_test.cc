@@ -42,5 +42,31 @@ TEST(JsonOutput, PointSummaryOfASteadyRunHasNoNonFiniteNumbers) {
   EXPECT_TRUE(j["final_sxy"].is_number());
 }
 
+// An error-controlled flow states in summary.json what the controller did and the largest
+// estimated error (the max of wall.csv's estimate column); a fixed-step flow has none of it.
+TEST(JsonOutput, ControlledFlowSummaryStatesTheToleranceRejectionsAndTheLargestEstimate) {
+  const std::string dir = ::testing::TempDir() + "/json_flow_" + std::to_string(getpid());
+  const std::string scene = std::string(GRAINFLOW_SOURCE_DIR) + "/examples/flow/planar_reversal.prm";
+  std::string out;
+  ASSERT_EQ(test::run_grainflow("flow " + scene + " -s 'Boundary/End time=1.5' -s Output/VTU=false -s " +
+                                    "Discretization/Cells=0 -s Discretization/Degree=3 -s Discretization/Tolerance=1e-3 -o " + dir,
+                                &out),
+            0)
+      << out;
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
+  EXPECT_EQ(j.at("tolerance").get<double>(), 1e-3);
+  EXPECT_GE(j.at("rejected_steps").get<long>(), 0);
+  const double estimate = j.at("wall_stress_error_estimate_max").get<double>();
+  // Of the order of the tolerance times the steady wall stress 0.55 (docs/flow.md: the
+  // estimate is within 0.6 ... 1.8 of the error, the error within 3 x the tolerance).
+  EXPECT_GT(estimate, 1e-3 * 0.55 / 100);
+  EXPECT_LT(estimate, 1e-3 * 0.55 * 10);
+  ASSERT_EQ(test::run_grainflow("flow " + scene + " -s 'Boundary/End time=1.5' -s Output/VTU=false -o " + dir, &out), 0)
+      << out;
+  const auto fixed = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
+  EXPECT_FALSE(fixed.contains("rejected_steps"));
+  EXPECT_FALSE(fixed.contains("wall_stress_error_estimate_max"));
+}
+
 }  // namespace
 }  // namespace grainflow
