@@ -82,6 +82,12 @@ void CouetteSolver::setup_system() {
   dealii::DoFTools::make_sparsity_pattern(dof_handler_, dsp);
   sparsity_.copy_from(dsp);
   system_matrix_.reinit(sparsity_);
+  // The band the Newton matrix can fill: fixed by the mesh and the element, found once.
+  lower_bandwidth_ = upper_bandwidth_ = 0;
+  for (auto e = sparsity_.begin(); e != sparsity_.end(); ++e) {
+    lower_bandwidth_ = std::max(lower_bandwidth_, int(e->row()) - int(e->column()));
+    upper_bandwidth_ = std::max(upper_bandwidth_, int(e->column()) - int(e->row()));
+  }
   for (auto* v : {&u_, &u_n_, &u_nm1_, &history_, &residual_, &du_}) v->reinit(n);
 
   const dealii::QGauss<1> quadrature(fe_.degree + 1);
@@ -307,15 +313,9 @@ void CouetteSolver::solve() {
   std::map<dealii::types::global_dof_index, double> fixed = {{lower_dof_, 0.0}, {upper_dof_, 0.0}};
   du_ = 0;
   dealii::MatrixTools::apply_boundary_values(fixed, system_matrix_, du_, rhs, true);
-  // Band LU: the bandwidths from the nonzero entries (the wall rows and columns are
-  // eliminated above), the matrix copied into band storage.
-  int kl = 0, ku = 0;
-  for (auto e = system_matrix_.begin(); e != system_matrix_.end(); ++e)
-    if (e->value() != 0) {
-      kl = std::max(kl, int(e->row()) - int(e->column()));
-      ku = std::max(ku, int(e->column()) - int(e->row()));
-    }
-  direct_.reset(int(system_matrix_.m()), kl, ku);
+  // Band LU: the matrix copied into band storage (bandwidths of the sparsity pattern,
+  // setup_system).
+  direct_.reset(int(system_matrix_.m()), lower_bandwidth_, upper_bandwidth_);
   for (auto e = system_matrix_.begin(); e != system_matrix_.end(); ++e)
     if (e->value() != 0) direct_.set(int(e->row()), int(e->column()), e->value());
   if (!direct_.factorize()) throw NumericalError("the Newton matrix cannot be factorized (singular or not finite)");

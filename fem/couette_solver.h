@@ -101,6 +101,7 @@ class CouetteSolver {
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> system_matrix_;
   BandedLU direct_;  // the Newton matrix's factorization
+  int lower_bandwidth_ = 0, upper_bandwidth_ = 0;  // of sparsity_
   dealii::Vector<double> u_, u_n_, u_nm1_, history_, residual_, du_;
   unsigned int lower_dof_ = 0, upper_dof_ = 0;
   QuadratureHistory qp_;

@@ -71,7 +71,8 @@ cs = sorted({r["C"] for r in map_rows})
 ks = sorted({r["K_star"] for r in map_rows})
 at = {(r["C"], r["K_star"]): r for r in map_rows}
 def bracket(v, grid):
-    i = max(0, min(len(grid) - 2, max(j for j in range(len(grid)) if grid[j] <= v) if v >= grid[0] else 0))
+    # the grid interval holding v (the end interval outside the grid)
+    i = sum(1 for g in grid[1:-1] if g <= v)
     return grid[i], grid[i + 1]
 def interp(key, c, k):
     c0, c1 = bracket(c, cs)
