@@ -5,6 +5,7 @@
 
 #include "app/command.h"
 #include "app/map/map_coefficients.h"
+#include "app/map/map_interpolation.h"
 #include "app/map/map_plan.h"
 #include "app/map/map_plots.h"
 #include "app/map/map_table.h"
@@ -66,11 +67,25 @@ int run_map_command(const std::vector<std::string>& args) {
   map::rate_indices(points);
   map::write_map_table(points, dir + "/map.csv");
   const std::string table = trim(section.text("Table file"));
+  const std::string held_out = trim(section.text("Held-out map"));
+  if (table.empty() && !held_out.empty()) throw InputError("Map/Held-out map needs Map/Table file (the table it checks)");
   if (!table.empty()) {
     // From map.csv as written, so that the table is the one a user can rebuild from the file.
     const std::string path = table.front() == '/' ? table : dir + "/" + table;
-    constitutive::write_parameters_file(path, map::map_parameters(map::read_map_table(dir + "/map.csv"), dir + "/map.csv"));
-    if (!cl.flags.count("quiet")) std::cout << "grainflow map: wrote the coefficient table " << path << "\n";
+    const std::vector<map::MapPoint> grid = map::read_map_table(dir + "/map.csv");
+    constitutive::ParametersFile file = map::map_parameters(grid, dir + "/map.csv");
+    // The table's own interpolation error at its interior points (docs/map.md).
+    std::vector<map::TableComparison> checks = map::leave_one_out(grid);
+    file.interpolation_checks = map::interpolation_checks(checks);
+    constitutive::write_parameters_file(path, file);
+    if (!held_out.empty())
+      for (const map::MapPoint& p : map::read_map_table(resolve_relative_to(cl.scene_file, held_out)))
+        checks.push_back(map::compare_with_table(grid, p, "held-out"));
+    map::write_comparisons(checks, dir + "/table_check.csv");
+    if (!cl.flags.count("quiet"))
+      std::cout << "grainflow map: wrote the coefficient table " << path << " and its interpolation check " << dir
+                << "/table_check.csv\n"
+                << map::interpolation_summary(checks);
   }
   const std::string plots = map::write_map_plots(points, dir + "/plots");
   outputs.finish();

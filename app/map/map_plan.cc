@@ -28,7 +28,11 @@ SectionSpec map_section() {
            {"Jobs", "1", K::Integer, 1, 1024, "", "DEM runs at the same time (the cores left over become threads)"},
            {"Table file", "", K::Text, 0, 0, "",
             "if not empty: also write the grid's coefficient table for the `table` coefficient law (a "
-            "parameters.json, relative to the output directory; docs/map.md)"}}};
+            "parameters.json, relative to the output directory; docs/map.md)"},
+           {"Held-out map", "", K::Text, 0, 0, "",
+            "with a Table file: the map.csv of DEM states not in the table (another grainflow map's); the "
+            "table's steady sigma_xy and p at each, with the standard error it inherits from the grid, against "
+            "them in table_check.csv (docs/map.md)"}}};
 }
 
 namespace {

@@ -1,15 +1,17 @@
 // `table`: coefficients calibrated at a set of states (phi, gamma_dot) and read from a
 // parameters.json (table_file.h), interpolated between them.
 //
-// Interpolation in gamma_eq at each tabulated phi, between neighbouring rates g_a < g_b:
-//   tau_p:         ln tau_p linear in ln gamma_eq (piecewise power law; tau_p > 0);
-//   1/tau_f:       linear in ln gamma_eq (the rate 1/tau_f, so tau_f = inf is exact);
-//   c1..c4:        piecewise power law (ln|c| linear in ln gamma_eq) where c(g_a), c(g_b) are
-//                  non-zero with the same sign, otherwise c linear in ln gamma_eq.
-// At a tabulated rate the law returns the tabulated numbers exactly. Between tabulated phi
-// the two interpolants are blended linearly in phi.
+// Interpolation (the rule of table_interpolation.h: monotone cubics through the nodes, exact
+// at every node): at each tabulated phi along ln gamma_eq, then across the phi rows at that
+// gamma_eq, in the same variables both ways:
+//   tau_p:   ln tau_p (tau_p > 0);
+//   1/tau_f: the rate 1/tau_f itself (so tau_f = inf is exact);
+//   c1..c4:  ln|c| on a segment whose ends share a sign (piecewise power laws in gamma_eq,
+//            exponential in phi), c itself across a sign change.
+// A segment uses its two nodes and one more on each side where there is one (a row for phi,
+// if its rates cover gamma_eq), so four rows and four rates at most enter a state.
 // Outside [g_first, g_last] (or the phi range) the law throws InputError unless
-// `Extrapolate = true`; it then continues the end segment. (The check admits 1e-6 in phi and
+// `Extrapolate = true`; it then continues the end tangents. (The check admits 1e-6 in phi and
 // 1e-5 relative in gamma_eq, the margins of the derivatives' finite-difference probes.) A table with one rate at some phi
 // extrapolates with the dense law of seed 001, tau_p = kappa/gamma_eq (kappa = tau_p gamma_dot
 // of the point), c1 ~ gamma_eq (so the isotropic stress c1 tau at rest stays that of the
@@ -41,15 +43,11 @@ class TableLaw final : public CoefficientLaw {
   double gamma_last() const;
 
  private:
-  struct Node {
-    double ln_g;
-    double c[4];
-    double ln_tau_p;
-    double inv_tau_f;
-  };
   struct Row {
     double phi;
-    std::vector<Node> nodes;  // sorted by rate
+    // The nodes by increasing rate: ln gamma_dot, c1..c4, tau_p, 1/tau_f.
+    std::vector<double> ln_g, c[4], tau_p, inv_tau_f;
+    bool covers(double ln_gamma) const;
   };
   Coefficients at_row(const Row& row, double gamma) const;
   std::vector<Row> rows_;  // sorted by phi

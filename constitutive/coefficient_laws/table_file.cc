@@ -113,6 +113,18 @@ std::string parameters_to_json(const ParametersFile& p) {
   }
   j["laws"] = laws;
   j["provenance"] = p.provenance;
+  if (!p.interpolation_checks.empty()) {
+    json checks = json::array();
+    for (const auto& c : p.interpolation_checks)
+      checks.push_back({{"kind", c.kind},
+                        {"phi", number(c.phi)},
+                        {"gamma_dot", number(c.gamma_dot)},
+                        {"z_sxy", number(c.z_sxy)},
+                        {"z_p", number(c.z_p)},
+                        {"rel_sxy", number(c.rel_sxy)},
+                        {"rel_p", number(c.rel_p)}});
+    j["interpolation_checks"] = checks;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -184,6 +196,18 @@ ParametersFile parse_parameters(const std::string& text, const std::string& wher
       l.chi2_per_dof = optional(o, "chi2_per_dof", w);
       if (o.contains("points")) l.points = o.at("points").get<int>();
       p.laws.push_back(l);
+    }
+  if (j.contains("interpolation_checks"))
+    for (std::size_t i = 0; i < j.at("interpolation_checks").size(); ++i) {
+      const json& o = j.at("interpolation_checks")[i];
+      const std::string w = where + ": interpolation_checks[" + std::to_string(i) + "]";
+      InterpolationCheck c;
+      c.kind = member(o, "kind", w).get<std::string>();
+      c.phi = required(o, "phi", w);
+      c.gamma_dot = required(o, "gamma_dot", w);
+      c.z_sxy = optional(o, "z_sxy", w), c.z_p = optional(o, "z_p", w);
+      c.rel_sxy = optional(o, "rel_sxy", w), c.rel_p = optional(o, "rel_p", w);
+      p.interpolation_checks.push_back(c);
     }
   if (j.contains("provenance") && j.at("provenance").is_object())
     for (const auto& [k, v] : j.at("provenance").items()) p.provenance[k] = v.is_string() ? v.get<std::string>() : v.dump();

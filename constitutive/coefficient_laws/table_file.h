@@ -53,6 +53,17 @@ struct PowerLaw {
   double evaluate(double g) const { return sign * prefactor * std::pow(g, exponent); }
 };
 
+/// How well a table interpolates between its own nodes (written by `grainflow map`, docs/map.md,
+/// "Interpolation error"): the steady stress of the table without one node (kind "rate": the
+/// node left out of its phi row) or without its whole phi row (kind "phi") at that node's
+/// state, against the node's own DEM stress. The law does not read it.
+struct InterpolationCheck {
+  std::string kind;
+  double phi = NAN, gamma_dot = NAN;
+  double z_sxy = NAN, z_p = NAN;      // (table - DEM) / sqrt(se_DEM^2 + se_table^2)
+  double rel_sxy = NAN, rel_p = NAN;  // (table - DEM) / DEM
+};
+
 struct ParametersFile {
   int version = kParametersVersion;
   std::string fit_mode = "steady";  // steady | transient | both (what the c_i of `points` are)
@@ -62,6 +73,7 @@ struct ParametersFile {
   std::vector<CalibrationPoint> points;
   std::vector<PowerLaw> laws;
   std::map<std::string, std::string> provenance;  // free text: command, date, DEM scene...
+  std::vector<InterpolationCheck> interpolation_checks;  // optional
 };
 
 /// Writes `p` as JSON (atomically). Infinite numbers are written as the string "inf".

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "app/map/map_coefficients.h"
+#include "app/map/map_interpolation.h"
 #include "app/map/map_plan.h"
 #include "app/map/map_table.h"
 #include "app/scene.h"
@@ -206,6 +207,78 @@ TEST(Map, CoefficientTableNamesAGridPointWithoutTauP) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("C = 0.62, K* = 10000 has no tau_p"), std::string::npos) << e.what();
   }
+}
+
+
+std::vector<MapPoint> power_law_grid() {
+  // Steady stresses that are a power law in gamma_dot and exponential in C (every component
+  // the same factor, tau_p gamma_dot fixed): each coefficient is then a power law in gamma_dot
+  // and exponential in C, which the table law follows exactly (table_interpolation.h). 2 %
+  // standard errors, as 8 seeds give near the transition (examples/map/README.md).
+  std::vector<MapPoint> pts;
+  for (double g : {0.5, 1.0, 2.0, 4.0})
+    for (double c : {0.57, 0.58, 0.59, 0.60}) {
+      const double f = std::exp(50 * (c - 0.58)) * std::pow(g, 0.6);
+      MapPoint p;
+      p.C = c, p.gamma_dot = g, p.K_star = 1e4 / (g * g), p.seeds = 8;
+      p.sigma_xx = {-300.0 * f, 6.0 * f};
+      p.sigma_yy = {-310.0 * f, 6.2 * f};
+      p.sigma_zz = {-250.0 * f, 5.0 * f};
+      p.sigma_xy = {120.0 * f, 2.4 * f};
+      p.p_star = {286.6 * f / (g * g), 5.7 * f / (g * g)};  // p / (rho D^2 g^2) with rho D^2 = 1
+      p.tau_p_gamma_dot = {0.35, 0.003};
+      pts.push_back(p);
+    }
+  return pts;
+}
+
+TEST(Map, LeaveOneOutIsExactOnTheTablesOwnFormAndFindsABump) {
+  std::vector<MapPoint> grid = power_law_grid();
+  const auto smooth = leave_one_out(grid);
+  // 2 interior rates x 4 C ("rate") + 2 interior C x 4 rates ("phi").
+  ASSERT_EQ(smooth.size(), 16u);
+  for (const auto& r : smooth) {
+    // Exact but for rounding through the inversion and the logarithms.
+    EXPECT_NEAR(r.table_sxy.value / r.dem_sxy.value, 1, 1e-9) << r.kind << " " << r.C << " " << r.gamma_dot;
+    EXPECT_NEAR(r.table_p.value / r.dem_p.value, 1, 1e-9) << r.kind << " " << r.C << " " << r.gamma_dot;
+    // The table inherits about the nodes' 2 % (a cubic's weights: between 0.5 and 1.5 of it).
+    EXPECT_GT(r.table_sxy.se / r.table_sxy.value, 0.01);
+    EXPECT_LT(r.table_sxy.se / r.table_sxy.value, 0.03);
+  }
+  // One interior node 10 % high (all components): left out, the rest predicts the unbumped
+  // value exactly, so its figure is 1/1.1 - 1 = -9.1 %, the largest |z| of the grid.
+  const std::size_t bumped = 5;  // C = 0.58, gamma_dot = 1
+  for (Measured MapPoint::*q : {&MapPoint::sigma_xx, &MapPoint::sigma_yy, &MapPoint::sigma_zz, &MapPoint::sigma_xy})
+    (grid[bumped].*q).value *= 1.1;
+  grid[bumped].p_star.value *= 1.1;
+  const auto loo = leave_one_out(grid);
+  double zmax = 0;
+  const TableComparison* worst = nullptr;
+  for (const auto& r : loo)
+    if (std::abs(r.z_sxy()) > zmax) zmax = std::abs(r.z_sxy()), worst = &r;
+  ASSERT_NE(worst, nullptr);
+  EXPECT_EQ(worst->C, 0.58);
+  EXPECT_EQ(worst->gamma_dot, 1.0);
+  EXPECT_NEAR(worst->table_sxy.value / worst->dem_sxy.value - 1, 1 / 1.1 - 1, 1e-9);
+  EXPECT_GT(zmax, 2);
+  const auto checks = interpolation_checks(loo);
+  ASSERT_EQ(checks.size(), loo.size());
+  EXPECT_NE(interpolation_summary(loo).find("largest |z|"), std::string::npos);
+}
+
+TEST(Map, HeldOutStateOnTheFunctionHasZAboutZeroAndOutsideIsTheLawsError) {
+  const std::vector<MapPoint> grid = power_law_grid();
+  MapPoint h = grid[5];  // C = 0.58, gamma_dot = 1, moved to C = 0.585, gamma_dot = sqrt(2)
+  const double f = std::exp(50 * 0.005) * std::pow(std::sqrt(2.0), 0.6);
+  h.C = 0.585, h.gamma_dot = std::sqrt(2.0);
+  for (Measured MapPoint::*q : {&MapPoint::sigma_xx, &MapPoint::sigma_yy, &MapPoint::sigma_zz, &MapPoint::sigma_xy})
+    (h.*q).value *= f, (h.*q).se *= f;
+  h.p_star.value *= f / 2, h.p_star.se *= f / 2;
+  const TableComparison c = compare_with_table(grid, h, "held-out");
+  EXPECT_NEAR(c.z_sxy(), 0, 1e-6);
+  EXPECT_NEAR(c.z_p(), 0, 1e-6);
+  h.C = 0.61;
+  EXPECT_THROW(compare_with_table(grid, h, "held-out"), InputError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The parameters.json schema and the `table` coefficient law that reads it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -8,6 +9,7 @@
 #include "common/parameters.h"
 #include "constitutive/coefficient_laws/table.h"
 #include "constitutive/coefficient_laws/table_file.h"
+#include "constitutive/coefficient_laws/table_interpolation.h"
 #include "constitutive/model.h"
 #include "constitutive/steady_shear.h"
 
@@ -167,6 +169,117 @@ TEST(TableLaw, SingleRateExtrapolatesWithTheDenseLaw) {
   EXPECT_DOUBLE_EQ(k.c4, 4.0);
 }
 
+
+// A table over phi = 0.57 ... 0.62 (step 0.01) x gamma_dot = 10^(-1 ... 1) (half decades) of a
+// state function that dense flow near jamming resembles: every coefficient exponential in phi
+// and ln|c| a smooth crossover in ln gamma (its local power-law exponent running from 0 to 1
+// over two decades, as the rate index through the transition, docs/map.md).
+double crossover(double x) { return 0.5 * (x + std::log(std::cosh(x))); }  // slope 0 -> 1
+Coefficients known(double phi, double g) {
+  const double e = std::exp(60 * (phi - 0.6)), x = std::log(g);
+  Coefficients k;
+  k.c1 = -e * std::exp(crossover(x));
+  k.c2 = 2 * e * std::exp(crossover(x - 0.5));
+  k.c3 = -e * std::exp(0.3 * crossover(x + 1));
+  k.c4 = 0.5 * e * std::exp(-crossover(x));
+  k.tau_p = 0.4 / g * std::exp(2 * (phi - 0.6));
+  return k;
+}
+std::vector<double> table_phis() { return {0.57, 0.58, 0.59, 0.60, 0.61, 0.62}; }
+std::vector<double> table_rates() {
+  std::vector<double> g;
+  for (int i = -2; i <= 2; ++i) g.push_back(std::pow(10.0, 0.5 * i));
+  return g;
+}
+ParametersFile known_table() {
+  ParametersFile f;
+  f.gamma_min = 0.1;
+  for (double phi : table_phis())
+    for (double g : table_rates()) {
+      const Coefficients k = known(phi, g);
+      f.points.push_back(point(phi, g, k.tau_p, k.c1, k.c2, k.c3, k.c4));
+    }
+  return f;
+}
+
+TEST(TableLaw, ExactAtEveryNodeOfAGrid) {
+  const TableLaw law(known_table(), false, "p.json");
+  for (const CalibrationPoint& p : known_table().points) {
+    const Coefficients k = law.evaluate(p.phi, p.gamma_dot);
+    // The stored numbers themselves (no rounding through logarithms).
+    EXPECT_EQ(k.c1, p.c[0].value);
+    EXPECT_EQ(k.c2, p.c[1].value);
+    EXPECT_EQ(k.c3, p.c[2].value);
+    EXPECT_EQ(k.c4, p.c[3].value);
+    EXPECT_EQ(k.tau_p, p.tau_p.value);
+    EXPECT_TRUE(std::isinf(k.tau_f));
+  }
+}
+
+TEST(TableLaw, MonotoneCubicsBeatTheChordsOnAnExponentialInPhiAndACrossoverInRate) {
+  const TableLaw law(known_table(), false, "p.json");
+  const ParametersFile f = known_table();
+  // The previous rule for comparison: at each phi the chord of ln|c| in ln gamma, then c linear
+  // in phi.
+  auto chord = [&](double phi, double g) {
+    auto row = [&](double ph) {
+      const auto rates = table_rates();
+      std::size_t i = 0;
+      while (i + 2 < rates.size() && g > rates[i + 1]) ++i;
+      const Coefficients a = known(ph, rates[i]), b = known(ph, rates[i + 1]);
+      const double w = std::log(g / rates[i]) / std::log(rates[i + 1] / rates[i]);
+      auto geo = [&](double u, double v) { return (u > 0 ? 1 : -1) * std::exp((1 - w) * std::log(std::abs(u)) + w * std::log(std::abs(v))); };
+      return std::array<double, 4>{geo(a.c1, b.c1), geo(a.c2, b.c2), geo(a.c3, b.c3), geo(a.c4, b.c4)};
+    };
+    const double lo = std::floor(phi * 100 + 1e-9) / 100, wp = (phi - lo) / 0.01;
+    const auto a = row(lo), b = row(lo + 0.01);
+    std::array<double, 4> c;
+    for (int j = 0; j < 4; ++j) c[j] = (1 - wp) * a[j] + wp * b[j];
+    return c;
+  };
+  // Largest relative error of c1 ... c4 at the centres of the cells and midway along their
+  // edges.
+  double err_new = 0, err_old = 0, ss_new = 0, ss_old = 0;
+  int n = 0;
+  for (double phi : {0.575, 0.585, 0.595, 0.605, 0.615, 0.58, 0.60})
+    for (double lg : {-0.75, -0.25, 0.25, 0.75, -0.5, 0.5}) {
+      const double g = std::pow(10.0, lg);
+      const Coefficients x = known(phi, g), k = law.evaluate(phi, g);
+      const auto o = chord(phi, g);
+      const double ex[4] = {x.c1, x.c2, x.c3, x.c4}, kn[4] = {k.c1, k.c2, k.c3, k.c4};
+      for (int j = 0; j < 4; ++j) {
+        err_new = std::max(err_new, std::abs(kn[j] / ex[j] - 1));
+        err_old = std::max(err_old, std::abs(o[j] / ex[j] - 1));
+        ss_new += std::pow(kn[j] / ex[j] - 1, 2), ss_old += std::pow(o[j] / ex[j] - 1, 2), ++n;
+      }
+    }
+  // Measured: the chords miss by 13 % at most (5.5 % rms; mostly the convex exponential in
+  // phi, which ln|c| follows exactly), the cubics by 2.8 % (0.9 % rms; the crossover in rate, worst
+  // in the end segments, where only a one-sided slope is known). Factors 4 and 5 hold with
+  // room; each error is far above rounding, so a wrong rule fails.
+  const double rms_new = std::sqrt(ss_new / n), rms_old = std::sqrt(ss_old / n);
+  EXPECT_LT(err_new, 0.035);
+  EXPECT_GT(err_old, 4 * err_new) << err_old << " " << err_new;
+  EXPECT_GT(rms_old, 5 * rms_new) << rms_old << " " << rms_new;
+}
+
+TEST(TableLaw, CubicsHaveNoOvershootAtAStep) {
+  // A coefficient that jumps by 100 between two rates (a jamming step): the interpolant stays
+  // inside [1, 100] and monotone, where an unlimited cubic would overshoot.
+  const std::vector<double> x = {0, 1, 2, 3, 4, 5}, y = {1, 1, 1, 100, 100, 100};
+  double last = 0;
+  for (double t = 0; t <= 5; t += 0.01) {
+    const double v = interpolate_line(x, y, t, TableScale::Log);
+    EXPECT_GE(v, 1 - 1e-12);
+    EXPECT_LE(v, 100 + 1e-9);
+    EXPECT_GE(v, last - 1e-12) << t;
+    last = v;
+  }
+  // Beyond the nodes: the end tangent (flat here), and the chord for two nodes.
+  EXPECT_NEAR(interpolate_line(x, y, 6, TableScale::Log), 100, 1e-9);
+  EXPECT_NEAR(interpolate_line({0, 1}, {2, 4}, 2, TableScale::Linear), 6, 1e-12);
+  EXPECT_NEAR(interpolate_line({0, 1}, {2, 4}, 2, TableScale::Log), 8, 1e-12);
+}
 }  // namespace
 TEST(TableLaw, RangeErrorsNameTheVariableAndTheRangeAndEdgesHaveDerivatives) {
   ParametersFile f = two_rate_table();
