@@ -105,15 +105,17 @@ int run_collide(const std::vector<std::string>& args) {
 int run_dem(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "collide") return run_collide(std::vector<std::string>(args.begin() + 1, args.end()));
   if (!args.empty() && args[0] == "import") return run_dem_import(std::vector<std::string>(args.begin() + 1, args.end()));
-  const CommandLine cl = parse_command_line(args, {"resume", "no-progress"});
+  const CommandLine cl = parse_command_line(args, {"resume", "no-progress", "branch-from="});
   Scene scene(dem::declare_scene_sections());
-  const std::string usage = "grainflow dem SCENE.prm [-s Section/Key=value]... [-o DIR] [--resume] [--no-progress]\n"
+  const std::string usage = "grainflow dem SCENE.prm [-s Section/Key=value]... [-o DIR] [--resume] [--branch-from PARENT_DIR] [--no-progress]\n"
                             "       grainflow dem collide [-s Section/Key=value]...";
   if (cl.help || cl.print_parameters) {
     std::cout << (cl.help ? command_help(usage,
                                          "Sheared spheres in a Lees-Edwards periodic box (docs/dem.md). Writes "
                                          "DIR/stress.csv, DIR/ages.csv and DIR/summary.json; --resume continues from "
-                                         "DIR/checkpoint.bin.",
+                                         "DIR/checkpoint.bin; --branch-from PARENT_DIR starts from PARENT_DIR/checkpoint.bin, written by "
+                                         "the same scene but for the shear protocol after its time (a branch: a "
+                                         "reversal, cessation or rotation of a pre-sheared state).",
                                          scene)
                           : scene.reference());
     return 0;
@@ -138,6 +140,15 @@ int run_dem(const std::vector<std::string>& args) {
   dem::RunOptions opt;
   opt.resume = cl.flags.count("resume") > 0;
   opt.progress = root && cl.flags.count("no-progress") == 0;
+  if (cl.flags.count("branch-from")) {
+    opt.branch_from = cl.flags.at("branch-from");
+    if (opt.branch_from.empty()) throw InputError("--branch-from: give the parent run's folder");
+    if (!config.run.seeds.empty())
+      throw InputError("--branch-from with Run/Seeds: branch each seed's run from its own parent folder");
+    if (config.run.engine == "lammps")
+      throw InputError("--branch-from with Run/Engine = lammps: LAMMPS branches are imported (grainflow dem import "
+                       "--branches, docs/lammps.md)");
+  }
   std::optional<OutputSet> outputs;
   if (root) outputs.emplace(dir, opt.resume ? std::vector<std::string>{"*"} : std::vector<std::string>{});
   if (!config.run.seeds.empty()) {  // Run/Seeds: an ensemble, runs x threads filling the cores

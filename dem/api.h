@@ -105,6 +105,9 @@ struct RunOptions {
   bool progress = true;   // progress line with ETA on stderr
   long stop_after_steps = -1;  // testing: stop (as if killed) after this many steps, no final write
   bool quiet = false;     // no summary line on stdout
+  /// A folder whose checkpoint.bin this run starts from (a branch: same scene but for the
+  /// shear protocol after the checkpoint's time; docs/dem.md). Empty: start from t = 0.
+  std::string branch_from{};
 };
 
 struct RunResult {

@@ -191,6 +191,14 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
     std::ifstream in(ck, std::ios::binary);
     sim.load(in);
     resumed = true;
+  } else if (!options.branch_from.empty()) {
+    // A branch (docs/dem.md): the parent's state and rows up to its checkpoint, then this
+    // scene's protocol. Its own checkpoints resume it like any run.
+    const std::string parent = options.branch_from + "/checkpoint.bin";
+    std::ifstream in(parent, std::ios::binary);
+    if (!in) throw InputError("--branch-from " + options.branch_from + ": cannot read " + parent);
+    sim.load_branch(in, parent);
+    resumed = true;
   } else {
     sim.initialise();
   }
@@ -234,6 +242,9 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
   res.us_per_particle_step = res.steps > 0 ? 1e6 * res.wall_seconds / (double(res.steps) * double(res.particles)) : 0.0;
   res.completed = true;
   write_stress(sim, out_dir);
+  // The state at the end as well, when checkpoints were asked for: a run can then be extended
+  // or branched from its end (docs/dem.md, "Branches").
+  if (ck_every > 0) write_checkpoint(sim, out_dir);
   if (!sim.live_ages().edges().empty()) write_ages(sim, out_dir);
   res.summary_json = make_summary(sim, res);
   write_file_atomic(out_dir + "/" + run_format::kSummaryFile, res.summary_json);

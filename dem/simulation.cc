@@ -76,7 +76,12 @@ std::string Simulation::fingerprint() const {
     << c.particles.volume_fraction << '|' << c.contact.law << ' ' << c.contact.normal_stiffness << ' ' << c.contact.restitution
     << ' ' << c.contact.tangential_ratio << ' ' << c.contact.friction << '|' << c.shear.protocol << ' ' << c.shear.shear_rate
     << ' ' << c.shear.switch_time << ' ' << c.shear.end_time << ' ' << c.shear.amplitude << ' ' << c.shear.frequency << ' '
-    << c.shear.history_file << '|' << dt_ << ' ' << c.run.seed << ' ' << c.run.sample_interval << ' ' << c.run.skin << ' '
+    << c.shear.history_file;
+  // The angle and the factor (added later) only where they act, so that the fingerprints of
+  // the other protocols, and their checkpoints, stay as they were.
+  if (c.shear.protocol == "rotation") s << ' ' << c.shear.rotation_angle;
+  if (c.shear.protocol == "rate_step") s << ' ' << c.shear.rate_factor;
+  s << '|' << dt_ << ' ' << c.run.seed << ' ' << c.run.sample_interval << ' ' << c.run.skin << ' '
     << avg_start_ << ' ' << avg_end_ << ' ' << c.run.initial_fluctuation;
   for (const auto& st : c.run.statistics) s << ' ' << st;
   // Lattice scenes keep the fingerprint they had before the preparation protocols existed,
@@ -430,12 +435,75 @@ void Simulation::save(std::ostream& out) const {
   }
 }
 
-void Simulation::load(std::istream& in) {
+namespace {
+std::string read_checkpoint_fingerprint(std::istream& in) {
   char magic[8];
   in.read(magic, 8);
   if (!in || std::memcmp(magic, "GFDEMCK2", 8) != 0) throw InputError("not a grainflow DEM checkpoint");
-  if (read_string(in) != fingerprint())
+  return read_string(in);
+}
+
+std::vector<std::string> fingerprint_parts(const std::string& f) {
+  std::vector<std::string> parts(1);
+  for (char ch : f) {
+    if (ch == '|') parts.emplace_back();
+    else parts.back() += ch;
+  }
+  return parts;
+}
+
+/// The shear protocol a fingerprint's shear part describes (its layout: fingerprint()).
+std::unique_ptr<Protocol> protocol_of_fingerprint(const std::string& shear_part) {
+  std::istringstream in(shear_part);
+  ShearConfig c;
+  in >> c.protocol >> c.shear_rate >> c.switch_time >> c.end_time >> c.amplitude >> c.frequency;
+  if (!in || c.protocol == "file" || c.protocol == "oscillatory")
+    throw InputError("--branch-from: the parent's protocol '" + c.protocol +
+                     "' is not one a branch can start from (steady, reversal, cessation, rate_step or rotation)");
+  if (c.protocol == "rotation") in >> c.rotation_angle;
+  if (c.protocol == "rate_step") in >> c.rate_factor;
+  return make_protocol(shear_values(c));
+}
+}  // namespace
+
+void Simulation::load(std::istream& in) {
+  if (read_checkpoint_fingerprint(in) != fingerprint())
     throw InputError("the checkpoint was written by a different scene; remove it or run without --resume");
+  read_state(in);
+}
+
+void Simulation::load_branch(std::istream& in, const std::string& source) {
+  // A branch continues the parent's state under its own protocol (docs/dem.md, "Branches").
+  // It is the run this scene would have made from the start if (1) every part of the
+  // fingerprint but the shear protocol agrees (particles, contact law, time step, seed,
+  // sampling, skin, steady window, statistics, preparation) and (2) both protocols impose the
+  // same gamma_dot and theta at every step the parent took: step() reads the protocol only at
+  // the step times k dt.
+  const std::string parent = read_checkpoint_fingerprint(in);
+  const auto mine = fingerprint_parts(fingerprint()), theirs = fingerprint_parts(parent);
+  static const char* part_names[] = {"Particles", "Contact", "Shear", "Run (time step, seed, sampling, skin, steady window, "
+                                                                      "statistics)", "Preparation"};
+  if (mine.size() != theirs.size())
+    throw InputError("--branch-from " + source + ": the parent's Preparation differs from this scene's");
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    if (k != 2 && mine[k] != theirs[k])
+      throw InputError("--branch-from " + source + ": the parent's subsection " + part_names[std::min<std::size_t>(k, 4)] +
+                       " differs from this scene's; a branch may change only the shear protocol after the parent's time");
+  const auto parent_protocol = protocol_of_fingerprint(theirs[2]);
+  read_state(in);
+  for (long k = 0; k < step_; ++k) {
+    const double t = double(k) * dt_;
+    if (parent_protocol->shear_rate(t) != protocol_->shear_rate(t) || parent_protocol->shear_angle(t) != protocol_->shear_angle(t))
+      throw InputError("--branch-from " + source + ": the parent (t = " + std::to_string(time()) +
+                       ") and this scene impose different shear at t = " + std::to_string(t) +
+                       "; the branch's Shear/Switch time must not come before the parent's time");
+  }
+  if (step_ >= total_steps_)
+    throw InputError("--branch-from " + source + ": the parent is at t = " + std::to_string(time()) +
+                     ", not before this scene's Shear/End time " + std::to_string(scene_.shear.end_time));
+}
+
+void Simulation::read_state(std::istream& in) {
   read_pod(in, step_);
   read_vector(in, p_.x);
   read_vector(in, p_.v);

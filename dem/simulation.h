@@ -84,10 +84,14 @@ class Simulation {
 
   void save(std::ostream& out) const;
   void load(std::istream& in);
+  /// Starts from a checkpoint of another scene that differs only in the shear protocol after
+  /// the checkpoint's time (a branch, docs/dem.md); `source` names it in errors.
+  void load_branch(std::istream& in, const std::string& source);
   /// A fingerprint of the scene (a checkpoint only resumes the scene that wrote it).
   std::string fingerprint() const;
 
  private:
+  void read_state(std::istream& in);  // a checkpoint after its fingerprint
   void evaluate_forces(bool measure);
   void rebuild_neighbours();
   /// Power of the imposed shear on the box (energy statistic), from the last force evaluation.

@@ -1,39 +1,55 @@
 #!/bin/sh
 # DEM data of the several-state structure study (issue #14): for each volume fraction and
-# seeds 1..NSEEDS, from an unjammed packing at rest (gamma_dot = 0.1, scene dem_base.prm):
-#   cessation   stopped at t = 40 (strain 4), to t = 60                 -> in the fit
-#   reversal    reversed at t = 40, to t = 70 (reversed strain 3)       -> held out
-#   jammed_steady  (seeds 1, 2) a start-up from a jammed packing to t = 40 -> in the fit
-# and with ROTATION=1 (a DEM with the rotation protocol) also
-#   rotation90  shear direction turned by 90 degrees at t = 40, to 70   -> in the fit
-#   rotation135 turned by 135 degrees at t = 40, to t = 70              -> held out
+# seeds 1..NSEEDS, from an unjammed packing at rest (gamma_dot = 0.1, scene dem_base.prm), a
+# parent sheared steadily to t = SWITCH (default 100: strain 10) and, branched from its
+# final checkpoint (grainflow dem --branch-from, docs/dem.md "Branches"; each branch is the
+# run its protocol makes from t = 0, byte for byte, without paying for the start-up again):
+#   cessation    stopped at SWITCH, to SWITCH + 20                    -> in the fit
+#   rotation90   shear direction turned by 90 degrees at SWITCH, + 30  -> in the fit
+#   reversal     reversed at SWITCH, to SWITCH + 30 (reversed strain 3) -> held out
+#   rotation135  turned by 135 degrees at SWITCH, to SWITCH + 30        -> held out
+# and for seeds 1..4 a start-up from a jammed packing to t = 40         -> in the fit.
+# The parent (steady_sNN) is the start-up every branch already contains; the study does not
+# use it as a run of its own.
 #
 #   examples/structure/run_states.sh BUILD_DIR OUT_DIR NSEEDS "0.58 0.60 0.62" [JOBS] [N]
 #
 # Runs go to OUT_DIR/phi<PHI>/<protocol>_sNN (log beside it); a run whose summary.json exists
-# is skipped, an interrupted one resumes from its checkpoint. JOBS runs at a time (default 1;
-# each is one core). The seeds vary slowest, so an interrupted data set has every protocol
-# and state at the first seeds.
+# is skipped. JOBS seed-states at a time (default 1; each is one core). The seeds vary
+# slowest, so an interrupted data set has every protocol and state at the first seeds.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
+switch=${SWITCH:-100}
+
+run() {  # DIR [extra -s ...]: one run of the base scene into DIR unless finished
+  dir=$1
+  shift
+  if [ -f "$dir/summary.json" ]; then return 0; fi
+  mkdir -p "$dir"
+  "$bin" dem "$here/dem_base.prm" -s "Particles/Number=$n" -s "Particles/Volume fraction=$phi" -s "Run/Seed=$seed" \
+    -s "Run/Threads=1" "$@" -o "$dir" --no-progress >"$dir.log" 2>&1 || echo "FAILED $dir (see $dir.log)"
+}
 
 if [ "${1:-}" = "--one" ]; then
-  # --one BIN DIR PHI SEED PROTOCOL END ANGLE N: one run.
-  bin=$2 dir=$3 phi=$4 seed=$5 protocol=$6 end=$7 angle=$8 n=$9
-  if [ -f "$dir/summary.json" ]; then
-    echo "skip $dir"
-    exit 0
+  # --one BIN OUT PHI SEED N: the parent, its branches and (seeds 1..4) the jammed start-up.
+  bin=$2 out=$3 phi=$4 seed=$5 n=$6
+  tag=$(printf 's%02d' "$seed")
+  d=$out/phi$phi
+  echo "phi $phi seed $seed"
+  # The parent's window is the one its branches get automatically, [SWITCH/2, SWITCH].
+  run "$d/steady_$tag" -s "Shear/Protocol=steady" -s "Shear/End time=$switch" -s "Run/Checkpoint interval=$switch" \
+    -s "Run/Average start=$(awk "BEGIN { print $switch / 2 }")" -s "Run/Average end=$switch"
+  branch() {  # NAME PROTOCOL END ANGLE
+    run "$d/${1}_$tag" -s "Shear/Protocol=$2" -s "Shear/Switch time=$switch" -s "Shear/End time=$3" \
+      -s "Shear/Rotation angle=$4" --branch-from "$d/steady_$tag"
+  }
+  branch reversal reversal $((switch + 30)) 180
+  branch rotation135 rotation $((switch + 30)) 135
+  branch cessation cessation $((switch + 20)) 180
+  branch rotation90 rotation $((switch + 30)) 90
+  if [ "$seed" -le 4 ]; then
+    run "$d/jammed_steady_$tag" -s "Preparation/Protocol=jammed" -s "Shear/Protocol=steady" -s "Shear/End time=40"
   fi
-  mkdir -p "$(dirname "$dir")"
-  echo "run  $dir"
-  prep=unjammed
-  case $dir in */jammed_*) prep=jammed ;; esac
-  set -- -s "Particles/Number=$n" -s "Particles/Volume fraction=$phi" -s "Run/Seed=$seed" \
-    -s "Preparation/Protocol=$prep" -s "Shear/Protocol=$protocol" -s "Shear/End time=$end"
-  if [ "$protocol" != steady ]; then set -- "$@" -s "Shear/Switch time=40"; fi
-  if [ "$protocol" = rotation ]; then set -- "$@" -s "Shear/Rotation angle=$angle"; fi
-  "$bin" dem "$here/dem_base.prm" "$@" -o "$dir" --resume --no-progress >"$dir.log" 2>&1 ||
-    echo "FAILED $dir (see $dir.log)"
   exit 0
 fi
 
@@ -55,19 +71,7 @@ list=$out/runs.txt
 : >"$list"
 seed=1
 while [ "$seed" -le "$nseeds" ]; do
-  for phi in $phis; do
-    tag=$(printf 's%02d' "$seed")
-    echo "$bin $out/phi$phi/cessation_$tag $phi $seed cessation 60 0 $n" >>"$list"
-    echo "$bin $out/phi$phi/reversal_$tag $phi $seed reversal 70 0 $n" >>"$list"
-    # A steady start-up from a jammed packing for the first two seeds (the ZR calibration's
-    # steady window, and a second preparation in the fit).
-    if [ "$seed" -le 2 ]; then echo "$bin $out/phi$phi/jammed_steady_$tag $phi $seed steady 40 0 $n" >>"$list"; fi
-    if [ "${ROTATION:-0}" = 1 ]; then
-      for a in 90 135; do
-        echo "$bin $out/phi$phi/rotation${a}_$tag $phi $seed rotation 70 $a $n" >>"$list"
-      done
-    fi
-  done
+  for phi in $phis; do echo "$bin $out $phi $seed $n" >>"$list"; done
   seed=$((seed + 1))
 done
 xargs -P "$jobs" -L 1 "$here/run_states.sh" --one <"$list"

@@ -28,6 +28,8 @@ for state in "$data"/phi*; do
   [ -d "$state" ] || continue
   n=0
   for d in "$state"/*_s*; do
+    # steady_sNN is the parent whose start-up every branch already holds (run_states.sh).
+    case $(basename "$d") in steady_s*) continue ;; esac
     if [ -f "$d/summary.json" ]; then list="$list${list:+, }$d"; n=$((n + 1)); fi
   done
   if [ "$n" -gt 0 ]; then nstates=$((nstates + 1)); fi
