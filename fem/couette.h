@@ -50,7 +50,10 @@ struct Profile {
 
 struct CouetteStats {
   long steps = 0, newton_iterations = 0, stress_updates = 0, step_cuts = 0, rejected_steps = 0;
-  int cells = 0, dofs = 0;
+  int cells = 0, dofs = 0;  // of the last mesh
+  // Transient refinement: the mesh changes and the largest number of cells during the run.
+  long remeshes = 0;
+  int max_cells = 0;
   double run_seconds = 0;     // with the companion run of an error-controlled run
   double estimate_seconds = 0;  // the companion run (the error estimate's cost)
 };

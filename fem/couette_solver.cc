@@ -1,5 +1,6 @@
 #include "fem/couette_solver.h"
 
+#include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
@@ -16,6 +17,7 @@
 
 #include "common/io.h"
 #include "constitutive/stress_update.h"
+#include "fem/common/gauss_transfer.h"
 #include "fem/couette_output.h"
 
 namespace grainflow::fem {
@@ -33,6 +35,10 @@ constexpr double kStepGrowth = 2.0;
 // Tolerance * this is the allowed local error per unit step: with it the achieved error of the
 // wall stress is about the tolerance (measured, docs/flow.md "Error-controlled steps").
 constexpr double kToleranceUnit = 3.0;
+// Transient refinement: at most this many levels below the cells of the scene, and this many
+// refine/coarsen passes per change of the mesh (a pass refines or coarsens by one level).
+constexpr int kMaxLevel = 24, kMaxPasses = 40;
+constexpr std::size_t kZeroMemory = 20;
 }  // namespace
 
 std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {
@@ -78,6 +84,17 @@ void CouetteSolver::setup_mesh() {
 void CouetteSolver::setup_system() {
   dof_handler_.distribute_dofs(fe_);
   const unsigned int n = dof_handler_.n_dofs();
+  if (settings_.discretization.transient_refinement) {
+    // Refined cells come after the coarse ones in deal.II's numbering: dofs numbered by their
+    // position keep the band of the Newton matrix at the degree.
+    std::vector<dealii::Point<1>> support(n);
+    dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dof_handler_, support);
+    std::vector<dealii::types::global_dof_index> order(n), renumbered(n);
+    for (unsigned int i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return support[a][0] < support[b][0]; });
+    for (unsigned int i = 0; i < n; ++i) renumbered[order[i]] = i;
+    dof_handler_.renumber_dofs(renumbered);
+  }
   dealii::DynamicSparsityPattern dsp(n);
   dealii::DoFTools::make_sparsity_pattern(dof_handler_, dsp);
   sparsity_.copy_from(dsp);
@@ -131,6 +148,7 @@ void CouetteSolver::setup_system() {
   dsdg_.assign(np, 0.0);
   stats_.cells = int(triangulation_.n_active_cells());
   stats_.dofs = int(n);
+  stats_.max_cells = std::max(stats_.max_cells, stats_.cells);
 }
 
 namespace {
@@ -157,6 +175,144 @@ std::pair<double, double> CouetteSolver::wall_speeds(double t, bool left) const 
   const WallMotion motion(settings_.boundary);
   const double U = left ? motion.before(t) : motion.after(t);
   return lower_moves() ? std::make_pair(U, 0.0) : std::make_pair(0.0, U);
+}
+
+std::pair<double, double> CouetteSolver::step_end_reactions() const {
+  const double rho = settings_.material.density;
+  const double inv_h = have_history_ && h_prev_ > 0 ? 1.0 / h_prev_ : 0.0;
+  const unsigned int nd = qp_.dofs_per_cell;
+  double r0 = 0, r1 = 0;
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    const std::size_t c = p / qp_.n_q;
+    double un, gn, um, gm;
+    point_values(qp_, u_n_, p, un, gn);
+    point_values(qp_, u_nm1_, p, um, gm);
+    const double ut = (un - um) * inv_h;
+    for (unsigned int i = 0; i < nd; ++i) {
+      const unsigned dof = qp_.dofs[c * nd + i];
+      if (dof != lower_dof_ && dof != upper_dof_) continue;
+      const double phi = qp_.phi[p * nd + i], gphi = qp_.dphi[p * nd + i] - qp_.k[p] * phi;
+      (dof == lower_dof_ ? r0 : r1) += (rho * ut * phi + qp_.sigma[p](0, 1) * gphi) * qp_.wJxW[p];
+    }
+  }
+  return {-r0 / weight(settings_.geometry.lower()), r1 / weight(settings_.geometry.upper())};
+}
+
+// The mesh is refined and coarsened in passes of one level (deal.II 1D: no hanging nodes)
+// until the rule is met, then the state of t_n moves from the old mesh to the final one:
+// the velocities u_n and u_{n-1} (the BDF2 history) by evaluating the old field at the new
+// nodes (exact where cells were refined), the constitutive state by its Gauss-point
+// polynomials (fem/common/gauss_transfer.h); gamma_dot at t_n is that of the moved u_n and the
+// stress that of the moved state at it, so the next step starts from a consistent t_n. The
+// controller's history is shifted by the change of the wall stresses the new mesh gives at
+// t_n (step_control.h), so a change of the mesh is not taken for an error of the step.
+bool CouetteSolver::adapt_mesh() {
+  std::vector<std::size_t> order(qp_.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return qp_.x[a] < qp_.x[b]; });
+  std::vector<double> xs, gs, ss;
+  for (const std::size_t p : order) {
+    xs.push_back(qp_.x[p]);
+    gs.push_back(qp_.g[p]);
+    ss.push_back(qp_.y[p][3]);  // the structural shear stress (what relaxes at the |gamma_dot| rate)
+  }
+  const auto zeros = shear_rate_zeros(xs, gs, ss);
+  // Coarsening looks at the zeros of the last kZeroMemory steps: a zero near the resolution of
+  // the mesh can exist on one mesh and not on the refined one, and without the memory the mesh
+  // would flip between the two.
+  recent_zeros_.push_back(zeros);
+  if (recent_zeros_.size() > kZeroMemory) recent_zeros_.erase(recent_zeros_.begin());
+  std::vector<ShearRateZero> remembered;
+  for (const auto& z : recent_zeros_) remembered.insert(remembered.end(), z.begin(), z.end());
+
+  const unsigned int nd = fe_.n_dofs_per_cell();
+  const int nq = qp_.n_q;
+  std::vector<double> old_cells, old_un, old_unm1, old_state;
+  std::pair<double, double> old_reactions;
+  bool changed = false;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    // Coarsening in the first pass only: one level per change is enough, the mesh is checked
+    // after every step; further passes refine toward the zeros.
+    for (const auto& cell : triangulation_.active_cell_iterators()) {
+      const double a = cell->vertex(0)[0], b = cell->vertex(1)[0];
+      if (cell->level() < kMaxLevel && kink_rule_.refine(a, b, zeros))
+        cell->set_refine_flag();
+      else if (pass == 0 && cell->level() > 0 &&
+               kink_rule_.may_coarsen(cell->parent()->vertex(0)[0], cell->parent()->vertex(1)[0], remembered))
+        cell->set_coarsen_flag();
+    }
+    triangulation_.prepare_coarsening_and_refinement();
+    bool flagged = false;
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      flagged = flagged || cell->refine_flag_set() || cell->coarsen_flag_set();
+    if (!flagged) break;
+    if (!changed) {
+      // The state at t_n on the mesh it was computed on (cells in the order of qp_).
+      dealii::Vector<double> local(nd);
+      for (const auto& cell : dof_handler_.active_cell_iterators()) {
+        old_cells.insert(old_cells.end(), {cell->vertex(0)[0], cell->vertex(1)[0]});
+        cell->get_dof_values(u_n_, local);
+        old_un.insert(old_un.end(), local.begin(), local.end());
+        cell->get_dof_values(u_nm1_, local);
+        old_unm1.insert(old_unm1.end(), local.begin(), local.end());
+      }
+      for (const auto& y : qp_.y) old_state.insert(old_state.end(), y.data(), y.data() + y.size());
+      old_reactions = step_end_reactions();
+      changed = true;
+    }
+    triangulation_.execute_coarsening_and_refinement();
+  }
+  if (!changed) return false;
+  for (const auto& cell : triangulation_.active_cell_iterators()) cell->clear_coarsen_flag();
+  const int components = int(qp_.y.front().size());
+  const dealii::QGauss<1> gauss(nq);
+  GaussLayout layout;
+  for (int q = 0; q < nq; ++q) {
+    layout.points.push_back(gauss.point(q)[0]);
+    layout.weights.push_back(gauss.weight(q));
+  }
+
+  setup_system();
+  ++stats_.remeshes;
+  // Velocities: the old field at the new nodes.
+  std::vector<std::size_t> by_left(old_cells.size() / 2);
+  for (std::size_t c = 0; c < by_left.size(); ++c) by_left[c] = c;
+  std::sort(by_left.begin(), by_left.end(), [&](auto a, auto b) { return old_cells[2 * a] < old_cells[2 * b]; });
+  auto old_field = [&](const std::vector<double>& values, double x) {
+    auto it = std::upper_bound(by_left.begin(), by_left.end(), x,
+                               [&](double v, std::size_t c) { return v < old_cells[2 * c]; });
+    const std::size_t c = it == by_left.begin() ? by_left.front() : *(it - 1);
+    const double a = old_cells[2 * c], b = old_cells[2 * c + 1];
+    const dealii::Point<1> xi(std::clamp((x - a) / (b - a), 0.0, 1.0));
+    double v = 0;
+    for (unsigned int i = 0; i < nd; ++i) v += values[c * nd + i] * fe_.shape_value(i, xi);
+    return v;
+  };
+  std::vector<dealii::Point<1>> support(dof_handler_.n_dofs());
+  dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dof_handler_, support);
+  for (unsigned int i = 0; i < support.size(); ++i) {
+    u_n_[i] = old_field(old_un, support[i][0]);
+    u_nm1_[i] = old_field(old_unm1, support[i][0]);
+  }
+  u_ = u_n_;
+  // Constitutive state: the Gauss-point polynomials.
+  std::vector<double> new_cells;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    new_cells.insert(new_cells.end(), {cell->vertex(0)[0], cell->vertex(1)[0]});
+  const std::vector<double> state = transfer_gauss_values(old_cells, new_cells, layout, components, old_state);
+  for (std::size_t p = 0; p < qp_.size(); ++p) {
+    qp_.y[p] = Eigen::Map<const constitutive::State>(&state[p * components], components);
+    double u, g;
+    point_values(qp_, u_n_, p, u, g);
+    qp_.g[p] = g;
+    qp_.sigma[p] = model_.stress(qp_.y[p], simple_shear(g));
+  }
+  qp_.y_trial = qp_.y;
+  qp_.g_trial = qp_.g;
+  qp_.sigma_trial = qp_.sigma;
+  const auto new_reactions = step_end_reactions();
+  estimate_history_.shift({new_reactions.first - old_reactions.first, new_reactions.second - old_reactions.second});
+  return true;
 }
 
 void CouetteSolver::set_initial_state() {
@@ -644,6 +800,11 @@ CouetteResult CouetteSolver::run() {
     }
   }
 
+  kink_rule_.tolerance = settings_.discretization.tolerance;
+  kink_rule_.gap = settings_.geometry.upper() - settings_.geometry.lower();
+  kink_rule_.shear_rate = gamma_scale_;
+  kink_rule_.stress = stress_scale_;
+  const bool transient = settings_.discretization.transient_refinement;
   const double dt = settings_.discretization.time_step;
   const double h_jump = dt / std::pow(2.0, settings_.discretization.switch_substeps);
   const bool controlled = settings_.discretization.tolerance > 0;
@@ -680,6 +841,8 @@ CouetteResult CouetteSolver::run() {
         result.profiles.push_back(profile(t));
         if (output_) output_->profile(result.profiles.back());
       }
+      // The next step from a mesh that follows the zeros of gamma_dot at t.
+      if (transient && t < end - eps) adapt_mesh();
       progress.update(t);
     }
   } catch (...) {

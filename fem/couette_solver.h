@@ -27,6 +27,7 @@
 #include "fem/common/quadrature_history.h"
 #include "fem/common/step_control.h"
 #include "fem/common/time_stepping.h"
+#include "fem/common/transient_refinement.h"
 #include "fem/couette.h"
 
 namespace grainflow::fem {
@@ -61,6 +62,14 @@ class CouetteSolver {
  private:
   void setup_mesh();
   void setup_system();
+  /// Transient refinement: refines around the zeros of gamma_dot at t_n and coarsens behind
+  /// them (fem/common/transient_refinement.h), moving u_n, u_{n-1} and the quadrature-point
+  /// state onto the new mesh; false if the mesh stays as it is.
+  bool adapt_mesh();
+  /// Wall stresses (lower, upper) at t_n from the state there: the reactions of the wall rows
+  /// with the stress at t_n and the backward difference of the velocity (what a change of the
+  /// mesh changes in the controlled quantities).
+  std::pair<double, double> step_end_reactions() const;
   void set_initial_state();
   /// Wall speeds (lower, upper) just after t, or just before t when `left`.
   std::pair<double, double> wall_speeds(double t, bool left) const;
@@ -115,6 +124,8 @@ class CouetteSolver {
   double companion_ratio_ = 1;
   std::vector<double> jumps_;  // times of the jumps of the wall speed
   double t_jump_ = 0;                 // the last jump of the wall speed (or the start)
+  KinkRefinementRule kink_rule_;  // transient refinement
+  std::vector<std::vector<ShearRateZero>> recent_zeros_;  // of the last steps, newest last
   double gamma_scale_ = 1e-300;  // typical shear rate (difference step of the tangent)
   bool have_history_ = false;
   double wall_work_ = 0, stress_work_ = 0, impulse_ = 0;

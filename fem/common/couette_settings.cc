@@ -79,7 +79,11 @@ std::vector<SectionSpec> couette_sections() {
         "of the wall stresses, per unit step since the last jump, PI control, rejection; Time step the largest) "
         "for an error of the wall stresses of about Tolerance times max(steady wall stress at U, |stress|); "
         "wall.csv then has the columns time_step and wall_stress_error_estimate (from a companion run at 4 x "
-        "Tolerance) [-]"}}};
+        "Tolerance) [-]"},
+       {"Transient refinement", "false", K::Bool, 0, 0, "",
+        "with a Tolerance: refine the mesh during the run around the moving zeros of gamma_dot (where a "
+        "rate-dependent relaxation such as the dense law's has a kink; cells shrink with the Tolerance) and "
+        "coarsen it back behind them; the cells of Cells/Refinement are the coarsest (docs/flow.md)"}}};
   // The stress update of each coupled step: the point driver's Integration section without
   // its Time step (the step is the coupled one) and with implicit as the default (SDIRK2 has
   // the order and L-stability of the BDF2 momentum step and an analytic consistent tangent).
@@ -143,6 +147,9 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.tolerance = discretization.real("Tolerance");
   if (!(d.tolerance == 0 || (d.tolerance >= 1e-12 && d.tolerance <= 0.1)))
     throw InputError("Discretization/Tolerance must be 0 (fixed steps) or lie in [1e-12, 0.1]");
+  d.transient_refinement = discretization.boolean("Transient refinement");
+  if (d.transient_refinement && !(d.tolerance > 0))
+    throw InputError("Discretization/Transient refinement needs Discretization/Tolerance > 0");
   if (d.cells == 0) {
     if (!(d.tolerance > 0))
       throw InputError("Discretization/Cells = 0 (cells chosen from the tolerance) needs Discretization/Tolerance > 0");

@@ -61,6 +61,10 @@ struct DiscretizationSettings {
   // for a wall-stress error of about tolerance * the steady stress; time_step the largest.
   // 0: fixed steps of time_step.
   double tolerance = 0;
+  // With a tolerance: the mesh follows the zeros of gamma_dot during the run (refined around
+  // them, coarsened back behind them; fem/common/transient_refinement.h). false: the mesh is
+  // fixed during the run.
+  bool transient_refinement = false;
   // Newton matrix from one extra stress update per point instead of the consistent tangent
   // (the baseline of benchmarks/fem_work_precision; not a scene key).
   bool difference_tangent = false;

@@ -50,6 +50,11 @@ void StepHistory::local_error(double t1, const std::vector<double>& q1, std::vec
     err[i] = factor * (q1[i] - (l0 * q_[0][i] + l1 * q_[1][i] + l2 * q_[2][i]));
 }
 
+void StepHistory::shift(const std::vector<double>& d) {
+  for (int j = 0; j < n_; ++j)
+    for (std::size_t i = 0; i < q_[j].size() && i < d.size(); ++i) q_[j][i] += d[i];
+}
+
 double StepController::accepted(double h, double err) {
   double factor = kUncheckedGrowth;
   if (err > 0) {

@@ -28,6 +28,10 @@ class StepHistory {
   /// Local error of the corrector `q1` at t1 (per component, signed), Milne's device for the
   /// BDF2 step from the newest stored end (previous step the one before it).
   void local_error(double t1, const std::vector<double>& q1, std::vector<double>& err) const;
+  /// Adds d to every stored value: after a change of the mesh the same quantities of the new
+  /// mesh differ from the stored ones by the change of the space error (d, measured at the
+  /// newest end), which is not an error of the time step.
+  void shift(const std::vector<double>& d);
 
  private:
   double t_[3] = {0, 0, 0};         // t_[0] newest
