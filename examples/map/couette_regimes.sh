@@ -2,7 +2,8 @@
 # A cylindrical Couette flow with the state-spanning coefficient table of the regime map, and
 # which of the map's regimes its gap crosses (docs/map.md, "The coefficient table"; issue #15).
 #   1. the table: examples/map/table_check.sh writes TABLE_DIR/grid/table.json and map.csv
-#      (run it first, e.g. SEEDS=4 GRID_C="0.58, 0.59, 0.60, 0.61, 0.62" for the 0.01 grid);
+#      (run it first; its default grid is C = 0.57 ... 0.62 step 0.01 x K* = 1e3 ... 1e5 every
+#      half decade);
 #   2. `grainflow flow`: inner cylinder R_i = 1 turning at U, outer R_o fixed, the `table` law
 #      at the scene's solid fraction C, started from its steady profile (docs/flow.md), the
 #      profile at t = 0 and after a short run (it must stay steady);
@@ -12,7 +13,7 @@
 #      index c, coordination number Z and contact-time number m' there, bilinear in (C, ln K*)
 #      between the map's grid points. Regime by c (seed 004: 0 solid-like, 1 gas-like), with
 #      the convention c < 1/3 solid-like, c > 2/3 gas-like, else transitional. Points outside
-#      the table's rates (the law then continues its end segments: Extrapolate = true, stated in
+#      the table's rates (the law then continues its end tangents: Extrapolate = true, stated in
 #      the report) are counted.
 # Usage: examples/map/couette_regimes.sh [GRAINFLOW_BINARY] [TABLE_DIR] [OUTPUT_DIR]
 #   env: C=0.58 R_O=2.5 U=1.5

@@ -58,9 +58,14 @@ std::string temp_dir(const std::string& name) {
 
 TEST(ParametersFile, RoundTripKeepsEveryNumberAndInfinity) {
   const std::string dir = temp_dir("roundtrip");
-  const ParametersFile f = two_rate_table();
+  ParametersFile f = two_rate_table();
+  f.interpolation_checks = {{"rate", 0.6, 0.1, 2.5, -0.5, 0.04, NAN}};
   write_parameters_file(dir + "/parameters.json", f);
   const ParametersFile g = read_parameters_file(dir + "/parameters.json");
+  ASSERT_EQ(g.interpolation_checks.size(), 1u);
+  EXPECT_EQ(g.interpolation_checks[0].kind, "rate");
+  EXPECT_DOUBLE_EQ(g.interpolation_checks[0].z_p, -0.5);
+  EXPECT_TRUE(std::isnan(g.interpolation_checks[0].rel_p));  // null in JSON
   ASSERT_EQ(g.points.size(), 2u);
   EXPECT_EQ(g.version, 1);
   EXPECT_DOUBLE_EQ(g.gamma_min, 0.01);
