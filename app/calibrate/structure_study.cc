@@ -277,10 +277,13 @@ StructureRun ensemble_mean(const std::vector<StructureRun>& runs) {
   const std::string kind = runs.front().protocol.kind == "rotation"
                                ? "rotation " + real_text(runs.front().protocol.rotation_angle) + " deg"
                                : runs.front().protocol.kind;
-  m.label = kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + ", phi " + real_text(m.phi) +
-            " (mean of " + std::to_string(runs.size()) + " runs" +
-            (nA > 0 && nA < n ? ", fabric of " + std::to_string(int(nA)) : "") +
-            (nZ > 0 && nZ < n ? ", Z of " + std::to_string(int(nZ)) : "") + ")";
+  // The state is in the label, one run or many: a study over several states names each row.
+  const std::string count = runs.size() == 1 ? "run " + runs.front().label
+                                             : "mean of " + std::to_string(runs.size()) + " runs" +
+                                                   (nA > 0 && nA < n ? ", fabric of " + std::to_string(int(nA)) : "") +
+                                                   (nZ > 0 && nZ < n ? ", Z of " + std::to_string(int(nZ)) : "");
+  m.label = kind + (m.preparation == "lattice" ? "" : ", " + m.preparation + " start") + ", phi " + real_text(m.phi) + " (" +
+            count + ")";
   return m;
 }
 
@@ -295,7 +298,7 @@ std::vector<StructureRun> average_replicas(const std::vector<StructureRun>& runs
     if (!placed) groups.push_back({r});
   }
   std::vector<StructureRun> out;
-  for (const auto& g : groups) out.push_back(g.size() == 1 ? g.front() : ensemble_mean(g));
+  for (const auto& g : groups) out.push_back(ensemble_mean(g));
   return out;
 }
 
@@ -651,7 +654,24 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
      << real_text(s.settings.stress_noise) << ", Z " << real_text(s.settings.Z_noise) << ", fabric "
      << real_text(s.settings.fabric_noise) << ". Both laws share the coefficient law of `parameters.json`; "
-        "the fitted law is in `structure.prm`.\n\n| parameter | value | +- |\n|---|---|---|\n";
+        "the fitted law is in `structure.prm`.\n\n";
+  if (!s.comparisons.empty()) {
+    // One line per held-out series, the metric first: what a reader checks before the rest.
+    auto pc = [](double v) { return std::isnan(v) ? std::string("-") : real_text(std::round(1000 * v) / 10) + " %"; };
+    md << (s.in_sample ? "In the fit (diagnostic, not a prediction)" : "Held out")
+       << ", over reversed strain 0.." << real_text(s.comparisons.front().metric_strain)
+       << ": e = sqrt(max(0, NRMS^2 - floor^2)) of sigma_xy and p (goal: e <= 10 %).\n\n"
+          "| series | floor sxy | floor p | ZR e sxy | ZR e p | structured_zr NRMS sxy | NRMS p | e sxy | e p | e <= 10 % |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& c : s.comparisons) {
+      const auto &z = c.series[1].metrics, &m = c.series[2].metrics;
+      md << "| " << c.label << " | " << pc(c.floor_sxy) << " | " << pc(c.floor_p) << " | " << pc(z.excess_sxy) << " | "
+         << pc(z.excess_p) << " | " << pc(m.nrms_sxy) << " | " << pc(m.nrms_p) << " | " << pc(m.excess_sxy) << " | "
+         << pc(m.excess_p) << " | " << (m.excess_sxy <= 0.1 && m.excess_p <= 0.1 ? "yes" : "no") << " |\n";
+    }
+    md << "\n";
+  }
+  md << "| parameter | value | +- |\n|---|---|---|\n";
   for (std::size_t j = 0; j < s.fit.names.size(); ++j)
     md << "| " << s.fit.names[j] << " | " << real_text(s.fit.value[j]) << " | " << real_text(s.fit.sigma[j]) << " |\n";
   md << "\nWeighted residual RMS (1 = fit to the noise):\n\n| run | stress | Z | fabric |\n|---|---|---|---|\n";

@@ -8,6 +8,10 @@
 #
 #   examples/structure/run_study_states.sh BUILD_DIR DATA_DIR OUT_DIR [SEED]
 #
+# The fit's robustness (issue #14): SEED is the global search's seed; START_SCALE=1.5 (or 0.5)
+# multiplies every start value; ROUND=6 fits a copy of the data rounded to six significant
+# digits (OUT_DIR/rounded/). The held-out numbers of such variants should agree within 1 point.
+#
 # Writes OUT_DIR/scene.prm and OUT_DIR/fit/ (structure.md: parameters, identifiability,
 # the held-out tables with the noise floor, excess and band coverage; plots/).
 set -eu
@@ -21,6 +25,27 @@ out=$3
 seed=${4:-1}
 [ -x "$bin" ] || { echo "$0: no $bin" >&2; exit 1; }
 mkdir -p "$out"
+scale=${START_SCALE:-1}
+if [ -n "${ROUND:-}" ]; then
+  # Every number of every stress.csv to ROUND significant digits; the rest copied as it is.
+  python3 - "$data" "$out/rounded" "$ROUND" <<'PY'
+import os, shutil, sys
+src, dst, digits = sys.argv[1], sys.argv[2], int(sys.argv[3])
+for root, dirs, files in os.walk(src):
+    rel = os.path.relpath(root, src)
+    os.makedirs(os.path.join(dst, rel), exist_ok=True)
+    for f in files:
+        a, b = os.path.join(root, f), os.path.join(dst, rel, f)
+        if f == "stress.csv":
+            with open(a) as fi, open(b, "w") as fo:
+                fo.write(fi.readline())
+                for line in fi:
+                    fo.write(",".join("%.*g" % (digits, float(x)) for x in line.strip().split(",")) + "\n")
+        elif f != "checkpoint.bin":
+            shutil.copy(a, b)
+PY
+  data=$(cd "$out/rounded" && pwd)
+fi
 
 list=""
 nstates=0
@@ -50,6 +75,10 @@ f=$out/scene.prm
   echo "  set Mode = steady"
   echo "  set Power laws = false"
   echo "  set Rest shear rate = 1e-4"
+  # Dozens of runs of 864 grains, each tested for drift in sigma_xy and sigma_yy: their slow
+  # fluctuations (correlated over a strain of ~0.5) put single runs past 4 block errors by
+  # chance (seen: 4.06 at phi 0.62); a drift of 6 still stops a run that is not steady.
+  echo "  set Drift tolerance = ${DRIFT:-6}"
   echo "end"
   echo "subsection Structure"
   echo "  set Fit = true"
@@ -58,9 +87,11 @@ f=$out/scene.prm
   echo "  set Seed = $seed"
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
   # 0.05 a priori (Couette flows through a reversal stay well posed).
-  for kv in network_build=100 network_break=10 network_break_exponent=2 network_fabric_rate=3 \
-    network_creation_alignment=2 network_viscous=1 network_alignment=1 network_viscous_floor=0.05 fabric_renewal=0.1; do
-    echo "  set ${kv%%=*} = ${kv#*=}"
+  # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
+  echo "  set network_viscous_floor = 0.05"
+  for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
+    network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
+    echo "  set ${kv%%=*} = $(awk "BEGIN { print ${kv#*=} * ($scale) }")"
   done
   echo "end"
 } >"$f.tmp"
