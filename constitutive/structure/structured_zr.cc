@@ -104,6 +104,10 @@ void StructuredZR::check_admissible(const State& y, const std::string& where) co
   }
 }
 
+double StructuredZR::break_rate(double phi) const {
+  return p_.kappa_break == 0 ? p_.k_break : p_.k_break * std::exp(-p_.kappa_break * (phi - p_.phi_break));
+}
+
 Mat3 StructuredZR::production(double, const Kinematics& k, const Coefficients& c) const {
   return zr_production(k, c);
 }
@@ -135,15 +139,16 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const Mat3 Dd = deviator(k.D);
   const double e = misfit(y, L);
   const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
+  const double k_d = break_rate(phi);
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
-                p_.k_break * zeta * e;
+                k_d * zeta * e;
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
-  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.k_break * e) * S +
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + k_d * e) * S +
                             positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
   if (p_.a_renewal > 0 && g > 0) {
@@ -194,13 +199,16 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
                            ? w * positive_power(zeta, p_.n_viscous) * 0.5 * positive_power_derivative(hp, p_.q_alignment)
                            : 0.0;
   const Vec6 S = y.head<6>();
+  const double k_d = break_rate(phi), dk_d_dphi = -p_.kappa_break * k_d;
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
-  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + p_.k_break * e);
+  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + k_d * e);
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c)) + dv_dzeta * T;
-  J.block<6, 6>(0, bi) += (-p_.k_break * de_ds * S + dv_ds * T) * ds_db;
+  J.block<6, 6>(0, bi) += (-k_d * de_ds * S + dv_ds * T) * ds_db;
+  J.block<6, 1>(0, kPhi) = -dk_d_dphi * e * S;
   J(kPhi, kPhi) = -k.D.trace();
-  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - p_.k_break * e;
-  J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - p_.k_break * zeta * de_ds) * ds_db;
+  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e;
+  J(kZeta, kPhi) = -dk_d_dphi * zeta * e;
+  J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - k_d * zeta * de_ds) * ds_db;
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
   const double C = p_.k_build * g * h_c * G;
   if (p_.a_renewal > 0 && g > 0 && C > 0) {
@@ -241,7 +249,7 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
       e = misfit(y, L);
       const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
       // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
-      const double A = p_.k_build * g * creation, cc = p_.cooperative, b = p_.k_break * e - A * (2 * cc - 1);
+      const double A = p_.k_build * g * creation, cc = p_.cooperative, b = break_rate(phi) * e - A * (2 * cc - 1);
       const double previous = zeta;
       if (cc > 0) {
         const double disc = b * b + 4 * A * cc * A * (1 - cc);
@@ -249,7 +257,7 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
         // equation is A z^2 + b z = 0.
         zeta = cc < 1 ? 2 * A * (1 - cc) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * cc));
       } else {
-        zeta = A / (A + p_.k_break * e);
+        zeta = A / (A + break_rate(phi) * e);
       }
       if (p_.a_renewal == 0 || (it > 0 && std::abs(zeta - previous) < 1e-15)) break;
       const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
@@ -259,7 +267,7 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
     }
   }
   y[kZeta] = zeta;
-  const double r = c.inv_tau() + p_.k_break * e;
+  const double r = c.inv_tau() + break_rate(phi) * e;
   if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
   const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
   y.head<6>() = A6.fullPivLu().solve(-to_voigt(positive_power(zeta, p_.n_zeta) * production(phi, k, c)));
@@ -291,6 +299,8 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.r_break = v.real("network_break_exponent");
   p.v_floor = v.real("network_viscous_floor");
   p.a_renewal = v.real("fabric_renewal");
+  p.kappa_break = v.real("network_break_phi_slope");
+  p.phi_break = v.real("network_break_phi_reference");
   return p;
 }
 
@@ -331,6 +341,11 @@ std::vector<ParameterSpec> structure_parameter_specs() {
       {"network_break_exponent", "1", K::Double, 1, 8, "",
        "structured_zr: r, misfit e = 2 g ((1 - s)/2)^r that destroys contacts (1: g (1 - s); larger r spares an "
        "isotropic network and destroys an anti-aligned one) [-]"},
+      {"network_break_phi_slope", "0", K::Double, -1000, 1000, "",
+       "structured_zr: kappa, destruction across states k_d(phi) = k_d exp(-kappa (phi - phi_ref)) (> 0: a denser "
+       "packing opens fewer contacts; 0: the same k_d at every phi) [-]"},
+      {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
+       "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break [-]"},
   };
 }
 }  // namespace

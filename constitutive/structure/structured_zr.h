@@ -54,6 +54,10 @@ struct StructureParameters {
   double a_renewal = 0.0;     // > 0: new contacts bring the fabric -a_c D'/g at the creation rate / zeta [-]
   double v_floor = 0.0;       // viscous share left when the network is gone: v = v0 + (1 - v0) zeta^m h^q [-]
   double r_break = 1.0;       // misfit e = 2 g ((1 - s)/2)^r: r > 1 spares an isotropic network (s = 0) [-]
+  // Destruction across states: k_d(phi) = k_d exp(-kappa (phi - phi_ref)); kappa > 0: a denser
+  // packing has less room to open its contacts (docs/structure.md).
+  double kappa_break = 0.0;   // [-]
+  double phi_break = 0.6;     // phi_ref [-]
 };
 
 class StructuredZR final : public Model {
@@ -76,6 +80,8 @@ class StructuredZR final : public Model {
   void jump(State& y, const Mat3& L_before, const Mat3& L_after) const override;
 
   const CoefficientLaw& law() const { return *law_; }
+  /// k_d at the volume fraction phi (network_break, network_break_phi_slope).
+  double break_rate(double phi) const;
   const StructureParameters& parameters() const { return p_; }
   /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
   double alignment_scale() const { return m_; }

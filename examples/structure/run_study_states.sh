@@ -65,6 +65,9 @@ done
 free="fabric_rate, fabric_amplitude, network_build, network_break, network_break_exponent, fabric_renewal, network_fabric_rate, network_creation_alignment, network_viscous, network_alignment"
 # One state: Z_ss is fitted; several: each state's is its measured steady Z.
 if [ "$nstates" -eq 1 ]; then free="$free, Z_ss"; fi
+# Several states: the destruction rate may depend on phi, k_d exp(-kappa (phi - 0.6)) (start
+# kappa = 0, the law without it); PHI_SLOPE=0 keeps kappa = 0 (the same k_d at every state).
+if [ "$nstates" -gt 1 ] && [ "${PHI_SLOPE:-1}" = 1 ]; then free="$free, network_break_phi_slope"; fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"

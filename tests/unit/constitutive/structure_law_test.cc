@@ -243,7 +243,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
                                 {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
                                 {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
-                                {"fabric_renewal", "0.3"}})
+                                {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
+                                {"network_break_phi_reference", "0.58"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -287,9 +288,9 @@ struct ReversalNumbers {
   double p_ss, p_min, strain_p_min, zeta_min, strain_fabric_flip, strain_p90, strain_sxy_zero;
 };
 
-ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, double end) {
+ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, double end, double phi = 0.6) {
   ShearProtocol p{"reversal", g, t_switch, end};
-  const auto run = run_point(m, *make_shear_path(p), InitialState::steady, 0.6, method("cvode", 1e-2, 1e-10), 0.01);
+  const auto run = run_point(m, *make_shear_path(p), InitialState::steady, phi, method("cvode", 1e-2, 1e-10), 0.01);
   ReversalNumbers r{};
   std::size_t i0 = 0;
   while (run.samples[i0].t < t_switch) ++i0;
@@ -313,6 +314,30 @@ ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, doub
   }
   return r;
 }
+
+// k_d(phi) = k_d exp(-kappa (phi - phi_ref)): at phi_ref and with kappa = 0 the law is the
+// one without it (exactly: the same arithmetic), and with kappa > 0 the denser state loses
+// less of its network after a reversal; the steady state does not depend on k_d (e = 0).
+TEST(StructuredZR, DestructionAcrossStatesSparesTheDenserNetwork) {
+  auto plain = structured({{"network_break", "30"}, {"network_break_exponent", "2"}});
+  auto sloped = structured({{"network_break", "30"}, {"network_break_exponent", "2"}, {"network_break_phi_slope", "100"},
+                            {"network_break_phi_reference", "0.6"}});
+  const auto a = reversal_numbers(*plain, 1.0, 2.0, 2.6), b = reversal_numbers(*sloped, 1.0, 2.0, 2.6);
+  EXPECT_EQ(a.zeta_min, b.zeta_min);
+  EXPECT_EQ(a.p_min, b.p_min);
+  // exp(-100 x 0.04) = 0.018 between phi = 0.58 and 0.62: the denser network must break visibly less.
+  const auto* law = dynamic_cast<const StructuredZR*>(sloped.get());
+  ASSERT_NE(law, nullptr);
+  EXPECT_NEAR(law->break_rate(0.62) / law->break_rate(0.58), std::exp(-4.0), 1e-12);
+  const auto loose = reversal_numbers(*sloped, 1.0, 2.0, 2.6, 0.58), dense = reversal_numbers(*sloped, 1.0, 2.0, 2.6, 0.62);
+  EXPECT_GT(dense.zeta_min, loose.zeta_min + 0.1) << loose.zeta_min << " " << dense.zeta_min;
+  for (double phi : {0.58, 0.62}) {
+    const State y = sloped->steady_state(simple_shear(1.0), phi), y0 = plain->steady_state(simple_shear(1.0), phi);
+    EXPECT_EQ(y[StructuredZR::kZeta], 1.0);
+    EXPECT_LT((sloped->stress(y, simple_shear(1.0)) - plain->stress(y0, simple_shear(1.0))).norm(), 1e-12);
+  }
+}
+
 
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
   auto s = structured();
