@@ -55,11 +55,14 @@ int run_flow_command(const std::vector<std::string>& args) {
   j["step_cuts"] = r.stats.step_cuts;
   if (settings.discretization.tolerance > 0) {
     // Error-controlled steps: what the controller did and the largest estimated error of the
-    // wall stresses over the run (wall.csv has it per row; docs/flow.md).
+    // wall stresses in wall.csv's rows (docs/flow.md). Not over every step: just after a jump
+    // the companion is extrapolated over the jump's first substeps and its difference there
+    // (up to 10^3 x the rows' on the dense-law start-up) is of no output time.
     j["tolerance"] = settings.discretization.tolerance;
     j["rejected_steps"] = r.stats.rejected_steps;
     double estimate = 0;
-    for (const auto& w : r.wall) estimate = std::max(estimate, w.error_estimate);
+    for (const auto& w : r.wall)
+      if (w.row) estimate = std::max(estimate, w.error_estimate);
     j["wall_stress_error_estimate_max"] = estimate;
   }
   write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");

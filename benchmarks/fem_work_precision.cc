@@ -1,7 +1,7 @@
 // Work-precision of the Couette solvers (docs/flow.md, "Work-precision"): the error of the
 // moving wall's stress against a converged reference versus CPU time, for
 //   controlled: error-controlled steps (Discretization/Tolerance = 1e-2 ... 1e-6) on the mesh
-//            the tolerance gives (Cells = 0: fem::cells_for_tolerance, Q3, graded), with the
+//            the tolerance gives (Cells = 0: fem::mesh_for_tolerance, Q3, graded), with the
 //            achieved error over the tolerance and the run's own estimate (wall.csv's
 //            wall_stress_error_estimate, both walls) over the achieved error (both walls);
 //            its time includes the companion run of the estimate,
@@ -17,7 +17,8 @@
 // rho = 1, U = 1 switched at t = 1, end 3. Error: max over t = 0.125 k (t > 0) of
 // |s - s_ref| / max |s_ref| at the moving wall. The reference: see main().
 //
-// Build: cmake --build build --target fem_work_precision; run: build/fem_work_precision [--quick | --newton]
+// Build: cmake --build build --target fem_work_precision;
+// run: build/fem_work_precision [--quick | --newton] [--scenes 34] (the scenes to run, by number)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,8 +55,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// One run; with repeats > 1 the run time is the median of that many runs.
-Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false) {
+// One run; with repeats > 1 the run time is the median of that many runs. mesh_tolerance > 0
+// (with Cells = 0): on the mesh of that tolerance instead of the run's own (the mesh check).
+Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false, double mesh_tolerance = 0) {
   std::map<std::string, ParameterValues> sec;
   for (const auto& spec : fem::couette_sections()) {
     ParameterValues v(spec.path);
@@ -67,6 +69,7 @@ Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false) {
                                                    sec["Discretization"], sec["Integration"], sec["Output"]);
   settings.output.progress = false;
   settings.discretization.difference_tangent = difference_tangent;
+  if (mesh_tolerance > 0) fem::use_mesh_for_tolerance(settings.discretization, mesh_tolerance, settings.geometry.type);
   const auto model = constitutive::create_model(sec["Material"]);
   std::vector<double> seconds;
   fem::CouetteResult r;
@@ -84,7 +87,7 @@ Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false) {
   out.newton_iterations = r.stats.newton_iterations;
   out.stress_updates = r.stats.stress_updates;
   for (const auto& w : r.wall)
-    if (w.t > 0 && std::abs(w.t / 0.125 - std::round(w.t / 0.125)) < 1e-9) {
+    if (w.row && w.t > 0 && std::abs(w.t / 0.125 - std::round(w.t / 0.125)) < 1e-9) {
       out.t.push_back(w.t);
       out.s.push_back(fem::CouetteResult::moving(w, settings.geometry.type));
       out.fixed.push_back(settings.geometry.type == fem::CouetteGeometry::planar ? w.s_lower : w.s_upper);
@@ -149,6 +152,9 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line into a log (the full run takes minutes)
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
+  std::string only = "1234";
+  for (int a = 1; a + 1 < argc; ++a)
+    if (std::strcmp(argv[a], "--scenes") == 0) only = argv[a + 1];
   const int repeats = quick ? 1 : 3;
   const Overrides common = {{"Material/Density", "1"}, {"Boundary/Switch time", "1"}, {"Boundary/End time", "3"},
                             {"Output/Interval", "0.125"}, {"Output/VTU", "false"}};
@@ -178,8 +184,12 @@ int main(int argc, char** argv) {
       {"cylindrical start-up + cessation (dense law, from rest, R_o = 3)", "cylindrical", dense,
        {{"Boundary/Protocol", "cessation"}, {"Boundary/Initial state", "rest"}, {"Geometry/Outer radius", "3"}}},
   };
-  for (const Scene& scene : scenes) {
+  for (std::size_t number = 1; number <= scenes.size(); ++number) {
+    if (only.find(char('0' + number)) == std::string::npos) continue;
+    const Scene& scene = scenes[number - 1];
     const std::string type = scene.type;
+    const fem::CouetteGeometry geometry =
+        type == "cylindrical" ? fem::CouetteGeometry::cylindrical : fem::CouetteGeometry::planar;
     Overrides base = common;
     for (const auto* o : {&scene.material, &scene.boundary})
       for (const auto& [k, v] : *o) base[k] = v;
@@ -193,7 +203,7 @@ int main(int argc, char** argv) {
       o["Discretization/Time step"] = num(dt);
       return o;
     };
-    // cells 0: chosen from the tolerance (fem::cells_for_tolerance)
+    // cells 0: the mesh from the tolerance (fem::mesh_for_tolerance; it replaces the grading)
     auto controlled = [&](int cells, double tol) {
       Overrides o = graded(3, cells, 0.125);
       o["Discretization/Tolerance"] = num(tol);
@@ -204,42 +214,40 @@ int main(int argc, char** argv) {
       if (jeffreys_scene) newton_matrix_line(type, graded(2, 20, 0.005), 7);
       continue;
     }
-    // Reference: controlled, cells from the tolerance, at ref_tol and 4 ref_tol (each on the
-    // cells of its tolerance), extrapolated (space and time error both ~ the tolerance):
+    // Reference: controlled, the mesh from the tolerance, at ref_tol and 4 ref_tol (each on the
+    // mesh of its tolerance), extrapolated (space and time error both ~ the tolerance):
     // s_ref = s + (s - s_4) / 3. Checks: how far the extrapolation moves it, and the run at
-    // 4 ref_tol on 1.5 x the reference's cells against the one on the cells of 4 ref_tol (the
-    // same time error: their difference is the space error at that tolerance's mesh, an upper
-    // bound of the reference's).
+    // 4 ref_tol on the reference's mesh against the one on the mesh of 4 ref_tol (the same time
+    // error: their difference is the space error of the coarser mesh, an upper bound of the
+    // reference's).
     const double ref_tol = quick ? 1e-6 : 1e-7;
-    const int ref_cells = fem::cells_for_tolerance(ref_tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical
-                                                                                  : fem::CouetteGeometry::planar);
+    const fem::ToleranceMesh ref_mesh = fem::mesh_for_tolerance(ref_tol, geometry),
+                             loose_mesh = fem::mesh_for_tolerance(4 * ref_tol, geometry);
     const Run fine = run(controlled(0, ref_tol)), loose = run(controlled(0, 4 * ref_tol)),
-              more_cells = run(controlled(3 * ref_cells / 2, 4 * ref_tol));
+              finer_mesh = run(controlled(0, 4 * ref_tol), 1, false, ref_tol);
     Run ref = fine;
     for (std::size_t i = 0; i < ref.s.size(); ++i) {
       ref.s[i] = fine.s[i] + (fine.s[i] - loose.s[i]) / 3;
       ref.fixed[i] = fine.fixed[i] + (fine.fixed[i] - loose.fixed[i]) / 3;
     }
-    std::printf("\n== %s: reference Q3, %d graded cells, Tolerance %g and %g extrapolated (%.1f s CPU, %ld steps); "
-                "the extrapolation moves it by %.1e; at %g, %d cells differ from %d by %.1e\n",
-                scene.name.c_str(), ref_cells, ref_tol, 4 * ref_tol, fine.seconds + loose.seconds, fine.steps,
-                error(fine, ref), 4 * ref_tol, 3 * ref_cells / 2,
-                fem::cells_for_tolerance(4 * ref_tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical
-                                                                           : fem::CouetteGeometry::planar),
-                error(more_cells, loose));
+    std::printf("\n== %s: reference Q3, %d cells graded %.3g (wall cell %.1e of the gap), Tolerance %g and %g "
+                "extrapolated (%.1f s CPU, %ld steps); the extrapolation moves it by %.1e; at %g, %d cells (wall "
+                "%.1e) differ from %d (wall %.1e) by %.1e\n",
+                scene.name.c_str(), ref_mesh.cells, ref_mesh.grading, ref_mesh.wall_cell, ref_tol, 4 * ref_tol,
+                fine.seconds + loose.seconds, fine.steps, error(fine, ref), 4 * ref_tol, ref_mesh.cells,
+                ref_mesh.wall_cell, loose_mesh.cells, loose_mesh.wall_cell, error(finer_mesh, loose));
     std::vector<benchmarks::Point> ctl, red, plain;
     std::printf("%-10s %-30s %11s %9s %7s %9s %9s %9s\n", "path", "resolution", "rel. error", "seconds", "steps",
                 "rejected", "err/tol", "est/err");
     const std::vector<double> tols = quick ? std::vector<double>{1e-2, 1e-3, 1e-4}
                                            : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
     for (const double tol : tols) {
-      const int cells = fem::cells_for_tolerance(
-          tol, type == "cylindrical" ? fem::CouetteGeometry::cylindrical : fem::CouetteGeometry::planar);
+      const fem::ToleranceMesh mesh = fem::mesh_for_tolerance(tol, geometry);
       const Run r = run(controlled(0, tol), repeats);
       const double e = error(r, ref);
       ctl.push_back({e, r.seconds});
       char label[64];
-      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d graded", tol, cells);
+      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d, wall %.0e", tol, mesh.cells, mesh.wall_cell);
       // err/tol: the error relative to the peak wall stress (the tolerance's unit is the steady one).
       std::printf("%-10s %-30s %11.3e %9.3f %7ld %9ld %9.2f %9.2f\n", "controlled", label, e, r.seconds, r.steps,
                   r.rejected, e / tol, r.estimate / peak(ref) / error(r, ref, true));

@@ -36,7 +36,7 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   // Cells from the tolerance: the companion is the run its own tolerance gives, so its space
   // error too is ratio times this run's (both ~ Tolerance) and the estimate covers both.
   if (settings.discretization.cells_from_tolerance)
-    loose.discretization.cells = cells_for_tolerance(loose.discretization.tolerance, settings.geometry.type);
+    use_mesh_for_tolerance(loose.discretization, loose.discretization.tolerance, settings.geometry.type);
   loose.output.directory.clear();
   loose.output.interval = 0;
   loose.output.profiles_at.clear();

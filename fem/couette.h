@@ -41,6 +41,9 @@ struct WallSample {
   // estimated error of the wall stresses (largest of both walls, fem/common/step_control.h).
   double time_step = 0;
   double error_estimate = 0;
+  // A row of wall.csv (t = 0, the Output/Interval times and the end; every step if Interval is
+  // 0): what summary.json's largest estimate is taken over.
+  bool row = false;
 };
 
 struct Profile {

@@ -18,8 +18,7 @@ CylindricalCouette::~CylindricalCouette() = default;
 void CylindricalCouette::make_grid(dealii::Triangulation<1>& tria) const {
   const auto& d = settings_.discretization;
   const double a = settings_.geometry.inner_radius, b = settings_.geometry.outer_radius;
-  const double grading = d.refinement == Refinement::graded ? d.grading : 1.0;
-  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {graded_steps(a, b, d.cells, grading, true)},
+  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {mesh_steps(a, b, d, true)},
                                                     dealii::Point<1>(a), dealii::Point<1>(b));
 }
 

@@ -11,8 +11,7 @@ PlanarCouette::PlanarCouette(const CouetteSettings& settings, const constitutive
 void PlanarCouette::make_grid(dealii::Triangulation<1>& tria) const {
   const auto& d = settings_.discretization;
   const double H = settings_.geometry.gap;
-  const double grading = d.refinement == Refinement::graded ? d.grading : 1.0;
-  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {graded_steps(0.0, H, d.cells, grading, false)},
+  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {mesh_steps(0.0, H, d, false)},
                                                     dealii::Point<1>(0.0), dealii::Point<1>(H));
 }
 

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <tuple>
 #include <sstream>
@@ -40,16 +41,6 @@ constexpr double kToleranceUnit = 3.0;
 constexpr int kMaxLevel = 24, kMaxPasses = 40;
 constexpr std::size_t kZeroMemory = 20;
 }  // namespace
-
-std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a) {
-  std::vector<double> s(cells);
-  const double q = cells > 1 ? std::pow(grading, 1.0 / (cells - 1)) : 1.0;
-  double sum = 0;
-  for (int i = 0; i < cells; ++i) sum += (s[i] = std::pow(q, i));
-  for (auto& v : s) v *= (b - a) / sum;
-  if (!toward_a) std::reverse(s.begin(), s.end());
-  return s;
-}
 
 CouetteSolver::CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model,
                              const ManufacturedTerms& mms)
@@ -739,6 +730,31 @@ double CouetteSolver::estimated_error(const WallSample& w) const {
   return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / (companion_ratio_ - 1);
 }
 
+// With Cells = 0 the moving-wall cell is small (fem::mesh_for_tolerance) and the layer a jump
+// starts in it must be followed from its first instants: a first step longer than the cell's
+// diffusion time rho h^2 / eta (eta the instantaneous viscosity, the stress a jump from rest
+// gives over its shear rate) lets the wall cell shear the structure as no thin layer does, and
+// the dense law remembers it (docs/flow.md, Known limits: 6e-4 of the wall stress on a 1e-4 wall
+// cell at 24 diffusion times, 4e-5 at 0.37, 5e-7 at 0.012). kFirstStep leaves ~1/10 of the
+// tolerance to it; at most 2^-20 more (a quasi-static gap has rho ~ 0).
+double CouetteSolver::first_step_after_jump() const {
+  constexpr double kFirstStep = 0.003;
+  const auto& d = settings_.discretization;
+  const double h = d.time_step / std::pow(2.0, d.switch_substeps);
+  if (!d.cells_from_tolerance) return h;
+  const double phi = settings_.material.volume_fraction;
+  constitutive::State y = model_.rest_state(phi);
+  Mat3 L = Mat3::Zero();
+  L(0, 1) = gamma_scale_;
+  model_.jump(y, Mat3::Zero(), L);
+  const double eta = std::abs(model_.stress(y, L)(0, 1)) / gamma_scale_;
+  double wall_cell = std::numeric_limits<double>::infinity();
+  for (const auto& cell : triangulation_.active_cell_iterators()) wall_cell = std::min(wall_cell, cell->diameter());
+  if (!(eta > 0) || !std::isfinite(eta)) return h;
+  const double diffusion = settings_.material.density * wall_cell * wall_cell / eta;
+  return std::min(h, std::max(kFirstStep * diffusion, h / std::pow(2.0, 20)));
+}
+
 CouetteResult CouetteSolver::run() {
   const double start = wall_seconds();
   setup_mesh();
@@ -789,6 +805,7 @@ CouetteResult CouetteSolver::run() {
     last_ = WallSample();
     last_ = wall_sample(0.0);
     last_.wall_work = last_.stress_work = last_.wall_impulse = 0;
+    last_.row = true;
     result.wall.push_back(last_);
     if (output_) {
       output_->wall(last_);
@@ -806,7 +823,7 @@ CouetteResult CouetteSolver::run() {
   kink_rule_.stress = stress_scale_;
   const bool transient = settings_.discretization.transient_refinement;
   const double dt = settings_.discretization.time_step;
-  const double h_jump = dt / std::pow(2.0, settings_.discretization.switch_substeps);
+  const double h_jump = first_step_after_jump();
   const bool controlled = settings_.discretization.tolerance > 0;
   // Controlled steps start like the steps after a jump: the first step has no estimate.
   double t = 0, h_goal = controlled ? h_jump : dt;
@@ -829,15 +846,19 @@ CouetteResult CouetteSolver::run() {
       double next_h = kStepGrowth * h;
       h = controlled ? controlled_step(t, h, controller, next_h) : fixed_step(t, h);
       if (!controlled) next_h = kStepGrowth * h;
-      t = std::abs(bp - (t + h)) <= eps ? bp : t + h;
+      // Rows and profiles only where the step hit its breakpoint: a first step after a jump
+      // can be shorter than eps (fem::first_step_after_jump) and end "at" the jump's time.
+      const bool at_break = std::abs(bp - (t + h)) <= eps;
+      t = at_break ? bp : t + h;
       h_goal = std::min(dt, next_h);
       last_ = wall_sample(t);
+      last_.row = out.interval == 0 || (at_break && is_in(frames, t));
       result.wall.push_back(last_);
-      if (output_ && (out.interval == 0 || is_in(frames, t))) {
+      if (output_ && last_.row) {
         output_->wall(last_);
         if (out.interval > 0 && out.vtu) output_->frame(t, profile(t));
       }
-      if (is_in(profile_times, t)) {
+      if (at_break && is_in(profile_times, t)) {
         result.profiles.push_back(profile(t));
         if (output_) output_->profile(result.profiles.back());
       }

@@ -24,6 +24,7 @@
 
 #include "constitutive/integrators/integrator.h"
 #include "fem/common/banded_lu.h"
+#include "fem/common/mesh_steps.h"
 #include "fem/common/quadrature_history.h"
 #include "fem/common/step_control.h"
 #include "fem/common/time_stepping.h"
@@ -120,6 +121,9 @@ class CouetteSolver {
   StepHistory estimate_history_;      // controlled steps: wall stresses and sigma_xy at past ends
   std::vector<double> controlled_, local_error_;
   double stress_scale_ = 1;           // steady |sigma_xy| at the nominal shear rate (tolerance unit)
+  // The first step after a jump of the wall speed (Time step / 2^Switch substeps; with Cells = 0
+  // also within the diffusion time of the moving-wall cell).
+  double first_step_after_jump() const;
   std::vector<WallSample> companion_;  // the run at companion_ratio_ times the tolerance
   double companion_ratio_ = 1;
   std::vector<double> jumps_;  // times of the jumps of the wall speed
@@ -141,8 +145,5 @@ class CouetteSolver {
 std::unique_ptr<CouetteSolver> make_couette_solver(const CouetteSettings& settings, const constitutive::Model& model,
                                                    const ManufacturedTerms& mms = {});
 
-/// Cells for [a, b] with ratio `grading` between the largest and the smallest, the smallest at
-/// `a` (toward_a) or at b; uniform for grading 1.
-std::vector<double> graded_steps(double a, double b, int cells, double grading, bool toward_a);
 
 }  // namespace grainflow::fem

@@ -12,6 +12,22 @@ namespace {
 // cells_for_tolerance: C such that C 1e-4^(-1/4) graded Q3 cells meet 1e-4 on the benchmark's
 // reversal scenes (docs/flow.md, "Error-controlled steps").
 constexpr double kPlanarCells = 1.0, kCylindricalCells = 2.8;
+// wall_cell_for_tolerance: the moving-wall cell over the gap is kWallCell x Tolerance. The
+// dense-law start-up's wall stress has an error of ~0.025 x the wall cell over the gap (measured
+// 1e-3 at 0.045, 3e-5 at 1e-3, 7e-6 at 3e-4 on meshes of ratio 1.3; docs/flow.md, Known
+// limits), so 30 leaves ~1/4 of the tolerance to the steps. kWallRatio: the growth of those
+// meshes.
+constexpr double kWallCell = 30.0, kWallRatio = 1.3, kBulkGrading = 4.0;
+// Not below 1e-4 of the gap: on 3e-5 (the rule at 1e-6) the dense-law cessation's wall stress
+// moved by 5e-4 of the peak at Tolerance 4e-6 against 1.2e-4 and a whole-gap ratio-1.3 mesh of
+// 3e-5 (docs/flow.md, Known limits; not understood), while 1e-4 agrees with both to 4e-6.
+constexpr double kSmallestWallCell = 1e-4;
+
+// The first of `cells` geometrically graded cells (largest / smallest = grading) over the gap.
+double first_cell(int cells, double grading) {
+  const double q = cells > 1 ? std::pow(grading, 1.0 / (cells - 1)) : 1.0;
+  return cells > 1 ? (q - 1) / (std::pow(q, cells) - 1) : 1.0;
+}
 }  // namespace
 
 const ShearHistoryKeys& boundary_keys() {
@@ -154,7 +170,7 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
     if (!(d.tolerance > 0))
       throw InputError("Discretization/Cells = 0 (cells chosen from the tolerance) needs Discretization/Tolerance > 0");
     d.cells_from_tolerance = true;
-    d.cells = cells_for_tolerance(d.tolerance, s.geometry.type);
+    use_mesh_for_tolerance(d, d.tolerance, s.geometry.type);
   }
 
   s.integration.method = integration.text("Method");
@@ -173,6 +189,33 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
 int cells_for_tolerance(double tolerance, CouetteGeometry type) {
   const double c = type == CouetteGeometry::cylindrical ? kCylindricalCells : kPlanarCells;
   return std::max(6, int(std::ceil(c * std::pow(tolerance, -0.25))));
+}
+
+double wall_cell_for_tolerance(double tolerance) { return std::max(kWallCell * tolerance, kSmallestWallCell); }
+
+ToleranceMesh mesh_for_tolerance(double tolerance, CouetteGeometry type) {
+  ToleranceMesh m;
+  m.cells = cells_for_tolerance(tolerance, type);
+  m.grading = kBulkGrading;
+  const double bulk_wall = first_cell(m.cells, m.grading), wall = wall_cell_for_tolerance(tolerance);
+  m.wall_cell = bulk_wall;
+  if (bulk_wall <= wall) return m;
+  // Layer cells wall, wall q, ... up to the last below the bulk's wall cell, which they replace.
+  m.wall_ratio = kWallRatio;
+  m.wall_cells = int(std::ceil(std::log(bulk_wall / wall) / std::log(kWallRatio)));
+  m.wall_cell = wall;
+  m.cells += m.wall_cells;
+  return m;
+}
+
+void use_mesh_for_tolerance(DiscretizationSettings& d, double tolerance, CouetteGeometry type) {
+  const ToleranceMesh m = mesh_for_tolerance(tolerance, type);
+  d.cells = m.cells;
+  d.refinement = Refinement::graded;
+  d.grading = m.grading;
+  d.wall_cells = m.wall_cells;
+  d.wall_cell = m.wall_cell;
+  d.wall_ratio = m.wall_ratio;
 }
 
 }  // namespace grainflow::fem

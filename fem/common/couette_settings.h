@@ -55,6 +55,10 @@ struct DiscretizationSettings {
   double time_step = 1e-2;
   Refinement refinement = Refinement::uniform;
   double grading = 10.0;      // graded: largest / smallest cell
+  // Cells = 0 (mesh_for_tolerance): the first wall_cells cells (of `cells`) grow from the
+  // moving wall, the first wall_cell x the gap, by wall_ratio; the rest is the graded mesh.
+  int wall_cells = 0;
+  double wall_cell = 0, wall_ratio = 1;
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
   int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
   // > 0: error-controlled steps (fem/common/step_control.h, CouetteSolver::controlled_step)
@@ -76,6 +80,25 @@ struct DiscretizationSettings {
 /// just meets 1e-4. The cylindrical start-up from rest needs about three times the planar cells
 /// (the wall layers of the start and of the reversal form on the curved inner wall).
 int cells_for_tolerance(double tolerance, CouetteGeometry type);
+
+/// The mesh Cells = 0 runs on (docs/flow.md, "Error-controlled steps"): cells_for_tolerance's
+/// Grading-4 mesh (the bulk) with its moving-wall cell replaced by a wall layer of cells growing
+/// geometrically (ratio kWallRatio) from wall_cell_for_tolerance. The layer that a jump of the
+/// wall speed starts leaves an error of about 1/40 of the wall cell over the gap in the dense
+/// law's wall stress (its structure remembers the strain of the first instants), whatever the
+/// bulk.
+struct ToleranceMesh {
+  int cells = 0;       // in all
+  double grading = 1;  // of the bulk: largest / smallest cell
+  int wall_cells = 0;  // of the wall layer (0: none, the bulk's wall cell is small enough)
+  double wall_cell = 1;  // the moving-wall cell over the gap
+  double wall_ratio = 1;  // of neighbouring cells in the wall layer
+};
+ToleranceMesh mesh_for_tolerance(double tolerance, CouetteGeometry type);
+/// Puts mesh_for_tolerance's mesh into d (Refinement graded).
+void use_mesh_for_tolerance(DiscretizationSettings& d, double tolerance, CouetteGeometry type);
+/// The moving-wall cell over the gap that mesh_for_tolerance allows at most.
+double wall_cell_for_tolerance(double tolerance);
 
 struct OutputSettings {
   std::string directory;            // empty: nothing written

@@ -2,8 +2,10 @@
 // read back to the same value; the point command's summary carries no NaN or inf.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "cli_helpers.h"
 #include "common/json_output.h"
@@ -43,13 +45,19 @@ TEST(JsonOutput, PointSummaryOfASteadyRunHasNoNonFiniteNumbers) {
 }
 
 // An error-controlled flow states in summary.json what the controller did and the largest
-// estimated error (the max of wall.csv's estimate column); a fixed-step flow has none of it.
+// estimated error of wall.csv's rows; a fixed-step flow has none of it. The scene is the dense
+// law's start-up from rest (examples/flow/cylindrical_band.prm, planar): just after the jump
+// the estimate of the steps between rows reaches 10 ... 10^3 x the rows' (docs/flow.md, Known
+// limits), and the maximum over every step was dominated by them.
 TEST(JsonOutput, ControlledFlowSummaryStatesTheToleranceRejectionsAndTheLargestEstimate) {
   const std::string dir = ::testing::TempDir() + "/json_flow_" + std::to_string(getpid());
-  const std::string scene = std::string(GRAINFLOW_SOURCE_DIR) + "/examples/flow/planar_reversal.prm";
+  const std::string scene = std::string(GRAINFLOW_SOURCE_DIR) + "/examples/flow/cylindrical_band.prm";
+  const std::string start_up = "flow " + scene + " -s Geometry/Type=planar -s Boundary/Protocol=startup -s 'Boundary/Initial state=rest' " +
+                               "-s 'Boundary/End time=0.5' -s Output/VTU=false -s Output/Interval=0.125 " +
+                               "-s 'Output/Profiles at=' -s 'Discretization/Time step=0.125' -o " + dir;
   std::string out;
-  ASSERT_EQ(test::run_grainflow("flow " + scene + " -s 'Boundary/End time=1.5' -s Output/VTU=false -s " +
-                                    "Discretization/Cells=0 -s Discretization/Degree=3 -s Discretization/Tolerance=1e-3 -o " + dir,
+  ASSERT_EQ(test::run_grainflow(start_up + " -s Discretization/Cells=0 -s Discretization/Degree=3 " +
+                                    "-s Discretization/Tolerance=1e-3",
                                 &out),
             0)
       << out;
@@ -57,12 +65,19 @@ TEST(JsonOutput, ControlledFlowSummaryStatesTheToleranceRejectionsAndTheLargestE
   EXPECT_EQ(j.at("tolerance").get<double>(), 1e-3);
   EXPECT_GE(j.at("rejected_steps").get<long>(), 0);
   const double estimate = j.at("wall_stress_error_estimate_max").get<double>();
-  // Of the order of the tolerance times the steady wall stress 0.55 (docs/flow.md: the
-  // estimate is within 0.6 ... 1.8 of the error, the error within 3 x the tolerance).
-  EXPECT_GT(estimate, 1e-3 * 0.55 / 100);
-  EXPECT_LT(estimate, 1e-3 * 0.55 * 10);
-  ASSERT_EQ(test::run_grainflow("flow " + scene + " -s 'Boundary/End time=1.5' -s Output/VTU=false -o " + dir, &out), 0)
-      << out;
+  // The largest of wall.csv's last column (printed to 12 digits).
+  std::istringstream csv(test::read_file(dir + "/wall.csv"));
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_NE(line.find(",wall_stress_error_estimate"), std::string::npos) << line;
+  double rows = 0;
+  while (std::getline(csv, line)) rows = std::max(rows, std::stod(line.substr(line.rfind(',') + 1)));
+  EXPECT_NEAR(estimate, rows, 1e-9 * rows);
+  // Of the order of the tolerance times the steady wall stress 1 (docs/flow.md: the estimate
+  // within 1/3 ... 3 of the error, the error within 3 x the tolerance).
+  EXPECT_GT(estimate, 1e-3 / 100);
+  EXPECT_LT(estimate, 1e-3 * 10);
+  ASSERT_EQ(test::run_grainflow(start_up + " -s Discretization/Cells=8", &out), 0) << out;
   const auto fixed = nlohmann::json::parse(test::read_file(dir + "/summary.json"));
   EXPECT_FALSE(fixed.contains("rejected_steps"));
   EXPECT_FALSE(fixed.contains("wall_stress_error_estimate_max"));

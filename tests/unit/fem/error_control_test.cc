@@ -4,11 +4,13 @@
 // material-point driver, which a planar gap of negligible density must reproduce).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "constitutive/point_driver/point_driver.h"
 #include "fem/common/step_control.h"
+#include "fem/common/mesh_steps.h"
 #include "fem_test_support.h"
 
 namespace grainflow::fem::testing {
@@ -147,7 +149,7 @@ TEST(CouetteErrorControl, NegligibleDensityEstimateBoundsThePointDriverError) {
   }
 }
 
-// Cells = 0: the mesh follows the tolerance (fem::cells_for_tolerance) and the estimate's
+// Cells = 0: the mesh follows the tolerance (fem::mesh_for_tolerance) and the estimate's
 // companion takes the mesh of its own tolerance, so the estimate covers the space error too.
 // Newtonian start-up as above but Q3 on the graded mesh the tolerance gives (6, 6, 10 cells):
 // achieved error and estimate within 3 of the tolerance and of the error; the rule grows the
@@ -158,7 +160,7 @@ TEST(CouetteErrorControl, CellsFromToleranceKeepTheErrorAndTheEstimateWithinThre
     Overrides o = newtonian_startup(tol, 0);
     o["Discretization/Refinement"] = "graded";
     o["Discretization/Grading"] = "4";
-    EXPECT_EQ(make_scene(o).settings.discretization.cells, cells_for_tolerance(tol, CouetteGeometry::planar));
+    EXPECT_EQ(make_scene(o).settings.discretization.cells, mesh_for_tolerance(tol, CouetteGeometry::planar).cells);
     const Achieved a =
         achieved(o, 0.1, [&](bool upper, double t) { return exact.shear_stress(upper ? exact.H : 0.0, t); });
     report("Newtonian start-up, cells from the tolerance", tol, a);
@@ -178,6 +180,68 @@ TEST(CouetteErrorControl, CellsFromToleranceKeepTheErrorAndTheEstimateWithinThre
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("Discretization/Cells"), std::string::npos) << e.what();
   }
+}
+
+// mesh_for_tolerance: the bulk of cells_for_tolerance's Grading-4 mesh and a wall layer from a
+// moving-wall cell of 30 x Tolerance of the gap, growing by 1.3: the cells fill the gap, the
+// smallest is at the moving wall (planar: the top) and no cell is larger than the bulk mesh's
+// largest; neighbours differ by less than 2 (the layer meets the bulk's shrunk wall cell).
+TEST(CouetteErrorControl, MeshFromTheToleranceResolvesTheMovingWall) {
+  for (const double tol : {1e-2, 1e-3, 1e-4, 1e-6, 1e-8})
+    for (const auto type : {CouetteGeometry::planar, CouetteGeometry::cylindrical}) {
+      DiscretizationSettings d;
+      use_mesh_for_tolerance(d, tol, type);
+      const auto steps = mesh_steps(1.0, 3.0, d, false);
+      const auto bulk = graded_steps(1.0, 3.0, cells_for_tolerance(tol, type), 4.0, false);
+      ASSERT_EQ(int(steps.size()), d.cells);
+      double sum = 0;
+      for (const double h : steps) sum += h;
+      EXPECT_NEAR(sum, 2.0, 1e-12);
+      EXPECT_EQ(*std::min_element(steps.begin(), steps.end()), steps.back());
+      EXPECT_LE(steps.back(), 2.0 * wall_cell_for_tolerance(tol) * (1 + 1e-12)) << tol;
+      EXPECT_LE(*std::max_element(steps.begin(), steps.end()), *std::max_element(bulk.begin(), bulk.end()) * (1 + 1e-12));
+      for (std::size_t i = 1; i < steps.size(); ++i) {
+        EXPECT_LT(steps[i] / steps[i - 1], 2.0) << tol << " " << i;
+        EXPECT_GT(steps[i] / steps[i - 1], 0.5) << tol << " " << i;
+      }
+      if (tol <= 1e-4) {
+        EXPECT_NEAR(steps.back(), 2.0 * wall_cell_for_tolerance(tol), 1e-12) << tol;
+      }
+    }
+}
+
+// The dense law's start-up from rest (benchmark scene 3 to t = 0.5, moving-wall stress every
+// 0.125): its error is the layer the jump starts at the moving wall, which the Grading-4 mesh of
+// the bulk rule alone left at 1.1e-3 for Tolerance 1e-4 (docs/flow.md, Known limits). With the
+// wall layer and a first step within the wall cell's diffusion time the error against a run at
+// 1e-5 is within 3 x of the tolerance (measured 1.5 x).
+TEST(CouetteErrorControl, DenseStartupWallLayerMeetsTheTolerance) {
+  auto scene_at = [](double tol) {
+    return Overrides{{"Material/Coefficient law", "dense"}, {"Material/c1", "0"}, {"Material/c2", "2"},
+                     {"Material/c3", "0"}, {"Material/c4", "2"}, {"Material/kappa", "1"},
+                     {"Material/tau_f", "inf"}, {"Material/gamma_min", "1e-6"}, {"Boundary/End time", "0.5"},
+                     {"Output/Interval", "0.125"}, {"Discretization/Degree", "3"}, {"Discretization/Cells", "0"},
+                     {"Discretization/Time step", "0.125"}, {"Discretization/Tolerance", num(tol)}};
+  };
+  auto moving = [&](double tol) {
+    auto scene = make_scene(scene_at(tol));
+    std::vector<double> s;
+    for (const auto& w : run_couette(scene.settings, *scene.model).wall)
+      if (w.row && w.t > 0) s.push_back(w.s_upper);
+    return s;
+  };
+  // The reference's own error is ~7e-6 of the peak (docs/flow.md), 1/20 of the run's.
+  const auto ref = moving(1e-5);
+  const double tol = 1e-4;
+  const auto s = moving(tol);
+  ASSERT_EQ(s.size(), ref.size());
+  double err = 0, peak = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    err = std::max(err, std::abs(s[i] - ref[i]));
+    peak = std::max(peak, std::abs(ref[i]));
+  }
+  std::printf("dense start-up, Tolerance %.0e: error %.2e of the peak (%.2f x tol)\n", tol, err / peak, err / peak / tol);
+  EXPECT_LE(err / peak, 3 * tol);
 }
 
 }  // namespace
