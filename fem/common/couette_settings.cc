@@ -79,8 +79,9 @@ std::vector<SectionSpec> couette_sections() {
   SectionSpec discretization{
       "Discretization",
       {{"Cells", "32", K::Integer, 0, 1e6, "",
-        "number of cells across the gap (before adaptive refinement); 0: chosen from Tolerance (C Tolerance^(-1/4), "
-        "for Degree 3 on a graded mesh, docs/flow.md)"},
+        "number of cells across the gap (before adaptive refinement); 0: the mesh from Tolerance (C Tolerance^(-1/4) "
+        "graded cells and a layer at the moving wall from 30 Tolerance of the gap; replaces Refinement and Grading; "
+        "for Degree 3, docs/flow.md)"},
        {"Degree", "2", K::Integer, 1, 6, "", "polynomial degree of the continuous Lagrange velocity element"},
        {"Time step", "0.01", K::Double, 1e-300, inf, "", "time step (BDF2 momentum, SDIRK2 stress) [time]"},
        {"Refinement", "uniform", K::Selection, 0, 0, "uniform|graded|adaptive",

@@ -48,8 +48,8 @@ enum class Refinement { uniform, graded, adaptive };
 
 struct DiscretizationSettings {
   int cells = 32;
-  // Cells = 0 in the scene: the cells follow the tolerance (cells_for_tolerance), and the
-  // error estimate's companion run takes the cells of its own tolerance.
+  // Cells = 0 in the scene: the mesh follows the tolerance (mesh_for_tolerance), and the
+  // error estimate's companion run takes the mesh of its own tolerance.
   bool cells_from_tolerance = false;
   int degree = 2;
   double time_step = 1e-2;
