@@ -663,7 +663,10 @@ double CouetteSolver::fixed_step(double t, double h) {
 // same solution. Steps at or below the first step after a jump are accepted.
 double CouetteSolver::controlled_step(double t, double h, StepController& controller, double& next_h) {
   const auto& d = settings_.discretization;
-  const double h_min = d.time_step / std::pow(2.0, d.switch_substeps);
+  // No step shorter than the first after a jump: neither by rejection nor by the controller's
+  // next step (after the dense-law cessation at Tolerance 1e-6 the steps shrank from there to
+  // 1e-16, where the wall reactions, rho (u - u_n) / h in the residual, are round-off).
+  const double h_min = h_jump_;
   for (;;) {
     h = solve_step(t, h);
     const auto [s0, s1] = wall_stresses();
@@ -682,7 +685,7 @@ double CouetteSolver::controlled_step(double t, double h, StepController& contro
     }
     accept(t + h, h);
     estimate_history_.push(t + h, controlled_);
-    next_h = controller.accepted(h, err);
+    next_h = std::max(h_min, controller.accepted(h, err));
     return h;
   }
 }
@@ -823,7 +826,7 @@ CouetteResult CouetteSolver::run() {
   kink_rule_.stress = stress_scale_;
   const bool transient = settings_.discretization.transient_refinement;
   const double dt = settings_.discretization.time_step;
-  const double h_jump = first_step_after_jump();
+  const double h_jump = h_jump_ = first_step_after_jump();
   const bool controlled = settings_.discretization.tolerance > 0;
   // Controlled steps start like the steps after a jump: the first step has no estimate.
   double t = 0, h_goal = controlled ? h_jump : dt;

@@ -124,6 +124,7 @@ class CouetteSolver {
   // The first step after a jump of the wall speed (Time step / 2^Switch substeps; with Cells = 0
   // also within the diffusion time of the moving-wall cell).
   double first_step_after_jump() const;
+  double h_jump_ = 0;  // first_step_after_jump() of this run
   std::vector<WallSample> companion_;  // the run at companion_ratio_ times the tolerance
   double companion_ratio_ = 1;
   std::vector<double> jumps_;  // times of the jumps of the wall speed
