@@ -88,6 +88,11 @@ f=$out/scene.prm
   echo "  set Free parameters = $free"
   echo "  set Search = global"
   echo "  set Seed = $seed"
+  # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
+  if [ -n "${GLOBAL_EVALS:-}" ]; then echo "  set Global evaluations = $GLOBAL_EVALS"; fi
+  # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
+  # of what the law's form can reach (nothing is held out then).
+  if [ "${FIT_REVERSAL:-0}" = 1 ]; then echo "  set Fit reversal = true"; fi
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
   # 0.05 a priori (Couette flows through a reversal stay well posed).
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
