@@ -496,7 +496,10 @@ void Simulation::load_branch(std::istream& in, const std::string& source) {
     if (parent_protocol->shear_rate(t) != protocol_->shear_rate(t) || parent_protocol->shear_angle(t) != protocol_->shear_angle(t))
       throw InputError("--branch-from " + source + ": the parent (t = " + std::to_string(time()) +
                        ") and this scene impose different shear at t = " + std::to_string(t) +
-                       "; the branch's Shear/Switch time must not come before the parent's time");
+                       " (gamma_dot " + std::to_string(parent_protocol->shear_rate(t)) + " against " +
+                       std::to_string(protocol_->shear_rate(t)) +
+                       "); a branch keeps the parent's Shear rate and its Shear/Switch time must not come before "
+                       "the parent's time");
   }
   if (step_ >= total_steps_)
     throw InputError("--branch-from " + source + ": the parent is at t = " + std::to_string(time()) +
