@@ -42,6 +42,8 @@ struct Run {
   std::vector<double> t, s, fixed;  // the moving and the fixed wall's stress
   double seconds = 0, estimate = 0;  // estimate: largest wall_stress_error_estimate at the samples
   long steps = 0, rejected = 0, newton_iterations = 0, stress_updates = 0;
+  int cells = 0;
+  bool wall_layer = false;  // Cells = 0: the moving-wall layer was used (fem::needs_wall_layer)
 };
 
 double thread_cpu_seconds() {
@@ -57,7 +59,9 @@ double median(std::vector<double> v) {
 
 // One run; with repeats > 1 the run time is the median of that many runs. mesh_tolerance > 0
 // (with Cells = 0): on the mesh of that tolerance instead of the run's own (the mesh check).
-Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false, double mesh_tolerance = 0) {
+// wall_layer: Cells = 0's moving-wall layer where the law needs it (automatic) or forced.
+Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false, double mesh_tolerance = 0,
+        fem::WallLayer wall_layer = fem::WallLayer::automatic) {
   std::map<std::string, ParameterValues> sec;
   for (const auto& spec : fem::couette_sections()) {
     ParameterValues v(spec.path);
@@ -70,6 +74,7 @@ Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false, do
   settings.output.progress = false;
   settings.discretization.difference_tangent = difference_tangent;
   if (mesh_tolerance > 0) fem::use_mesh_for_tolerance(settings.discretization, mesh_tolerance, settings.geometry.type);
+  settings.discretization.wall_layer = wall_layer;
   const auto model = constitutive::create_model(sec["Material"]);
   std::vector<double> seconds;
   fem::CouetteResult r;
@@ -86,6 +91,8 @@ Run run(const Overrides& o, int repeats = 1, bool difference_tangent = false, do
   out.rejected = r.stats.rejected_steps;
   out.newton_iterations = r.stats.newton_iterations;
   out.stress_updates = r.stats.stress_updates;
+  out.cells = r.stats.cells;
+  out.wall_layer = r.stats.wall_layer;
   for (const auto& w : r.wall)
     if (w.row && w.t > 0 && std::abs(w.t / 0.125 - std::round(w.t / 0.125)) < 1e-9) {
       out.t.push_back(w.t);
@@ -152,7 +159,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line into a log (the full run takes minutes)
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
-  std::string only = "1234";
+  std::string only = "123456";
   for (int a = 1; a + 1 < argc; ++a)
     if (std::strcmp(argv[a], "--scenes") == 0) only = argv[a + 1];
   const int repeats = quick ? 1 : 3;
@@ -183,13 +190,15 @@ int main(int argc, char** argv) {
        {{"Boundary/Protocol", "cessation"}, {"Boundary/Initial state", "rest"}}},
       {"cylindrical start-up + cessation (dense law, from rest, R_o = 3)", "cylindrical", dense,
        {{"Boundary/Protocol", "cessation"}, {"Boundary/Initial state", "rest"}, {"Geometry/Outer radius", "3"}}},
+      {"planar reversal (dense law, from steady)", "planar", dense,
+       {{"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"}}},
+      {"cylindrical start-up + reversal (dense law, from rest, R_o = 3)", "cylindrical", dense,
+       {{"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "rest"}, {"Geometry/Outer radius", "3"}}},
   };
   for (std::size_t number = 1; number <= scenes.size(); ++number) {
     if (only.find(char('0' + number)) == std::string::npos) continue;
     const Scene& scene = scenes[number - 1];
     const std::string type = scene.type;
-    const fem::CouetteGeometry geometry =
-        type == "cylindrical" ? fem::CouetteGeometry::cylindrical : fem::CouetteGeometry::planar;
     Overrides base = common;
     for (const auto* o : {&scene.material, &scene.boundary})
       for (const auto& [k, v] : *o) base[k] = v;
@@ -221,8 +230,6 @@ int main(int argc, char** argv) {
     // error: their difference is the space error of the coarser mesh, an upper bound of the
     // reference's).
     const double ref_tol = quick ? 1e-6 : 1e-7;
-    const fem::ToleranceMesh ref_mesh = fem::mesh_for_tolerance(ref_tol, geometry),
-                             loose_mesh = fem::mesh_for_tolerance(4 * ref_tol, geometry);
     const Run fine = run(controlled(0, ref_tol)), loose = run(controlled(0, 4 * ref_tol)),
               finer_mesh = run(controlled(0, 4 * ref_tol), 1, false, ref_tol);
     Run ref = fine;
@@ -230,27 +237,37 @@ int main(int argc, char** argv) {
       ref.s[i] = fine.s[i] + (fine.s[i] - loose.s[i]) / 3;
       ref.fixed[i] = fine.fixed[i] + (fine.fixed[i] - loose.fixed[i]) / 3;
     }
-    std::printf("\n== %s: reference Q3, %d cells graded %.3g (wall cell %.1e of the gap), Tolerance %g and %g "
-                "extrapolated (%.1f s CPU, %ld steps); the extrapolation moves it by %.1e; at %g, %d cells (wall "
-                "%.1e) differ from %d (wall %.1e) by %.1e\n",
-                scene.name.c_str(), ref_mesh.cells, ref_mesh.grading, ref_mesh.wall_cell, ref_tol, 4 * ref_tol,
-                fine.seconds + loose.seconds, fine.steps, error(fine, ref), 4 * ref_tol, ref_mesh.cells,
-                ref_mesh.wall_cell, loose_mesh.cells, loose_mesh.wall_cell, error(finer_mesh, loose));
+    auto layer = [](const Run& r) { return r.wall_layer ? "with the wall layer" : "no wall layer"; };
+    std::printf("\n== %s: wall layer %s (fem::needs_wall_layer); reference Q3, %d cells (%s), Tolerance %g and %g "
+                "extrapolated (%.1f s CPU, %ld steps); the extrapolation moves it by %.1e; at %g, %d cells "
+                "differ from %d by %.1e\n",
+                scene.name.c_str(), fine.wall_layer ? "needed" : "not needed", fine.cells, layer(fine), ref_tol,
+                4 * ref_tol, fine.seconds + loose.seconds, fine.steps, error(fine, ref), 4 * ref_tol, finer_mesh.cells,
+                loose.cells, error(finer_mesh, loose));
     std::vector<benchmarks::Point> ctl, red, plain;
     std::printf("%-10s %-30s %11s %9s %7s %9s %9s %9s\n", "path", "resolution", "rel. error", "seconds", "steps",
                 "rejected", "err/tol", "est/err");
     const std::vector<double> tols = quick ? std::vector<double>{1e-2, 1e-3, 1e-4}
                                            : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
     for (const double tol : tols) {
-      const fem::ToleranceMesh mesh = fem::mesh_for_tolerance(tol, geometry);
       const Run r = run(controlled(0, tol), repeats);
       const double e = error(r, ref);
       ctl.push_back({e, r.seconds});
       char label[64];
-      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d, wall %.0e", tol, mesh.cells, mesh.wall_cell);
+      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d%s", tol, r.cells, r.wall_layer ? ", layer" : "");
       // err/tol: the error relative to the peak wall stress (the tolerance's unit is the steady one).
       std::printf("%-10s %-30s %11.3e %9.3f %7ld %9ld %9.2f %9.2f\n", "controlled", label, e, r.seconds, r.steps,
                   r.rejected, e / tol, r.estimate / peak(ref) / error(r, ref, true));
+    }
+    // The criterion's check: the same runs with the layer the other way (one repeat).
+    for (const double tol : {1e-2, 1e-3, 1e-4}) {
+      const Run r = run(controlled(0, tol), 1, false, 0,
+                        fine.wall_layer ? fem::WallLayer::never : fem::WallLayer::always);
+      const double e = error(r, ref);
+      char label[64];
+      std::snprintf(label, sizeof label, "Tol %.0e, Q3, %d%s", tol, r.cells, r.wall_layer ? ", layer" : "");
+      std::printf("%-10s %-30s %11.3e %9.3f %7ld %9ld %9.2f %9.2f\n", r.wall_layer ? "layer on" : "layer off",
+                  label, e, r.seconds, r.steps, r.rejected, e / tol, r.estimate / peak(ref) / error(r, ref, true));
     }
     const std::vector<double> dts = quick ? std::vector<double>{0.04, 0.02, 0.01}
                                           : std::vector<double>{0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125};

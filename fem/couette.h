@@ -54,6 +54,7 @@ struct Profile {
 struct CouetteStats {
   long steps = 0, newton_iterations = 0, stress_updates = 0, step_cuts = 0, rejected_steps = 0;
   int cells = 0, dofs = 0;  // of the last mesh
+  bool wall_layer = false;  // Cells = 0: the moving-wall layer and resolved first steps used
   // Transient refinement: the mesh changes and the largest number of cells during the run.
   long remeshes = 0;
   int max_cells = 0;

@@ -42,9 +42,33 @@ constexpr int kMaxLevel = 24, kMaxPasses = 40;
 constexpr std::size_t kZeroMemory = 20;
 }  // namespace
 
+namespace {
+// Cells = 0: the wall layer of the mesh from the tolerance stays only where the law needs it
+// (fem::needs_wall_layer, docs/flow.md "The wall layer: which laws need it"); without it the
+// mesh is the bulk alone (the layer replaced the bulk's wall cell) and the first step after a
+// jump that of Time step / 2^Switch substeps.
+CouetteSettings with_wall_layer_decided(CouetteSettings s, const constitutive::Model& model) {
+  auto& d = s.discretization;
+  if (!d.cells_from_tolerance) return s;
+  if (d.wall_layer == WallLayer::automatic) {
+    const double rate = std::abs(s.boundary.wall_speed) / (s.geometry.upper() - s.geometry.lower());
+    d.wall_layer = needs_wall_layer(model, s.material.volume_fraction, std::max(rate, 1e-10)) ? WallLayer::always
+                                                                                              : WallLayer::never;
+  }
+  if (d.wall_layer == WallLayer::never) {
+    d.cells -= d.wall_cells;
+    d.wall_cells = 0;
+  }
+  return s;
+}
+}  // namespace
+
 CouetteSolver::CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model,
                              const ManufacturedTerms& mms)
-    : settings_(settings), model_(model), mms_(mms), fe_(settings.discretization.degree), dof_handler_(triangulation_) {}
+    : settings_(with_wall_layer_decided(settings, model)), model_(model), mms_(mms),
+      fe_(settings.discretization.degree), dof_handler_(triangulation_) {
+  stats_.wall_layer = settings_.discretization.cells_from_tolerance && settings_.discretization.wall_layer == WallLayer::always;
+}
 
 CouetteSolver::~CouetteSolver() = default;
 
@@ -733,7 +757,7 @@ double CouetteSolver::estimated_error(const WallSample& w) const {
   return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / (companion_ratio_ - 1);
 }
 
-// With Cells = 0 the moving-wall cell is small (fem::mesh_for_tolerance) and the layer a jump
+// With Cells = 0 and a law that needs it (fem::needs_wall_layer) the moving-wall cell is small (fem::mesh_for_tolerance) and the layer a jump
 // starts in it must be followed from its first instants: a first step longer than the cell's
 // diffusion time rho h^2 / eta (eta the instantaneous viscosity, the stress a jump from rest
 // gives over its shear rate) lets the wall cell shear the structure as no thin layer does, and
@@ -744,7 +768,7 @@ double CouetteSolver::first_step_after_jump() const {
   constexpr double kFirstStep = 0.003;
   const auto& d = settings_.discretization;
   const double h = d.time_step / std::pow(2.0, d.switch_substeps);
-  if (!d.cells_from_tolerance) return h;
+  if (!(d.cells_from_tolerance && d.wall_layer == WallLayer::always)) return h;
   const double phi = settings_.material.volume_fraction;
   constitutive::State y = model_.rest_state(phi);
   Mat3 L = Mat3::Zero();

@@ -45,6 +45,7 @@ struct MaterialSettings {
 };
 
 enum class Refinement { uniform, graded, adaptive };
+enum class WallLayer { automatic, always, never };
 
 struct DiscretizationSettings {
   int cells = 32;
@@ -59,6 +60,10 @@ struct DiscretizationSettings {
   // moving wall, the first wall_cell x the gap, by wall_ratio; the rest is the graded mesh.
   int wall_cells = 0;
   double wall_cell = 0, wall_ratio = 1;
+  // Cells = 0: whether the wall layer and the resolved first step after a jump are used:
+  // automatic: where the law needs them (fem::needs_wall_layer; the solver then sets always or
+  // never); always / never: regardless of the law (the benchmark's check; not a scene key).
+  WallLayer wall_layer = WallLayer::automatic;
   int adaptive_cycles = 3;    // adaptive: cycles on the steady profile
   int switch_substeps = 20;   // first step after a jump is time_step / 2^switch_substeps
   // > 0: error-controlled steps (fem/common/step_control.h, CouetteSolver::controlled_step)

@@ -226,7 +226,10 @@ TEST(CouetteErrorControl, DenseStartupWallLayerMeetsTheTolerance) {
   auto moving = [&](double tol) {
     auto scene = make_scene(scene_at(tol));
     std::vector<double> s;
-    for (const auto& w : run_couette(scene.settings, *scene.model).wall)
+    const auto r = run_couette(scene.settings, *scene.model);
+    // The criterion gives the dense law the layer (fem::needs_wall_layer).
+    EXPECT_TRUE(r.stats.wall_layer) << tol;
+    for (const auto& w : r.wall)
       if (w.row && w.t > 0) s.push_back(w.s_upper);
     return s;
   };
@@ -242,6 +245,66 @@ TEST(CouetteErrorControl, DenseStartupWallLayerMeetsTheTolerance) {
   }
   std::printf("dense start-up, Tolerance %.0e: error %.2e of the peak (%.2f x tol)\n", tol, err / peak, err / peak / tol);
   EXPECT_LE(err / peak, 3 * tol);
+}
+
+// fem::needs_wall_layer: the dense law's memory, relaxation rate gamma_eq / kappa, is not affine
+// in the rate and needs the wall layer; the constant law's (Jeffreys, Newtonian: a constant
+// relaxation time, the spin linear in the rate) is, and does not.
+TEST(CouetteErrorControl, WallLayerOnlyForLawsThatForgetInStrain) {
+  auto needs = [](const Overrides& o) {
+    const auto scene = make_scene(o);
+    return needs_wall_layer(*scene.model, scene.settings.material.volume_fraction, 1.0);
+  };
+  EXPECT_FALSE(needs(jeffreys_material(0.2, 2.0, 1.0)));
+  EXPECT_FALSE(needs(jeffreys_material(1.0, 0.0, 1.0)));
+  EXPECT_TRUE(needs({{"Material/Coefficient law", "dense"}, {"Material/c2", "2"}, {"Material/c4", "2"},
+                     {"Material/kappa", "1"}, {"Material/tau_f", "inf"}}));
+}
+
+// Where the criterion skips the layer it changes nothing beyond the tolerance: the Jeffreys
+// planar reversal from its steady state (benchmark scene 1 to t = 2, moving-wall stress every
+// 0.125) at Tolerance 1e-3 on the bulk mesh alone (the automatic choice: 6 cells) and with the
+// layer forced (10 cells) are both within 3 x of the tolerance of a run at 1e-5 (measured 0.46
+// and 0.58 x over the whole benchmark scene), and the bulk mesh is the cheaper one.
+TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) {
+  auto moving = [](double tol, WallLayer layer, CouetteStats& stats) {
+    auto scene = make_scene({{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"}, {"Material/c2", "2"},
+                             {"Material/c3", "0.1"}, {"Material/c4", "0.2"}, {"Material/tau_p", "1"},
+                             {"Material/tau_f", "inf"}, {"Boundary/Protocol", "reversal"},
+                             {"Boundary/Initial state", "steady"}, {"Boundary/End time", "2"},
+                             {"Output/Interval", "0.125"}, {"Discretization/Degree", "3"},
+                             {"Discretization/Cells", "0"}, {"Discretization/Time step", "0.125"},
+                             {"Discretization/Tolerance", num(tol)}});
+    scene.settings.discretization.wall_layer = layer;
+    const auto r = run_couette(scene.settings, *scene.model);
+    stats = r.stats;
+    std::vector<double> s;
+    for (const auto& w : r.wall)
+      if (w.row && w.t > 0) s.push_back(w.s_upper);
+    return s;
+  };
+  CouetteStats ref_stats, skip, kept;
+  const auto ref = moving(1e-5, WallLayer::automatic, ref_stats);
+  EXPECT_FALSE(ref_stats.wall_layer);
+  const double tol = 1e-3;
+  const auto without = moving(tol, WallLayer::automatic, skip);
+  const auto with = moving(tol, WallLayer::always, kept);
+  EXPECT_FALSE(skip.wall_layer);
+  EXPECT_TRUE(kept.wall_layer);
+  EXPECT_LT(skip.cells, kept.cells);
+  ASSERT_EQ(without.size(), ref.size());
+  ASSERT_EQ(with.size(), ref.size());
+  double e_without = 0, e_with = 0, peak = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    e_without = std::max(e_without, std::abs(without[i] - ref[i]));
+    e_with = std::max(e_with, std::abs(with[i] - ref[i]));
+    peak = std::max(peak, std::abs(ref[i]));
+  }
+  std::printf("Jeffreys reversal, Tolerance %.0e: error %.2f x tol without the wall layer (%d cells), %.2f x with it "
+              "(%d cells)\n",
+              tol, e_without / peak / tol, skip.cells, e_with / peak / tol, kept.cells);
+  EXPECT_LE(e_without / peak, 3 * tol);
+  EXPECT_LE(e_with / peak, 3 * tol);
 }
 
 }  // namespace
