@@ -91,7 +91,7 @@ int cells_for_tolerance(double tolerance, CouetteGeometry type);
 /// geometrically (ratio kWallRatio) from wall_cell_for_tolerance. The layer that a jump of the
 /// wall speed starts leaves an error of about 1/40 of the wall cell over the gap in the dense
 /// law's wall stress (its structure remembers the strain of the first instants), whatever the
-/// bulk.
+/// bulk. The solver keeps the layer only where the law needs it (fem::needs_wall_layer).
 struct ToleranceMesh {
   int cells = 0;       // in all
   double grading = 1;  // of the bulk: largest / smallest cell

@@ -183,9 +183,9 @@ TEST(CouetteErrorControl, CellsFromToleranceKeepTheErrorAndTheEstimateWithinThre
 }
 
 // mesh_for_tolerance: the bulk of cells_for_tolerance's Grading-4 mesh and a wall layer from a
-// moving-wall cell of 30 x Tolerance of the gap, growing by 1.3: the cells fill the gap, the
+// moving-wall cell of 30 x Tolerance of the gap, growing by 2: the cells fill the gap, the
 // smallest is at the moving wall (planar: the top) and no cell is larger than the bulk mesh's
-// largest; neighbours differ by less than 2 (the layer meets the bulk's shrunk wall cell).
+// largest; neighbours differ by at most 2 (the layer meets the bulk's shrunk wall cell).
 TEST(CouetteErrorControl, MeshFromTheToleranceResolvesTheMovingWall) {
   for (const double tol : {1e-2, 1e-3, 1e-4, 1e-6, 1e-8})
     for (const auto type : {CouetteGeometry::planar, CouetteGeometry::cylindrical}) {
@@ -201,8 +201,8 @@ TEST(CouetteErrorControl, MeshFromTheToleranceResolvesTheMovingWall) {
       EXPECT_LE(steps.back(), 2.0 * wall_cell_for_tolerance(tol) * (1 + 1e-12)) << tol;
       EXPECT_LE(*std::max_element(steps.begin(), steps.end()), *std::max_element(bulk.begin(), bulk.end()) * (1 + 1e-12));
       for (std::size_t i = 1; i < steps.size(); ++i) {
-        EXPECT_LT(steps[i] / steps[i - 1], 2.0) << tol << " " << i;
-        EXPECT_GT(steps[i] / steps[i - 1], 0.5) << tol << " " << i;
+        EXPECT_LE(steps[i] / steps[i - 1], 2.0 * (1 + 1e-12)) << tol << " " << i;
+        EXPECT_GE(steps[i] / steps[i - 1], 0.5 * (1 - 1e-12)) << tol << " " << i;
       }
       if (tol <= 1e-4) {
         EXPECT_NEAR(steps.back(), 2.0 * wall_cell_for_tolerance(tol), 1e-12) << tol;
@@ -264,8 +264,8 @@ TEST(CouetteErrorControl, WallLayerOnlyForLawsThatForgetInStrain) {
 // Where the criterion skips the layer it changes nothing beyond the tolerance: the Jeffreys
 // planar reversal from its steady state (benchmark scene 1 to t = 2, moving-wall stress every
 // 0.125) at Tolerance 1e-3 on the bulk mesh alone (the automatic choice: 6 cells) and with the
-// layer forced (10 cells) are both within 3 x of the tolerance of a run at 1e-5 (measured 0.46
-// and 0.58 x over the whole benchmark scene), and the bulk mesh is the cheaper one.
+// layer forced (8 cells) are both within 3 x of the tolerance of a run at 1e-5 (measured 0.45
+// and 0.51 x), and the bulk mesh is the smaller one.
 TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) {
   auto moving = [](double tol, WallLayer layer, CouetteStats& stats) {
     auto scene = make_scene({{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"}, {"Material/c2", "2"},
