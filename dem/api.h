@@ -58,6 +58,7 @@ struct RunConfig {
   double average_start = -1.0;       // steady window [start, end]; < 0 = auto (docs/dem.md)
   double average_end = -1.0;
   double skin = 0.3;  // Verlet skin in units of the mean diameter
+  double contact_shell = 0.05;  // width of the contact shell in mean diameters (0: off; docs/dem.md)
   double initial_fluctuation = -1.0;  // rms of the random velocity part; < 0 = auto (0.1 |gamma_dot| d)
   int threads = 0;  // 0 = all the process may use (dem/threads.h)
   bool sort = true;  // re-sort particles in space at neighbour-list rebuilds (ids kept)

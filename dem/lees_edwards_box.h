@@ -41,7 +41,8 @@ struct LeesEdwardsBox {
   /// Minimum image of d = x_i - x_j: shifts by the nearest periodic image of j (with the
   /// Lees-Edwards offset across y) and returns the x-velocity that image of j has on top
   /// of v_j (add it to v_j, i.e. subtract from v_i - v_j); dvz gets the z part.
-  double minimum_image(Vec3& d, double& dvz) const {
+  template <class V>
+  double minimum_image(V& d, double& dvz) const {
     double dvx = 0.0;
     dvz = 0.0;
     const double ly = L.y();
@@ -77,7 +78,8 @@ struct LeesEdwardsBox {
     }
     return dvx;
   }
-  double minimum_image(Vec3& d) const {
+  template <class V>
+  double minimum_image(V& d) const {
     double dvz;
     return minimum_image(d, dvz);
   }

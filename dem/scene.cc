@@ -66,6 +66,8 @@ std::vector<SectionSpec> declare_scene_sections() {
                 {"Initial fluctuation", "auto", K::Text, 0, 0, "",
                  "rms of the random part of the initial velocities per component (auto: 0.1 |gamma_dot| d)"},
                 {"Skin", "0.3", K::Double, 0.01, 10, "", "Verlet-list skin in mean diameters"},
+                {"Contact shell", "0.05", K::Double, 0, 10, "",
+                 "the force loop visits only the list's pairs closer than a_i + a_j + this (mean diameters, at most the skin; 0: every pair); the same forces bit for bit, fewer distance tests"},
                 {"Engine", "grainflow", K::Selection, 0, 0, "grainflow|lammps",
                  "grainflow: the embedded engine; lammps: the same scene through LAMMPS (serial or under mpirun; "
                  "docs/lammps.md says what it cannot run)"},
@@ -173,6 +175,7 @@ SceneConfig parse_scene(const std::function<ParameterValues(const std::string&)>
   c.run.average_start = auto_or_real(r, "Average start", -1.0);
   c.run.average_end = auto_or_real(r, "Average end", -1.0);
   c.run.skin = r.real("Skin");
+  c.run.contact_shell = r.real("Contact shell");
   c.run.initial_fluctuation = auto_or_real(r, "Initial fluctuation", -1.0);
   c.run.threads = int(r.integer("Threads"));
   c.run.sort = r.boolean("Sort");

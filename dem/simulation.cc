@@ -157,6 +157,18 @@ void Simulation::rebuild_neighbours() {
   store_.remap(old_first_, old_second_, nl_.first, nl_.second, new_slot_, n);
   for (auto& d : p_.peculiar_displacement) d.setZero();
   strain_since_build_ = 0.0;
+  if (shell_.enabled()) shell_.refresh(p_, box_, nl_, threads_);
+}
+
+void Simulation::refresh_shell() {
+  // Width in mean diameters, like the skin; the shell only saves work (contact_shell.h).
+  shell_ = ContactShell(0.0);
+  const double w = scene_.run.contact_shell;
+  if (!(w > 0) || p_.size() == 0) return;
+  double dsum = 0.0;
+  for (double a : p_.radius) dsum += 2 * a;
+  shell_ = ContactShell(std::min(w, scene_.run.skin) * dsum / double(p_.size()));
+  shell_.refresh(p_, box_, nl_, threads_);
 }
 
 void Simulation::evaluate_forces(bool measure) {
@@ -174,6 +186,7 @@ void Simulation::evaluate_forces(bool measure) {
   touching_.clear();
   ctx_.touching = measure && want_groups_ ? &touching_ : nullptr;
   ctx_.sums.clear();
+  ctx_.shell = shell_.enabled() ? &shell_.pairs() : nullptr;
   law_->compute(ctx_);
 }
 
@@ -205,31 +218,44 @@ void Simulation::step() {
   box_.advance(dt);
   const double y0 = 0.5 * box_.L.y();
   const bool rot = rotations_;
-  const double max_d2 = reduce_parts(
-      n, threads_, 0.0,
+  const bool shell = shell_.enabled();
+  const auto max_d2 = reduce_parts(
+      n, threads_, std::pair<double, double>{0.0, 0.0},
       [&](std::size_t b, std::size_t e) {
-        double m2 = 0.0;
+        double m2 = 0.0, s2 = 0.0;
+        // Plain doubles rather than Eigen packets: writing one component of a packet and
+        // reading it back stalls (dem/contact/v3.h); the arithmetic is the same.
         for (std::size_t i = b; i < e; ++i) {
-          Vec3& v = p_.v[i];
-          Vec3& x = p_.x[i];
-          v += (h * p_.inv_mass[i]) * p_.f[i];
-          Vec3 c = v;
-          c.x() -= gx * (x.y() - y0);
-          c.z() -= gz * (x.y() - y0);
-          Vec3& d = p_.peculiar_displacement[i];
-          d += dt * c;
-          m2 = std::max(m2, d.squaredNorm());
-          x += dt * v;
-          box_.wrap(x, v);
+          double* v = p_.v[i].data();
+          double* x = p_.x[i].data();
+          double* d = p_.peculiar_displacement[i].data();
+          const double* f = p_.f[i].data();
+          const double s = h * p_.inv_mass[i];
+          v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
+          const double dy = x[1] - y0;
+          d[0] += dt * (v[0] - gx * dy), d[1] += dt * v[1], d[2] += dt * (v[2] - gz * dy);
+          m2 = std::max(m2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          if (shell) {
+            const Vec3& r = shell_.reference(i);
+            const double e0 = d[0] - r.x(), e1 = d[1] - r.y(), e2 = d[2] - r.z();
+            s2 = std::max(s2, e0 * e0 + e1 * e1 + e2 * e2);
+          }
+          x[0] += dt * v[0], x[1] += dt * v[1], x[2] += dt * v[2];
+          box_.wrap(p_.x[i], p_.v[i]);
         }
         if (rot)
           for (std::size_t i = b; i < e; ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-        return m2;
+        return std::pair<double, double>{m2, s2};
       },
-      [](double a, double b) { return std::max(a, b); });
+      [](const std::pair<double, double>& a, const std::pair<double, double>& b) {
+        return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
+      });
   strain_since_build_ += std::abs(g) * dt;
+  shell_.strain_since_refresh += std::abs(g) * dt;
   strain_ += g * dt;
-  if (nl_.needs_rebuild(std::sqrt(max_d2), strain_since_build_)) rebuild_neighbours();
+  if (nl_.needs_rebuild(std::sqrt(max_d2.first), strain_since_build_)) rebuild_neighbours();
+  else if (shell && shell_.needs_refresh(std::sqrt(max_d2.second), shell_.strain_since_refresh))
+    shell_.refresh(p_, box_, nl_, threads_);
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
   evaluate_forces(sample);
@@ -239,12 +265,14 @@ void Simulation::step() {
         double c = 0.0;
         for (std::size_t i = b; i < e; ++i) {
           p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
-          c += p_.v[i].x();
+          // Every component: a NaN must not wait for the forces to carry it into x (the
+          // contact shell does not visit the pairs of a particle that touches nothing).
+          c += p_.v[i].x() + p_.v[i].y() + p_.v[i].z();
         }
         if (rot)
           for (std::size_t i = b; i < e; ++i) {
             p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-            c += p_.w[i].x();
+            c += p_.w[i].x() + p_.w[i].y() + p_.w[i].z();
           }
         return c;
       },
@@ -316,6 +344,7 @@ void Simulation::initialise() {
   // Slots stay in initial order while preparing (the preparation keeps per-slot records).
   sorting_ = scene_.run.sort;
   rebuild_neighbours();
+  refresh_shell();
   evaluate_forces(true);
   if (want_energy_) {
     power_prev_ = shear_power();
@@ -560,6 +589,8 @@ void Simulation::read_state(std::istream& in) {
     for (long* v : {&prep_.mixing_steps, &prep_.compression_steps, &prep_.relaxation_steps, &at_rest}) read_pod(in, *v);
     prep_.at_rest = at_rest != 0;
   }
+  // The shell is not in the checkpoint: any valid shell gives the same forces.
+  refresh_shell();
 }
 
 }  // namespace grainflow::dem

@@ -10,6 +10,7 @@
 
 #include "dem/api.h"
 #include "dem/contact/law.h"
+#include "dem/contact_shell.h"
 #include "dem/contact_store.h"
 #include "dem/lees_edwards_box.h"
 #include "dem/measure/ages.h"
@@ -62,6 +63,7 @@ class Simulation {
   const contact::ContactLaw& law() const { return *law_; }
   const NeighbourList& neighbours() const { return nl_; }
   const ContactStore& contacts() const { return store_; }
+  const ContactShell& shell() const { return shell_; }
   const Protocol& protocol() const { return *protocol_; }
   const SceneConfig& scene() const { return scene_; }
 
@@ -121,6 +123,8 @@ class Simulation {
   LeesEdwardsBox box_;
   NeighbourList nl_;
   ContactStore store_;
+  ContactShell shell_;  // Run/Contact shell (off while preparing)
+  void refresh_shell();
   bool sorting_ = false;  // re-sort the slots in space at rebuilds (Run/Sort, once shearing)
   std::vector<std::uint32_t> order_, new_slot_, old_first_, old_second_;  // rebuild work space
   double strain_since_build_ = 0.0, strain_ = 0.0, max_disp_ = 0.0;

@@ -12,16 +12,19 @@
 #include "dem/contact/law.h"
 #include "dem/contact/normal.h"
 #include "dem/contact/tangential.h"
+#include "dem/contact/v3.h"
 #include "dem/measure/ages.h"
 #include "dem/threads.h"
 
 namespace grainflow::dem::contact {
 
-/// Pairs [k0, k1) of the list: forces into f/tq, sums into s, age events and touching pairs
-/// into out (in pair order).
+/// Pairs [k0, k1) of the visit order (the list itself, or the contact shell's pair indices
+/// c.shell): forces into f/tq, sums into s, age events and touching pairs into out (in pair
+/// order).
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_range(const Normal& normal, const Tangential& tangential, ForceContext& c, std::size_t k0, std::size_t k1,
                 Vec3* __restrict f, Vec3* __restrict tq, PairSums& s, PairScratch& out) {
+  const std::uint32_t* __restrict shell = c.shell ? c.shell->data() : nullptr;
   const Particles& p = *c.particles;
   const LeesEdwardsBox& box = *c.box;
   const std::uint32_t* __restrict I = c.pairs->first.data();
@@ -39,9 +42,10 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
   EnergyTally e;
   // Equal masses (monodisperse): one reduced mass for every pair.
   const double m_red_uniform = c.uniform_reduced_mass;
-  for (std::size_t k = k0; k < k1; ++k) {
+  for (std::size_t q = k0; q < k1; ++q) {
+    const std::size_t k = shell ? shell[q] : q;
     const std::uint32_t i = I[k], j = J[k];
-    Vec3 d = x[i] - x[j];
+    V3 d = load(x[i]) - load(x[j]);
     double dvz;
     const double dvx = box.minimum_image(d, dvz);
     const double r2 = d.squaredNorm();
@@ -57,8 +61,8 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
       }
       continue;
     }
-    const double r = std::sqrt(r2);
-    const Vec3 n = d / r;
+    const double r = std::sqrt(r2), inv_r = 1.0 / r;  // one division, not three: the divider is the loop's bottleneck
+    const V3 n = inv_r * d;
     const double delta = sum_r - r;
     ContactHistory& h = hist[k];
     const bool fresh = !active[k];
@@ -67,24 +71,23 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
       h = ContactHistory{};
       h.t_created = t;
     }
-    Vec3 vij = v[i] - v[j];
-    vij.x() -= dvx;
-    vij.z() -= dvz;
+    const V3 vij(v[i].data()[0] - v[j].data()[0] - dvx, v[i].data()[1] - v[j].data()[1],
+                 v[i].data()[2] - v[j].data()[2] - dvz);
     const double vn = vij.dot(n);
     const double m_red = m_red_uniform > 0 ? m_red_uniform : mass[i] * mass[j] / (mass[i] + mass[j]);
     const double fn = normal.template force<kEnergy>(h, fresh, delta, -vn, m_red, dt, e);
-    Vec3 F = fn * n;
+    V3 F = fn * n;
     if constexpr (Tangential::kActive) {
-      const Vec3 vc = vij - (rad[i] * w[i] + rad[j] * w[j]).cross(n);
-      const Vec3 vt = vc - vc.dot(n) * n;
-      const Vec3 ft = tangential.template force<kEnergy>(h, fresh, n, vt, fn, dt, e);
+      const V3 vc = vij - (rad[i] * load(w[i]) + rad[j] * load(w[j])).cross(n);
+      const V3 vt = vc - vc.dot(n) * n;
+      const V3 ft = tangential.template force<kEnergy>(h, fresh, n, vt, fn, dt, e);
       F += ft;
-      const Vec3 nxf = n.cross(ft);
-      tq[i] -= rad[i] * nxf;
-      tq[j] -= rad[j] * nxf;
+      const V3 nxf = n.cross(ft);
+      subtract_from(tq[i], rad[i] * nxf);
+      subtract_from(tq[j], rad[j] * nxf);
     }
-    f[i] += F;
-    f[j] -= F;
+    add_to(f[i], F);
+    subtract_from(f[j], F);
     if constexpr (kEnergy) {
       s.virial_yx += d.y() * F.x();
       s.virial_yz += d.y() * F.z();
@@ -116,7 +119,7 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
   Particles& p = *c.particles;
-  const std::size_t npairs = c.pairs->first.size(), n = p.size();
+  const std::size_t npairs = c.shell ? c.shell->size() : c.pairs->first.size(), n = p.size();
   const int T = std::max(1, c.threads);
   if (c.scratch.size() < std::size_t(T)) c.scratch.resize(std::size_t(T));
   int used = 1;

@@ -59,6 +59,10 @@ struct ForceContext {
   Particles* particles = nullptr;
   const LeesEdwardsBox* box = nullptr;
   const NeighbourList* pairs = nullptr;
+  /// Indices into `pairs` to visit, ascending, holding every pair in contact or active (the
+  /// contact shell, docs/dem.md); null: every pair of the list. The other pairs of the list
+  /// would be skipped by the loop anyway, so the forces are the same bit for bit.
+  const std::vector<std::uint32_t>* shell = nullptr;
   ContactStore* store = nullptr;
   double time = 0.0;  // time of the positions
   double dt = 0.0;

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "dem/contact/normal.h"
+#include "dem/contact/v3.h"
 #include "dem/vec.h"
 
 namespace grainflow::dem::contact {
@@ -22,10 +23,9 @@ struct CoulombSpring {
   double mu = 0.0;
 
   template <bool kEnergy>
-  Vec3 force(ContactHistory& h, bool fresh, const Vec3& n, const Vec3& vt, double fn, double dt,
-             EnergyTally& e) const {
-    Vec3 xi = fresh ? Vec3::Zero() : Vec3(h.xi[0], h.xi[1], h.xi[2]);
-    Vec3 xi_old;
+  V3 force(ContactHistory& h, bool fresh, const V3& n, const V3& vt, double fn, double dt, EnergyTally& e) const {
+    V3 xi = fresh ? V3() : V3(h.xi[0], h.xi[1], h.xi[2]);
+    V3 xi_old;
     if (!fresh) {
       const double m2 = xi.squaredNorm();
       if (m2 > 0) {
@@ -35,9 +35,9 @@ struct CoulombSpring {
       }
     }
     if constexpr (kEnergy) xi_old = xi;
-    const Vec3 step = vt * dt;
+    const V3 step = vt * dt;
     xi += step;
-    Vec3 ft = -kt * xi;
+    V3 ft = -kt * xi;
     const double limit = mu * std::max(fn, 0.0);
     const double f2 = ft.squaredNorm();
     if (f2 > limit * limit) {

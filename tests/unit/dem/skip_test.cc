@@ -80,3 +80,34 @@ TEST(DemSkips, StatisticsNotAskedForDoNotChangeTheStress) {
     for (std::size_t c = 0; c < 17; ++c) ASSERT_EQ(a.rows()[r][c], b.rows()[r][c]) << "row " << r << " " << b.columns()[c];
   EXPECT_GT(a.rows().back()[14], 0.5);  // contacts in the run
 }
+
+// The contact shell (Run/Contact shell, dem/contact_shell.h) leaves out only pairs that are
+// neither touching nor active, which the loop over the whole list skips without touching a
+// sum: a run with the shell is the run without it bit for bit, with one thread. A shear
+// reversal halfway and a shell narrower than the default (refreshed more often) exercise the
+// refresh criterion; the counts show the shell is not the whole list (not a vacuous check).
+TEST(DemSkips, ContactShellGivesTheSameRunBitForBit) {
+  auto base = small_scene(256, 0.62, 1.0, 0.5);
+  base.shear.protocol = "reversal";
+  base.shear.switch_time = 0.25;
+  base.run.contact_shell = 0.0;
+  Simulation whole(base);
+  whole.initialise();
+  while (whole.step_count() < whole.total_steps()) whole.step();
+  for (double width : {0.05, 0.01}) {
+    auto sc = base;
+    sc.run.contact_shell = width;
+    Simulation shell(sc);
+    shell.initialise();
+    while (shell.step_count() < shell.total_steps()) shell.step();
+    ASSERT_TRUE(shell.shell().enabled());
+    EXPECT_LT(shell.shell().pairs().size(), shell.neighbours().size() * 3 / 4) << "width " << width;
+    EXPECT_GT(shell.shell().refreshes, shell.neighbours().builds) << "width " << width;
+    ASSERT_EQ(whole.rows().size(), shell.rows().size());
+    for (std::size_t r = 0; r < whole.rows().size(); ++r)
+      for (std::size_t c = 0; c < whole.columns().size(); ++c)
+        ASSERT_EQ(whole.rows()[r][c], shell.rows()[r][c]) << "width " << width << ", row " << r << " " << whole.columns()[c];
+    EXPECT_EQ(whole.contacts().active, shell.contacts().active);
+    EXPECT_GT(whole.contacts().live(), 50u);  // after the reversal's collapse: ~80 of 256 grains' contacts
+  }
+}
