@@ -51,6 +51,8 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
   if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
+  if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
+    throw InputError("Material/structured_zr/network_break_contact_fabric must be in [0, 1]");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
@@ -73,7 +75,7 @@ State StructuredZR::rest_state(double phi) const {
 double StructuredZR::misfit(const State& y, const Mat3& L) const {
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return 0.0;
-  const double x = 0.5 * (1 - alignment(y, L));  // (1 - s)/2 in [0, 1]
+  const double x = 0.5 * (1 - break_alignment(y, L));  // (1 - s_d)/2 in [0, 1]
   return 2 * k.gamma_eq * (p_.r_break == 1 ? x : std::pow(x, p_.r_break));
 }
 
@@ -86,6 +88,24 @@ double StructuredZR::raw_alignment(const State& y, const Mat3& L) const {
 
 double StructuredZR::alignment(const State& y, const Mat3& L) const {
   return std::clamp(raw_alignment(y, L), -1.0, 1.0);
+}
+
+double StructuredZR::raw_contact_alignment(const State& y, const Mat3& L) const {
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 1.0;
+  const Mat3 a = from_voigt(y.segment<6>(kFabric));
+  return -(a.array() * deviator(k.D).array()).sum() / (m_ * k.gamma_eq);
+}
+
+double StructuredZR::contact_alignment(const State& y, const Mat3& L) const {
+  return std::clamp(raw_contact_alignment(y, L), -1.0, 1.0);
+}
+
+double StructuredZR::break_alignment(const State& y, const Mat3& L) const {
+  // Without a load-bearing fabric both alignments are the measured fabric's: w has no effect.
+  const double w = p_.beta_network > 0 ? p_.w_break_contact : 0.0;
+  if (w == 0) return alignment(y, L);
+  return (1 - w) * alignment(y, L) + w * contact_alignment(y, L);
 }
 
 void StructuredZR::check_admissible(const State& y, const std::string& where) const {
@@ -182,7 +202,15 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const Eigen::Matrix<double, 1, 6> ds_db =
       g > 0 && std::abs(s_raw) <= 1 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale() * g))
                                     : Eigen::Matrix<double, 1, 6>::Zero();
-  const double x = 0.5 * (1 - s);
+  // The destruction alignment s_d = (1 - w) s + w s_a: its gradients with respect to the
+  // driving fabric b and (w > 0) to the measured fabric a.
+  const double wc = p_.beta_network > 0 ? p_.w_break_contact : 0.0;
+  const Eigen::Matrix<double, 1, 6> dsd_db = (1 - wc) * ds_db;
+  const Eigen::Matrix<double, 1, 6> dsd_da =
+      wc > 0 && g > 0 && std::abs(raw_contact_alignment(y, L)) <= 1
+          ? Eigen::Matrix<double, 1, 6>(-wc * contraction_gradient(Dd) / (m_ * g))
+          : Eigen::Matrix<double, 1, 6>::Zero();
+  const double x = 0.5 * (1 - break_alignment(y, L));
   const double de_ds = p_.r_break == 1 ? -g : -g * p_.r_break * std::pow(std::abs(x), p_.r_break - 1);
   const double hp = 0.5 * (1 + s);
   const double h_c = p_.q_creation != 0 ? positive_power(hp, p_.q_creation) : 1.0;
@@ -203,12 +231,22 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
   J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + k_d * e);
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c)) + dv_dzeta * T;
-  J.block<6, 6>(0, bi) += (-k_d * de_ds * S + dv_ds * T) * ds_db;
+  if (wc == 0) {  // one alignment (the arithmetic of the law without w)
+    J.block<6, 6>(0, bi) += (-k_d * de_ds * S + dv_ds * T) * ds_db;
+  } else {
+    J.block<6, 6>(0, bi) += -k_d * de_ds * S * dsd_db + dv_ds * T * ds_db;
+    J.block<6, 6>(0, kFabric) += -k_d * de_ds * S * dsd_da;
+  }
   J.block<6, 1>(0, kPhi) = -dk_d_dphi * e * S;
   J(kPhi, kPhi) = -k.D.trace();
   J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e;
   J(kZeta, kPhi) = -dk_d_dphi * zeta * e;
-  J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - k_d * zeta * de_ds) * ds_db;
+  if (wc == 0) {
+    J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - k_d * zeta * de_ds) * ds_db;
+  } else {
+    J.block<1, 6>(kZeta, bi) += p_.k_build * g * G * dh_c * ds_db - k_d * zeta * de_ds * dsd_db;
+    J.block<1, 6>(kZeta, kFabric) += -k_d * zeta * de_ds * dsd_da;
+  }
   J.block<6, 6>(kFabric, kFabric) = corotational_relaxation_operator(k.W, p_.beta * g);
   const double C = p_.k_build * g * h_c * G;
   if (p_.a_renewal > 0 && g > 0 && C > 0) {
@@ -301,6 +339,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.a_renewal = v.real("fabric_renewal");
   p.kappa_break = v.real("network_break_phi_slope");
   p.phi_break = v.real("network_break_phi_reference");
+  p.w_break_contact = v.real("network_break_contact_fabric");
   return p;
 }
 
@@ -346,6 +385,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "packing opens fewer contacts; 0: the same k_d at every phi) [-]"},
       {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
        "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break [-]"},
+      {"network_break_contact_fabric", "0", K::Double, 0, 1, "",
+       "structured_zr: w, share of the measured contact fabric in the alignment that destroys contacts and their "
+       "stress, s_d = (1 - w) s_n + w s_a (needs network_fabric_rate > 0; 0: the load-bearing fabric alone; 1: "
+       "contacts open as the contact fabric turns, creation still waits for the load-bearing fabric) [-]"},
   };
 }
 }  // namespace

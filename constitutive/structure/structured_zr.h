@@ -13,6 +13,7 @@
 //   contacts obeys the same equation with beta_n and drives s, e and the creation; the
 //   measured fabric a is then an observable only)
 //   misfit   e            = g (1 - s),  s = clamp(-a:D'/(m g), -1, 1),  m = a_s beta^2 / (2 (1 + beta^2))
+//            (with a_n and network_break_contact_fabric w > 0: s_d = (1 - w) s_n + w s_a in e only)
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
@@ -58,6 +59,11 @@ struct StructureParameters {
   // packing has less room to open its contacts (docs/structure.md).
   double kappa_break = 0.0;   // [-]
   double phi_break = 0.6;     // phi_ref [-]
+  // Share w of the measured contact fabric in the alignment that destroys contacts and their
+  // stress, s_d = (1 - w) s_n + w s_a (only with a load-bearing fabric, beta_n > 0): the
+  // contacts along the old compression axis open as the contact fabric turns, while creation
+  // and the viscous part still wait for the slow load-bearing fabric (docs/structure.md).
+  double w_break_contact = 0.0;  // 0: s_n alone (the law without it) [-]
 };
 
 class StructuredZR final : public Model {
@@ -85,9 +91,14 @@ class StructuredZR final : public Model {
   const StructureParameters& parameters() const { return p_; }
   /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
   double alignment_scale() const { return m_; }
-  /// The misfit e = 2 g ((1 - s)/2)^r (r = 1: g (1 - s)) at state y under L: in [0, 2 g]
-  /// because s is (0 in steady simple shear and at rest).
+  /// The misfit e = 2 g ((1 - s_d)/2)^r (r = 1: g (1 - s_d)) at state y under L, s_d the
+  /// destruction alignment (break_alignment): in [0, 2 g] because s_d is (0 in steady simple
+  /// shear and at rest).
   double misfit(const State& y, const Mat3& L) const;
+  /// s_d = (1 - w) s_n + w s_a, the alignment that destroys contacts: s_n of the fabric that
+  /// drives the network (alignment()), s_a of the measured contact fabric, w =
+  /// network_break_contact_fabric (0: s_d = alignment(), exactly).
+  double break_alignment(const State& y, const Mat3& L) const;
   /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
   /// network_fabric_rate > 0, else the measured one), clipped to [-1, 1]; 1 at rest. A
   /// fabric more aligned with the compression than the steady one of simple shear (a
@@ -97,6 +108,9 @@ class StructuredZR final : public Model {
   double alignment(const State& y, const Mat3& L) const;
   /// -b:D'/(m_b g) before the clipping (1 at rest): what the fabric says.
   double raw_alignment(const State& y, const Mat3& L) const;
+  /// The same for the measured contact fabric a (-a:D'/(m g), 1 at rest) and clipped.
+  double raw_contact_alignment(const State& y, const Mat3& L) const;
+  double contact_alignment(const State& y, const Mat3& L) const;
   /// Largest |dev A| of a unit-trace fabric A = <n n> (all contacts along one direction):
   /// sqrt(2/3). The fabric targets -a_s D'/g, -a_c D'/g stay inside when a_s, a_c <= 2/sqrt 3.
   static constexpr double kFabricBound = 0.81649658092772603;

@@ -237,14 +237,16 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
   Ldot(0, 1) = 0.7;
   Ldot(1, 1) = 0.2;
   Ldot(2, 2) = -0.2;
-  for (const bool full : {false, true}) {
-    SCOPED_TRACE(full ? "full law" : "one-fabric law");
+  // The full law also with destruction by the contact fabric (w = 0.6: both alignments).
+  for (const char* w : {"", "0", "0.6"}) {
+    const bool full = *w != 0;
+    SCOPED_TRACE(full ? std::string("full law, network_break_contact_fabric = ") + w : "one-fabric law");
     auto s = full ? structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"},
                                 {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
                                 {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
                                 {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
-                                {"network_break_phi_reference", "0.58"}})
+                                {"network_break_phi_reference", "0.58"}, {"network_break_contact_fabric", w}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -338,6 +340,71 @@ TEST(StructuredZR, DestructionAcrossStatesSparesTheDenserNetwork) {
   }
 }
 
+
+// network_break_contact_fabric w: the contacts open by the alignment of the measured contact
+// fabric (turned within a strain ~ ln 2/beta after a reversal), creation still waits for the
+// slow load-bearing fabric (docs/structure.md). It must shorten the destruction and leave
+// the rebuild delayed; it must not act where the two fabrics agree.
+TEST(StructuredZR, DestructionByTheContactFabricEndsWhenItTurnsWhileCreationWaits) {
+  const double g = 0.1, t_s = 100.0;
+  // Slow load-bearing fabric (beta_n = 0.8 against beta = 20), creation gated by it (q_c = 2).
+  std::map<std::string, std::string> keys = {{"network_fabric_rate", "0.8"}, {"network_creation_alignment", "2"}};
+  struct Run {
+    double zeta_min = 1, zeta_at_03 = NAN, misfit_at_03 = NAN;
+  };
+  auto reversal = [&](const Model& m) {
+    const auto& law = dynamic_cast<const StructuredZR&>(m);
+    ShearProtocol p{"reversal", g, t_s, t_s + 4.0};
+    const auto run = run_point(m, *make_shear_path(p), InitialState::steady, 0.6, method("cvode", 1e-2, 1e-10), 0.01);
+    Run r;
+    for (const auto& smp : run.samples) {
+      if (smp.t <= t_s) continue;
+      const double strain = g * (smp.t - t_s);
+      r.zeta_min = std::min(r.zeta_min, smp.y[StructuredZR::kZeta]);
+      if (std::isnan(r.zeta_at_03) && strain >= 0.3)
+        r.zeta_at_03 = smp.y[StructuredZR::kZeta], r.misfit_at_03 = law.misfit(smp.y, simple_shear(-g));
+    }
+    return r;
+  };
+  auto with_w = [&](const char* w, std::map<std::string, std::string> extra = {}) {
+    auto kv = keys;
+    kv["network_break_contact_fabric"] = w;
+    for (const auto& [k, v] : extra) kv[k] = v;
+    return structured(kv);
+  };
+  const Run a = reversal(*with_w("0")), b = reversal(*with_w("1"));
+  std::printf("w = 0: zeta_min %.3g, at strain 0.3 zeta %.3g misfit/2g %.3g; w = 1: %.3g, %.3g, %.3g\n", a.zeta_min,
+              a.zeta_at_03, a.misfit_at_03 / (2 * g), b.zeta_min, b.zeta_at_03, b.misfit_at_03 / (2 * g));
+  // At reversed strain 0.3 the contact fabric has turned (ln 2/20 = 0.035 plus the lag), the
+  // load-bearing one not (exp(-0.8 x 0.3) = 0.79 of the old fabric left: s_n ~ -0.6).
+  EXPECT_LT(b.misfit_at_03, 0.05 * 2 * g);
+  EXPECT_GT(a.misfit_at_03, 0.5 * 2 * g);
+  // Destruction that ends with the contact fabric's turn leaves more of the network...
+  EXPECT_GT(b.zeta_min, a.zeta_min + 0.1);
+  // ...which is not rebuilt while the load-bearing fabric still points the old way (creation
+  // gated by ((1 + s_n)/2)^2 ~ 0.04): zeta at strain 0.3 within 0.1 of its minimum.
+  EXPECT_LT(b.zeta_at_03, b.zeta_min + 0.1);
+  // Must not act: (1) without a load-bearing fabric both alignments are the measured one, w is
+  // ignored exactly; (2) with beta_n = beta the two fabrics evolve alike from the same steady
+  // start, s_a = s_n, and w changes nothing beyond rounding; (3) steady simple shear at any w.
+  const Run c0 = reversal(*structured({{"network_break_contact_fabric", "0"}}));
+  const Run c1 = reversal(*structured({{"network_break_contact_fabric", "1"}}));
+  EXPECT_EQ(c0.zeta_min, c1.zeta_min);
+  EXPECT_EQ(c0.zeta_at_03, c1.zeta_at_03);
+  const Run e0 = reversal(*with_w("0", {{"network_fabric_rate", "20"}})), e1 = reversal(*with_w("1", {{"network_fabric_rate", "20"}}));
+  EXPECT_NEAR(e0.zeta_min, e1.zeta_min, 1e-8);
+  EXPECT_NEAR(e0.zeta_at_03, e1.zeta_at_03, 1e-8);
+  auto s1 = with_w("1");
+  auto z = zr_dense();
+  for (double rate : {0.01, 0.1, 3.0}) {
+    const Mat3 L = simple_shear(rate);
+    const State ys = s1->steady_state(L, 0.6);
+    EXPECT_LT((s1->stress(ys, L) - z->stress(z->steady_state(L, 0.6), L)).norm(), 1e-12 * z->stress(z->steady_state(L, 0.6), L).norm());
+    State f;
+    s1->rate(ys, L, Mat3::Zero(), f);
+    EXPECT_LT(f.norm(), 1e-11 * std::max(1.0, rate) * ys.norm());
+  }
+}
 
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
   auto s = structured();
