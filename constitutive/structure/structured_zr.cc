@@ -51,6 +51,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
   if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
+  if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_production_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
     throw InputError("Material/structured_zr/network_break_contact_fabric must be in [0, 1]");
   const double bn = p_.beta_network;
@@ -145,6 +146,12 @@ double StructuredZR::viscous_factor(const State& y, const Mat3& L) const {
   return p_.v_floor + (1 - p_.v_floor) * v;
 }
 
+double StructuredZR::production_factor(const State& y, const Mat3& L) const {
+  const double z = positive_power(y[kZeta], p_.n_zeta);
+  if (p_.q_production == 0) return z;
+  return z * positive_power(0.5 * (1 + alignment(y, L)), p_.q_production);
+}
+
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
   const Kinematics k(L);
   return from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
@@ -169,7 +176,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + k_d * e) * S +
-                            positive_power(zeta, p_.n_zeta) * production(phi, k, c) + viscous_rate);
+                            production_factor(y, L) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
   if (p_.a_renewal > 0 && g > 0) {
     // The measured fabric is a contact average: contacts created at the rate C join it with
@@ -230,7 +237,12 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const double k_d = break_rate(phi), dk_d_dphi = -p_.kappa_break * k_d;
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
   J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + k_d * e);
-  J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * to_voigt(production(phi, k, c)) + dv_dzeta * T;
+  // Production zeta^n h_p, h_p = ((1 + s)/2)^q_p (1 when q_p = 0).
+  const double h_p = p_.q_production != 0 ? positive_power(hp, p_.q_production) : 1.0;
+  const Vec6 P = to_voigt(production(phi, k, c));
+  J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * h_p * P + dv_dzeta * T;
+  if (p_.q_production != 0)
+    J.block<6, 6>(0, bi) += positive_power(zeta, p_.n_zeta) * 0.5 * positive_power_derivative(hp, p_.q_production) * P * ds_db;
   if (wc == 0) {  // one alignment (the arithmetic of the law without w)
     J.block<6, 6>(0, bi) += (-k_d * de_ds * S + dv_ds * T) * ds_db;
   } else {
@@ -308,7 +320,7 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
   const double r = c.inv_tau() + break_rate(phi) * e;
   if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
   const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
-  y.head<6>() = A6.fullPivLu().solve(-to_voigt(positive_power(zeta, p_.n_zeta) * production(phi, k, c)));
+  y.head<6>() = A6.fullPivLu().solve(-to_voigt(production_factor(y, L) * production(phi, k, c)));
   return y;
 }
 
@@ -340,6 +352,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.kappa_break = v.real("network_break_phi_slope");
   p.phi_break = v.real("network_break_phi_reference");
   p.w_break_contact = v.real("network_break_contact_fabric");
+  p.q_production = v.real("network_production_alignment");
   return p;
 }
 
@@ -385,6 +398,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "packing opens fewer contacts; 0: the same k_d at every phi) [-]"},
       {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
        "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break [-]"},
+      {"network_production_alignment", "0", K::Double, 0, 16, "",
+       "structured_zr: q_p, production of the structural stress zeta^n ((1 + s)/2)^q_p, s the alignment of the fabric "
+       "that drives the network (0: zeta^n; > 0: contacts carry load as their fabric is aligned with the compression) "
+       "[-]"},
       {"network_break_contact_fabric", "0", K::Double, 0, 1, "",
        "structured_zr: w, share of the measured contact fabric in the alignment that destroys contacts and their "
        "stress, s_d = (1 - w) s_n + w s_a (needs network_fabric_rate > 0; 0: the load-bearing fabric alone; 1: "

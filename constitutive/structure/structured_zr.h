@@ -16,6 +16,7 @@
 //            (with a_n and network_break_contact_fabric w > 0: s_d = (1 - w) s_n + w s_a in e only)
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
+//            (network_production_alignment q_p > 0: zeta^n ((1 + s)/2)^q_p in place of zeta^n)
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
 // The viscous part v c4 D is carried by the network: v = zeta^m ((1 + s)/2)^q with s the
 // alignment below (m = q = 0 by default: v = 1, the ZR c4 D). It follows zeta and s at once:
@@ -64,6 +65,10 @@ struct StructureParameters {
   // contacts along the old compression axis open as the contact fabric turns, while creation
   // and the viscous part still wait for the slow load-bearing fabric (docs/structure.md).
   double w_break_contact = 0.0;  // 0: s_n alone (the law without it) [-]
+  // Production of the structural stress zeta^n ((1 + s)/2)^q_p: the contacts carry load in
+  // proportion to how their (load-bearing) fabric is aligned with the compression, the
+  // fabric factor of the stress-force-fabric relation (docs/structure.md).
+  double q_production = 0.0;  // 0: zeta^n alone (the law without it) [-]
 };
 
 class StructuredZR final : public Model {
@@ -122,6 +127,8 @@ class StructuredZR final : public Model {
   /// steady simple shear and whenever m = q = 0). v0 > 0 keeps the flow problem well posed
   /// when the network is gone (without it the shear stress stops depending on the rate).
   double viscous_factor(const State& y, const Mat3& L) const;
+  /// zeta^n ((1 + s)/2)^q_p: the share of the ZR production the network makes (zeta^n when q_p = 0).
+  double production_factor(const State& y, const Mat3& L) const;
   /// The steady fabric under L (zero at rest).
   Mat3 steady_fabric(const Mat3& L) const;
 

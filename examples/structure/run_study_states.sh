@@ -8,7 +8,8 @@
 #
 #   examples/structure/run_study_states.sh BUILD_DIR DATA_DIR OUT_DIR [SEED]
 #
-# CONTACT_BREAK=1 also fits network_break_contact_fabric (destruction by the contact fabric).
+# CONTACT_BREAK=1 also fits network_break_contact_fabric (destruction by the contact fabric),
+# ALIGNED_PRODUCTION=1 network_production_alignment (production gated by the fabric's alignment).
 #
 # The fit's robustness (issue #14): SEED is the global search's seed; START_SCALE=1.5 (or 0.5)
 # multiplies every start value; ROUND=6 fits a copy of the data rounded to six significant
@@ -74,6 +75,9 @@ if [ "$nstates" -gt 1 ] && [ "${PHI_SLOPE:-1}" = 1 ]; then free="$free, network_
 # contacts is free too (network_break_contact_fabric, docs/structure.md; start 0.5, the middle
 # of [0, 1], a priori); default: w = 0, the law without it.
 if [ "${CONTACT_BREAK:-0}" = 1 ]; then free="$free, network_break_contact_fabric"; fi
+# ALIGNED_PRODUCTION=1: the production of the structural stress is gated by the load-bearing
+# fabric's alignment, zeta^n ((1 + s)/2)^q_p (network_production_alignment free, start 1 a priori).
+if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then free="$free, network_production_alignment"; fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -104,6 +108,7 @@ f=$out/scene.prm
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
   echo "  set network_viscous_floor = 0.05"
   if [ "${CONTACT_BREAK:-0}" = 1 ]; then echo "  set network_break_contact_fabric = $(awk "BEGIN { print 0.5 * ($scale) }")"; fi
+  if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_production_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
     echo "  set ${kv%%=*} = $(awk "BEGIN { print ${kv#*=} * ($scale) }")"

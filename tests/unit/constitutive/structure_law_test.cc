@@ -237,7 +237,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
   Ldot(0, 1) = 0.7;
   Ldot(1, 1) = 0.2;
   Ldot(2, 2) = -0.2;
-  // The full law also with destruction by the contact fabric (w = 0.6: both alignments).
+  // The full law also with destruction by the contact fabric (w = 0.6: both alignments) and
+  // aligned production (q_p = 1.7).
   for (const char* w : {"", "0", "0.6"}) {
     const bool full = *w != 0;
     SCOPED_TRACE(full ? std::string("full law, network_break_contact_fabric = ") + w : "one-fabric law");
@@ -246,7 +247,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
                                 {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
                                 {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
-                                {"network_break_phi_reference", "0.58"}, {"network_break_contact_fabric", w}})
+                                {"network_break_phi_reference", "0.58"}, {"network_break_contact_fabric", w},
+                                {"network_production_alignment", std::string(w) == "0.6" ? "1.7" : "0"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -403,6 +405,37 @@ TEST(StructuredZR, DestructionByTheContactFabricEndsWhenItTurnsWhileCreationWait
     State f;
     s1->rate(ys, L, Mat3::Zero(), f);
     EXPECT_LT(f.norm(), 1e-11 * std::max(1.0, rate) * ys.norm());
+  }
+}
+
+// network_production_alignment q_p: the structural stress is produced as zeta^n ((1 + s)/2)^q_p
+// (the fabric factor of stress = coordination x force x fabric). With no destruction (k_d =
+// 0) the network stays whole through a reversal, as the DEM's nearly does at phi = 0.62, yet
+// the pressure must dip while the load-bearing fabric points the old way; with q_p = 0 the
+// law is then the ZR law, whose pressure does not move.
+TEST(StructuredZR, AlignedProductionLowersThePressureOfAWholeNetworkAfterAReversal) {
+  const double g = 0.1;
+  std::map<std::string, std::string> keys = {{"network_break", "0"}, {"network_fabric_rate", "0.8"}};
+  auto plain = structured(keys);
+  keys["network_production_alignment"] = "2";
+  auto aligned = structured(keys);
+  const auto a = reversal_numbers(*plain, g, 100.0, 140.0), b = reversal_numbers(*aligned, g, 100.0, 140.0);
+  std::printf("q_p = 0: p_min/p_ss %.4g, zeta_min %.4g; q_p = 2: p_min/p_ss %.3g at strain %.3g, zeta_min %.4g, p90 %.3g\n",
+              a.p_min / a.p_ss, a.zeta_min, b.p_min / b.p_ss, b.strain_p_min, b.zeta_min, b.strain_p90);
+  EXPECT_NEAR(a.p_min, a.p_ss, 1e-9 * a.p_ss);
+  EXPECT_EQ(b.zeta_min, 1.0);
+  // Production ((1 + s_n)/2)^2 ~ 0 until a_n (rate 0.8 per unit strain) has turned, while sp
+  // relaxes at the ZR rate (tau_p = kappa/g: strain 0.5): the pressure falls well below steady
+  // and comes back once a_n has turned (strain of order 1/beta_n).
+  EXPECT_LT(b.p_min, 0.7 * b.p_ss);
+  EXPECT_GT(b.strain_p_min, 0.2);
+  EXPECT_LT(b.strain_p90, 4.0);
+  // Steady simple shear (s = 1) is the ZR one at every rate.
+  auto z = zr_dense();
+  for (double rate : {0.01, 0.1, 3.0}) {
+    const Mat3 L = simple_shear(rate);
+    const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
+    EXPECT_LT((aligned->stress(aligned->steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm());
   }
 }
 
