@@ -190,6 +190,23 @@ void Simulation::evaluate_forces(bool measure) {
   law_->compute(ctx_);
 }
 
+double Simulation::second_kick(std::size_t b, std::size_t e) {
+  const double h = 0.5 * dt_;
+  double c = 0.0;
+  for (std::size_t i = b; i < e; ++i) {
+    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    // Every component: a NaN must not wait for the forces to carry it into x (the contact
+    // shell does not visit the pairs of a particle that touches nothing).
+    c += p_.v[i].x() + p_.v[i].y() + p_.v[i].z();
+  }
+  if (rotations_)
+    for (std::size_t i = b; i < e; ++i) {
+      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+      c += p_.w[i].x() + p_.w[i].y() + p_.w[i].z();
+    }
+  return c;
+}
+
 void Simulation::check_finite() const {
   // Positions first: a NaN spreads through the forces to the neighbours within one step,
   // but only the particle where it arose has a non-finite position.
@@ -258,26 +275,13 @@ void Simulation::step() {
     shell_.refresh(p_, box_, nl_, threads_);
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
+  // The second half-kick runs inside the force loop's parallel region, on each thread's
+  // particles once their forces are summed.
+  ctx_.epilogue = [](void* self, std::size_t b, std::size_t e) { return static_cast<Simulation*>(self)->second_kick(b, e); };
+  ctx_.epilogue_data = this;
   evaluate_forces(sample);
-  const double check = reduce_parts(
-      n, threads_, 0.0,
-      [&](std::size_t b, std::size_t e) {
-        double c = 0.0;
-        for (std::size_t i = b; i < e; ++i) {
-          p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
-          // Every component: a NaN must not wait for the forces to carry it into x (the
-          // contact shell does not visit the pairs of a particle that touches nothing).
-          c += p_.v[i].x() + p_.v[i].y() + p_.v[i].z();
-        }
-        if (rot)
-          for (std::size_t i = b; i < e; ++i) {
-            p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-            c += p_.w[i].x() + p_.w[i].y() + p_.w[i].z();
-          }
-        return c;
-      },
-      [](double a, double b) { return a + b; });
-  if (!std::isfinite(check)) check_finite();
+  ctx_.epilogue = nullptr;
+  if (!std::isfinite(ctx_.epilogue_sum)) check_finite();
   if (want_energy_) {
     const double power = shear_power();
     work_ += 0.5 * (power_prev_ + power) * dt;

@@ -107,6 +107,9 @@ class Simulation {
   void preparation_forces(const contact::ContactLaw& law, bool measure = false);
   void preparation_step(const contact::ContactLaw& law, bool rotations, double new_box);
   void check_finite() const;
+  /// v += dt/2 F/m (and the spins) on slots [b, e); returns the sum of the new components
+  /// (non-finite if any is).
+  double second_kick(std::size_t b, std::size_t e);
   bool in_window(double t) const { return t >= avg_start_ - 1e-12 && t <= avg_end_ + 1e-12; }
 
   SceneConfig scene_;

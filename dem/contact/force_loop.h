@@ -115,7 +115,8 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
 /// All pairs on c.threads threads: thread t takes the t-th equal part of the pair list and
 /// accumulates privately (thread 0 into the particles' f and torque, which the caller has
 /// zeroed); the forces are then summed per particle in thread order, the sums and the age
-/// events appended in thread order. With one thread this is the serial loop.
+/// events appended in thread order; then each thread runs c.epilogue on its particles. With
+/// one thread this is the serial loop.
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
   Particles& p = *c.particles;
@@ -142,7 +143,10 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
       used = team_size();
     }
     pair_range<Normal, Tangential, kMeasure, kEnergy>(normal, tangential, c, k0, k1, f, tq, out.sums, out);
-    if (T == 1) return;
+    if (T == 1) {
+      if (c.epilogue) out.epilogue_value = c.epilogue(c.epilogue_data, 0, n);
+      return;
+    }
 #ifdef _OPENMP
 #pragma omp barrier
 #endif
@@ -156,9 +160,12 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
         for (std::size_t i = r.first; i < r.second; ++i) p.torque[i] += tu[i];
       }
     }
+    if (c.epilogue) out.epilogue_value = c.epilogue(c.epilogue_data, r.first, r.second);
   });
+  c.epilogue_sum = 0.0;
   for (int t = 0; t < used; ++t) {
     const PairScratch& out = c.scratch[std::size_t(t)];
+    if (c.epilogue) c.epilogue_sum += out.epilogue_value;
     c.sums.add(out.sums);
     if (c.touching) c.touching->insert(c.touching->end(), out.touching.begin(), out.touching.end());
     if (c.live_ages)

@@ -53,6 +53,7 @@ struct PairScratch {
   std::vector<std::uint32_t> touching;
   std::vector<std::pair<double, double>> live;  // age, normal force
   std::vector<double> ended;                    // lifetimes
+  double epilogue_value = 0.0;
 };
 
 struct ForceContext {
@@ -73,6 +74,14 @@ struct ForceContext {
   AgeStatistics* lifetimes = nullptr;   // record lifetimes of contacts that end
   std::vector<std::uint32_t>* touching = nullptr;  // with measure: pair indices in contact
   int threads = 1;  // threads of the pair loop (dem/threads.h)
+  /// Per-particle work that needs only the particle's own complete force (the second
+  /// half-kick of the step): run by each thread on its part of the particles inside the
+  /// loop's parallel region, which saves the step one more region (docs/dem.md, "Threads").
+  /// The values it returns are summed in thread order into epilogue_sum.
+  using Epilogue = double (*)(void* data, std::size_t begin, std::size_t end);
+  Epilogue epilogue = nullptr;
+  void* epilogue_data = nullptr;
+  double epilogue_sum = 0.0;
   PairSums sums;
   std::vector<PairScratch> scratch;  // one per thread, kept between evaluations
 };
