@@ -4,7 +4,9 @@
 //            the tolerance gives (Cells = 0: fem::mesh_for_tolerance, Q3, graded), with the
 //            achieved error over the tolerance and the run's own estimate (wall.csv's
 //            wall_stress_error_estimate, both walls) over the achieved error (both walls);
-//            its time includes the companion run of the estimate,
+//            its time includes the companion run of the estimate; "layer on/off": the same
+//            at 1e-2 ... 1e-4 with the moving-wall layer the other way from what
+//            fem::needs_wall_layer chose (one repeat),
 //   reduced: the best fixed-step path before error control (Q2, second order in time, mesh
 //            graded toward the moving wall; cells grow like dt^(-2/3) so the O(h^3) space
 //            error follows the O(dt^2) time error),
@@ -13,12 +15,13 @@
 // of the solver's thread, medians of 3 repeats (1 with --quick).
 // Scenes (main()): co-rotational Jeffreys (c1 = -0.5, c2 = 2, c3 = 0.1, c4 = 0.2, tau = 1)
 // planar reversal from the steady state and cylindrical start-up from rest + reversal; the
-// dense law (examples/flow/cylindrical_band.prm) planar and cylindrical start-up + cessation.
+// dense law (examples/flow/cylindrical_band.prm) planar and cylindrical start-up + cessation,
+// planar reversal from the steady state and cylindrical start-up + reversal.
 // rho = 1, U = 1 switched at t = 1, end 3. Error: max over t = 0.125 k (t > 0) of
 // |s - s_ref| / max |s_ref| at the moving wall. The reference: see main().
 //
 // Build: cmake --build build --target fem_work_precision;
-// run: build/fem_work_precision [--quick | --newton] [--scenes 34] (the scenes to run, by number)
+// run: build/fem_work_precision [--quick | --newton] [--scenes 356] (the scenes to run, by number)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -228,8 +231,9 @@ int main(int argc, char** argv) {
     // s_ref = s + (s - s_4) / 3. Checks: how far the extrapolation moves it, and the run at
     // 4 ref_tol on the reference's mesh against the one on the mesh of 4 ref_tol (the same time
     // error: their difference is the space error of the coarser mesh, an upper bound of the
-    // reference's).
-    const double ref_tol = quick ? 1e-6 : 1e-7;
+    // reference's). The dense-law scenes' reference is at 1e-6 (good to ~1e-6): at 1e-7 scene 3's
+    // did not end within 10 CPU minutes (docs/flow.md), so their sweep stops at 1e-5.
+    const double ref_tol = quick || !jeffreys_scene ? 1e-6 : 1e-7;
     const Run fine = run(controlled(0, ref_tol)), loose = run(controlled(0, 4 * ref_tol)),
               finer_mesh = run(controlled(0, 4 * ref_tol), 1, false, ref_tol);
     Run ref = fine;
@@ -250,6 +254,7 @@ int main(int argc, char** argv) {
     const std::vector<double> tols = quick ? std::vector<double>{1e-2, 1e-3, 1e-4}
                                            : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
     for (const double tol : tols) {
+      if (tol < 5 * ref_tol) continue;  // not measurable against this reference
       const Run r = run(controlled(0, tol), repeats);
       const double e = error(r, ref);
       ctl.push_back({e, r.seconds});

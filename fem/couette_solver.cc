@@ -67,7 +67,8 @@ CouetteSolver::CouetteSolver(const CouetteSettings& settings, const constitutive
                              const ManufacturedTerms& mms)
     : settings_(with_wall_layer_decided(settings, model)), model_(model), mms_(mms),
       fe_(settings.discretization.degree), dof_handler_(triangulation_) {
-  stats_.wall_layer = settings_.discretization.cells_from_tolerance && settings_.discretization.wall_layer == WallLayer::always;
+  const auto& d = settings_.discretization;
+  stats_.wall_layer = d.cells_from_tolerance && d.wall_layer == WallLayer::always;
 }
 
 CouetteSolver::~CouetteSolver() = default;
@@ -757,10 +758,11 @@ double CouetteSolver::estimated_error(const WallSample& w) const {
   return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / (companion_ratio_ - 1);
 }
 
-// With Cells = 0 and a law that needs it (fem::needs_wall_layer) the moving-wall cell is small (fem::mesh_for_tolerance) and the layer a jump
-// starts in it must be followed from its first instants: a first step longer than the cell's
-// diffusion time rho h^2 / eta (eta the instantaneous viscosity, the stress a jump from rest
-// gives over its shear rate) lets the wall cell shear the structure as no thin layer does, and
+// With Cells = 0 and a law that needs it (fem::needs_wall_layer) the moving-wall cell is small
+// (fem::mesh_for_tolerance) and the layer a jump starts in it must be followed from its first
+// instants: a first step longer than the cell's diffusion time rho h^2 / eta (eta the
+// instantaneous viscosity, the stress a jump from rest gives over its shear rate) lets the wall
+// cell shear the structure as no thin layer does, and
 // the dense law remembers it (docs/flow.md, Known limits: 6e-4 of the wall stress on a 1e-4 wall
 // cell at 24 diffusion times, 4e-5 at 0.37, 5e-7 at 0.012). kFirstStep leaves ~1/10 of the
 // tolerance to it; at most 2^-20 more (a quasi-static gap has rho ~ 0).
