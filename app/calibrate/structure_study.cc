@@ -724,7 +724,8 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
       const std::string png = "structure_reversal" + (b ? "_" + std::to_string(b) : std::string()) + ".png";
       std::ostringstream gp;
       gp << "set output '" << png << "'\nset termoption noenhanced\nset datafile separator ','\n"
-         << "set multiplot layout 2,3 title 'Held out: DEM, ZR law, structured_zr (" << c.label << ")'\n"
+         << "set multiplot layout 2,3 title '" << (s.in_sample ? "In the fit (diagnostic)" : "Held out")
+         << ": DEM, ZR law, structured_zr (" << c.label << ")'\n"
          << "set xlabel 'reversed strain'\nset xrange [-0.5:*]\nset xtics "
          << (std::abs(c.shear_rate) * (c.t.back() - c.switch_time) > 1.5 ? "0.5" : "0.25")
          << "\nset key bottom right\nset grid\n"
