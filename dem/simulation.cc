@@ -160,6 +160,15 @@ void Simulation::rebuild_neighbours() {
   if (shell_.enabled()) shell_.refresh(p_, box_, nl_, threads_);
 }
 
+void Simulation::note_uniform_spheres() {
+  uniform_inv_mass_ = uniform_inv_inertia_ = 0.0;
+  if (p_.size() == 0) return;
+  if (std::all_of(p_.inv_mass.begin(), p_.inv_mass.end(), [&](double m) { return m == p_.inv_mass[0]; }))
+    uniform_inv_mass_ = p_.inv_mass[0];
+  if (std::all_of(p_.inv_inertia.begin(), p_.inv_inertia.end(), [&](double m) { return m == p_.inv_inertia[0]; }))
+    uniform_inv_inertia_ = p_.inv_inertia[0];
+}
+
 void Simulation::refresh_shell() {
   // Width in mean diameters, like the skin; the shell only saves work (contact_shell.h).
   shell_ = ContactShell(0.0);
@@ -171,11 +180,13 @@ void Simulation::refresh_shell() {
   shell_.refresh(p_, box_, nl_, threads_);
 }
 
-void Simulation::evaluate_forces(bool measure) {
+void Simulation::evaluate_forces(bool measure, bool zeroed) {
   const std::size_t n = p_.size();
-  for (std::size_t i = 0; i < n; ++i) p_.f[i].setZero();
-  if (rotations_)
-    for (std::size_t i = 0; i < n; ++i) p_.torque[i].setZero();
+  if (!zeroed) {
+    for (std::size_t i = 0; i < n; ++i) p_.f[i].setZero();
+    if (rotations_)
+      for (std::size_t i = 0; i < n; ++i) p_.torque[i].setZero();
+  }
   const double t = time();
   const bool window = in_window(t);
   ctx_.time = t;
@@ -192,16 +203,17 @@ void Simulation::evaluate_forces(bool measure) {
 
 double Simulation::second_kick(std::size_t b, std::size_t e) {
   const double h = 0.5 * dt_;
+  const double inv_m = uniform_inv_mass_, inv_i = uniform_inv_inertia_;
   double c = 0.0;
   for (std::size_t i = b; i < e; ++i) {
-    p_.v[i] += (h * p_.inv_mass[i]) * p_.f[i];
+    p_.v[i] += (h * (inv_m > 0 ? inv_m : p_.inv_mass[i])) * p_.f[i];
     // Every component: a NaN must not wait for the forces to carry it into x (the contact
     // shell does not visit the pairs of a particle that touches nothing).
     c += p_.v[i].x() + p_.v[i].y() + p_.v[i].z();
   }
   if (rotations_)
     for (std::size_t i = b; i < e; ++i) {
-      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+      p_.w[i] += (h * (inv_i > 0 ? inv_i : p_.inv_inertia[i])) * p_.torque[i];
       c += p_.w[i].x() + p_.w[i].y() + p_.w[i].z();
     }
   return c;
@@ -236,6 +248,8 @@ void Simulation::step() {
   const double y0 = 0.5 * box_.L.y();
   const bool rot = rotations_;
   const bool shell = shell_.enabled();
+  // Equal spheres: one inverse mass and inertia instead of two arrays streamed every step.
+  const double inv_m = uniform_inv_mass_, inv_i = uniform_inv_inertia_;
   const auto max_d2 = reduce_parts(
       n, threads_, std::pair<double, double>{0.0, 0.0},
       [&](std::size_t b, std::size_t e) {
@@ -246,9 +260,18 @@ void Simulation::step() {
           double* v = p_.v[i].data();
           double* x = p_.x[i].data();
           double* d = p_.peculiar_displacement[i].data();
-          const double* f = p_.f[i].data();
-          const double s = h * p_.inv_mass[i];
+          double* f = p_.f[i].data();
+          const double s = h * (inv_m > 0 ? inv_m : p_.inv_mass[i]);
           v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
+          // The force loop adds into f: zeroed here, while it is in cache (evaluate_forces).
+          f[0] = f[1] = f[2] = 0.0;
+          if (rot) {
+            double* w = p_.w[i].data();
+            double* tq = p_.torque[i].data();
+            const double sw = h * (inv_i > 0 ? inv_i : p_.inv_inertia[i]);
+            w[0] += sw * tq[0], w[1] += sw * tq[1], w[2] += sw * tq[2];
+            tq[0] = tq[1] = tq[2] = 0.0;
+          }
           const double dy = x[1] - y0;
           d[0] += dt * (v[0] - gx * dy), d[1] += dt * v[1], d[2] += dt * (v[2] - gz * dy);
           m2 = std::max(m2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -260,8 +283,6 @@ void Simulation::step() {
           x[0] += dt * v[0], x[1] += dt * v[1], x[2] += dt * v[2];
           box_.wrap(p_.x[i], p_.v[i]);
         }
-        if (rot)
-          for (std::size_t i = b; i < e; ++i) p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
         return std::pair<double, double>{m2, s2};
       },
       [](const std::pair<double, double>& a, const std::pair<double, double>& b) {
@@ -279,7 +300,7 @@ void Simulation::step() {
   // particles once their forces are summed.
   ctx_.epilogue = [](void* self, std::size_t b, std::size_t e) { return static_cast<Simulation*>(self)->second_kick(b, e); };
   ctx_.epilogue_data = this;
-  evaluate_forces(sample);
+  evaluate_forces(sample, true);
   ctx_.epilogue = nullptr;
   if (!std::isfinite(ctx_.epilogue_sum)) check_finite();
   if (want_energy_) {
@@ -349,6 +370,7 @@ void Simulation::initialise() {
   sorting_ = scene_.run.sort;
   rebuild_neighbours();
   refresh_shell();
+  note_uniform_spheres();
   evaluate_forces(true);
   if (want_energy_) {
     power_prev_ = shear_power();
@@ -595,6 +617,7 @@ void Simulation::read_state(std::istream& in) {
   }
   // The shell is not in the checkpoint: any valid shell gives the same forces.
   refresh_shell();
+  note_uniform_spheres();
 }
 
 }  // namespace grainflow::dem

@@ -94,7 +94,12 @@ class Simulation {
 
  private:
   void read_state(std::istream& in);  // a checkpoint after its fingerprint
-  void evaluate_forces(bool measure);
+  /// zeroed: f and torque are already zero (the first half-kick zeroes them as it reads them).
+  void evaluate_forces(bool measure, bool zeroed = false);
+  /// Equal inverse masses / inertias of every sphere (0: they differ): the kicks then read
+  /// no per-particle array for them.
+  void note_uniform_spheres();
+  double uniform_inv_mass_ = 0.0, uniform_inv_inertia_ = 0.0;
   void rebuild_neighbours();
   /// Power of the imposed shear on the box (energy statistic), from the last force evaluation.
   double shear_power() const;
