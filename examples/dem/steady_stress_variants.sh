@@ -3,9 +3,9 @@
 # ensemble Run/Seeds = SEEDS (default 1..4) of examples/dem/seed003_steady.prm in three
 # variants and prints the ensemble means of the steady total stress with their standard
 # errors and the differences in combined standard errors (agree if |.| < 2):
-#   reference: Run/Threads = 1, Run/Sort = false, every statistic of the scene;
-#   threads:   Run/Threads = 2, Run/Sort = false;
-#   sorted:    Run/Threads = 1, Run/Sort = true, Run/Statistics = stress (the skips).
+#   reference: Run/Threads = 1, Run/Sort = false, Run/Contact shell = 0, every statistic of the scene;
+#   threads:   Run/Threads = 2, Run/Sort = false, Run/Contact shell = 0;
+#   sorted:    Run/Threads = 1, Run/Sort = true, the default contact shell, Run/Statistics = stress (the skips).
 # usage: examples/dem/steady_stress_variants.sh [BUILD_DIR=build] [END_TIME=100] [SEEDS=1..4]
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
@@ -17,8 +17,8 @@ OUT=$(mktemp -d /tmp/steady_stress_variants.XXXXXX)
 GF="$BUILD/grainflow"
 [ -x "$GF" ] || { echo "no grainflow executable at $GF" >&2; exit 2; }
 common=(-s "Shear/End time=$END" -s "Run/Seeds=$SEEDS" -s "Run/Checkpoint interval=0" --no-progress)
-"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=false -o "$OUT/reference"
-"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=2 -s Run/Sort=false -o "$OUT/threads"
+"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/reference"
+"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=2 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/threads"
 "$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=true -s Run/Statistics=stress \
   -o "$OUT/sorted"
 python3 - "$OUT" <<'PY'
