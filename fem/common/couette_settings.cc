@@ -15,11 +15,12 @@ constexpr double kPlanarCells = 1.0, kCylindricalCells = 2.8;
 // wall_cell_for_tolerance: the moving-wall cell over the gap is kWallCell x Tolerance. The
 // dense-law start-up's wall stress has an error of ~0.025 x the wall cell over the gap (measured
 // 1e-3 at 0.045, 3e-5 at 1e-3, 7e-6 at 3e-4 on meshes of ratio 1.3; docs/flow.md, Known
-// limits), so 30 leaves ~1/4 of the tolerance to the steps. kWallRatio: the growth of the layer;
+// limits), its reversal from the steady state ~0.1 x (benchmark scenes 5 and 6 at 1e-4: 3.8 and
+// 6.4 x the tolerance with 30, 1.3 and 1.7 x with 8). kWallRatio: the growth of the layer;
 // it is the wall cell that sets the error: on benchmark scene 3 at 1e-4 ratios 1.3, 1.6, 2, 3
 // give 21, 16, 14, 13 cells, errors 1.54, 1.55, 1.55, 1.56 x 1e-4 and the same steps (1598 ...
 // 1590), docs/flow.md; 2 keeps neighbouring Q3 cells within a factor 2.
-constexpr double kWallCell = 30.0, kWallRatio = 2.0, kBulkGrading = 4.0;
+constexpr double kWallCell = 8.0, kWallRatio = 2.0, kBulkGrading = 4.0;
 // Not below 1e-4 of the gap: on 3e-5 (the rule at 1e-6) the dense-law cessation's wall stress
 // moved by 5e-4 of the peak at Tolerance 4e-6 against 1.2e-4 and a whole-gap ratio-1.3 mesh of
 // 3e-5 (docs/flow.md, Known limits; not understood), while 1e-4 agrees with both to 4e-6.
@@ -82,8 +83,8 @@ std::vector<SectionSpec> couette_sections() {
       "Discretization",
       {{"Cells", "32", K::Integer, 0, 1e6, "",
         "number of cells across the gap (before adaptive refinement); 0: the mesh from Tolerance (C Tolerance^(-1/4) "
-        "graded cells and a layer at the moving wall from 30 Tolerance of the gap; replaces Refinement and Grading; "
-        "for Degree 3, docs/flow.md)"},
+        "graded cells and, for laws whose memory fades with strain such as dense, a layer at the moving wall from 8 "
+        "Tolerance of the gap; replaces Refinement and Grading; for Degree 3, docs/flow.md)"},
        {"Degree", "2", K::Integer, 1, 6, "", "polynomial degree of the continuous Lagrange velocity element"},
        {"Time step", "0.01", K::Double, 1e-300, inf, "", "time step (BDF2 momentum, SDIRK2 stress) [time]"},
        {"Refinement", "uniform", K::Selection, 0, 0, "uniform|graded|adaptive",

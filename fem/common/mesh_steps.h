@@ -20,10 +20,11 @@ std::vector<double> mesh_steps(double a, double b, const DiscretizationSettings&
 /// first step after a jump (docs/flow.md, "The wall layer: which laws need it"): true where the
 /// state's memory, d(dy/dt)/dy, is not affine in the velocity gradient, probed at its steady
 /// state at `shear_rate` and volume fraction phi (rates -1, 0, 1, 2 times it). A law whose
-/// relaxation rate depends on |gamma_dot| (the dense law's 1/tau_p = gamma_eq / kappa, the table
-/// law, structured_zr) forgets in strain, not in time, and keeps what an unresolved wall layer
-/// did to it in its first instants; one with a constant relaxation time (plus the spin: the
-/// constant law, Jeffreys) or no memory (mu(I)) does not. True also where the probe fails.
+/// relaxation rate depends on |gamma_dot| (the dense law's 1/tau_p = gamma_eq / kappa, also in
+/// structured_zr; the table law's tau_p(gamma_eq)) forgets in strain, not in time, and keeps
+/// what an unresolved wall layer did to it in its first instants; one with a constant
+/// relaxation time (plus the spin: the constant law, Jeffreys) or no memory (mu(I)) does not.
+/// True also where the probe fails.
 bool needs_wall_layer(const constitutive::Model& model, double phi, double shear_rate);
 
 }  // namespace grainflow::fem

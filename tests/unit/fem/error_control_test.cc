@@ -183,7 +183,7 @@ TEST(CouetteErrorControl, CellsFromToleranceKeepTheErrorAndTheEstimateWithinThre
 }
 
 // mesh_for_tolerance: the bulk of cells_for_tolerance's Grading-4 mesh and a wall layer from a
-// moving-wall cell of 30 x Tolerance of the gap, growing by 2: the cells fill the gap, the
+// moving-wall cell of 8 x Tolerance of the gap, growing by 2: the cells fill the gap, the
 // smallest is at the moving wall (planar: the top) and no cell is larger than the bulk mesh's
 // largest; neighbours differ by at most 2 (the layer meets the bulk's shrunk wall cell).
 TEST(CouetteErrorControl, MeshFromTheToleranceResolvesTheMovingWall) {
@@ -214,7 +214,7 @@ TEST(CouetteErrorControl, MeshFromTheToleranceResolvesTheMovingWall) {
 // 0.125): its error is the layer the jump starts at the moving wall, which the Grading-4 mesh of
 // the bulk rule alone left at 1.1e-3 for Tolerance 1e-4 (docs/flow.md, Known limits). With the
 // wall layer and a first step within the wall cell's diffusion time the error against a run at
-// 1e-5 is within 3 x of the tolerance (measured 1.5 x).
+// 1e-5 is within 3 x of the tolerance (measured 0.79 x).
 TEST(CouetteErrorControl, DenseStartupWallLayerMeetsTheTolerance) {
   auto scene_at = [](double tol) {
     return Overrides{{"Material/Coefficient law", "dense"}, {"Material/c1", "0"}, {"Material/c2", "2"},
@@ -248,8 +248,9 @@ TEST(CouetteErrorControl, DenseStartupWallLayerMeetsTheTolerance) {
 }
 
 // fem::needs_wall_layer: the dense law's memory, relaxation rate gamma_eq / kappa, is not affine
-// in the rate and needs the wall layer; the constant law's (Jeffreys, Newtonian: a constant
-// relaxation time, the spin linear in the rate) is, and does not.
+// in the rate and needs the wall layer, also inside structured_zr; the constant law's (Jeffreys,
+// Newtonian: a constant relaxation time, the spin linear in the rate) is, and mu(I) has none:
+// neither needs it.
 TEST(CouetteErrorControl, WallLayerOnlyForLawsThatForgetInStrain) {
   auto needs = [](const Overrides& o) {
     const auto scene = make_scene(o);
@@ -257,15 +258,20 @@ TEST(CouetteErrorControl, WallLayerOnlyForLawsThatForgetInStrain) {
   };
   EXPECT_FALSE(needs(jeffreys_material(0.2, 2.0, 1.0)));
   EXPECT_FALSE(needs(jeffreys_material(1.0, 0.0, 1.0)));
-  EXPECT_TRUE(needs({{"Material/Coefficient law", "dense"}, {"Material/c2", "2"}, {"Material/c4", "2"},
-                     {"Material/kappa", "1"}, {"Material/tau_f", "inf"}}));
+  const Overrides dense = {{"Material/Coefficient law", "dense"}, {"Material/c2", "2"}, {"Material/c4", "2"},
+                           {"Material/kappa", "1"}, {"Material/tau_f", "inf"}};
+  EXPECT_TRUE(needs(dense));
+  Overrides structured = dense;
+  structured["Material/Model"] = "structured_zr";
+  EXPECT_TRUE(needs(structured));
+  EXPECT_FALSE(needs({{"Material/Model", "mu_i"}, {"Material/Volume fraction", "0.6"}}));
 }
 
 // Where the criterion skips the layer it changes nothing beyond the tolerance: the Jeffreys
 // planar reversal from its steady state (benchmark scene 1 to t = 2, moving-wall stress every
 // 0.125) at Tolerance 1e-3 on the bulk mesh alone (the automatic choice: 6 cells) and with the
-// layer forced (8 cells) are both within 3 x of the tolerance of a run at 1e-5 (measured 0.45
-// and 0.51 x), and the bulk mesh is the smaller one.
+// layer forced (10 cells) are both within 3 x of the tolerance of a run at 1e-5 (measured 0.45
+// and 0.55 x), and the bulk mesh is the smaller one.
 TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) {
   auto moving = [](double tol, WallLayer layer, CouetteStats& stats) {
     auto scene = make_scene({{"Material/Coefficient law", "constant"}, {"Material/c1", "-0.5"}, {"Material/c2", "2"},
