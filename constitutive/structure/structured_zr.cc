@@ -51,9 +51,9 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
   if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
-  if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_production_alignment must be non-negative");
+  if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
-    throw InputError("Material/structured_zr/network_break_contact_fabric must be in [0, 1]");
+    throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
 }
@@ -351,8 +351,8 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.a_renewal = v.real("fabric_renewal");
   p.kappa_break = v.real("network_break_phi_slope");
   p.phi_break = v.real("network_break_phi_reference");
-  p.w_break_contact = v.real("network_break_contact_fabric");
-  p.q_production = v.real("network_production_alignment");
+  p.w_break_contact = v.real("network_break_contact");
+  p.q_production = v.real("network_load_alignment");
   return p;
 }
 
@@ -398,11 +398,11 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "packing opens fewer contacts; 0: the same k_d at every phi) [-]"},
       {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
        "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break [-]"},
-      {"network_production_alignment", "0", K::Double, 0, 16, "",
+      {"network_load_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_p, production of the structural stress zeta^n ((1 + s)/2)^q_p, s the alignment of the fabric "
        "that drives the network (0: zeta^n; > 0: contacts carry load as their fabric is aligned with the compression) "
        "[-]"},
-      {"network_break_contact_fabric", "0", K::Double, 0, 1, "",
+      {"network_break_contact", "0", K::Double, 0, 1, "",
        "structured_zr: w, share of the measured contact fabric in the alignment that destroys contacts and their "
        "stress, s_d = (1 - w) s_n + w s_a (needs network_fabric_rate > 0; 0: the load-bearing fabric alone; 1: "
        "contacts open as the contact fabric turns, creation still waits for the load-bearing fabric) [-]"},

@@ -13,10 +13,10 @@
 //   contacts obeys the same equation with beta_n and drives s, e and the creation; the
 //   measured fabric a is then an observable only)
 //   misfit   e            = g (1 - s),  s = clamp(-a:D'/(m g), -1, 1),  m = a_s beta^2 / (2 (1 + beta^2))
-//            (with a_n and network_break_contact_fabric w > 0: s_d = (1 - w) s_n + w s_a in e only)
+//            (with a_n and network_break_contact w > 0: s_d = (1 - w) s_n + w s_a in e only)
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
-//            (network_production_alignment q_p > 0: zeta^n ((1 + s)/2)^q_p in place of zeta^n)
+//            (network_load_alignment q_p > 0: zeta^n ((1 + s)/2)^q_p in place of zeta^n)
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
 // The viscous part v c4 D is carried by the network: v = zeta^m ((1 + s)/2)^q with s the
 // alignment below (m = q = 0 by default: v = 1, the ZR c4 D). It follows zeta and s at once:
@@ -102,7 +102,7 @@ class StructuredZR final : public Model {
   double misfit(const State& y, const Mat3& L) const;
   /// s_d = (1 - w) s_n + w s_a, the alignment that destroys contacts: s_n of the fabric that
   /// drives the network (alignment()), s_a of the measured contact fabric, w =
-  /// network_break_contact_fabric (0: s_d = alignment(), exactly).
+  /// network_break_contact (0: s_d = alignment(), exactly).
   double break_alignment(const State& y, const Mat3& L) const;
   /// s = -a:D'/(m g) of the fabric that drives the network (the load-bearing one when
   /// network_fabric_rate > 0, else the measured one), clipped to [-1, 1]; 1 at rest. A

@@ -8,8 +8,8 @@
 #
 #   examples/structure/run_study_states.sh BUILD_DIR DATA_DIR OUT_DIR [SEED]
 #
-# CONTACT_BREAK=1 also fits network_break_contact_fabric (destruction by the contact fabric),
-# ALIGNED_PRODUCTION=1 network_production_alignment (production gated by the fabric's alignment).
+# CONTACT_BREAK=1 also fits network_break_contact (destruction by the contact fabric),
+# ALIGNED_PRODUCTION=1 network_load_alignment (production gated by the fabric's alignment).
 #
 # The fit's robustness (issue #14): SEED is the global search's seed; START_SCALE=1.5 (or 0.5)
 # multiplies every start value; ROUND=6 fits a copy of the data rounded to six significant
@@ -72,12 +72,12 @@ if [ "$nstates" -eq 1 ]; then free="$free, Z_ss"; fi
 # kappa = 0, the law without it); PHI_SLOPE=0 keeps kappa = 0 (the same k_d at every state).
 if [ "$nstates" -gt 1 ] && [ "${PHI_SLOPE:-1}" = 1 ]; then free="$free, network_break_phi_slope"; fi
 # CONTACT_BREAK=1: the share w of the measured contact fabric in the alignment that destroys
-# contacts is free too (network_break_contact_fabric, docs/structure.md; start 0.5, the middle
+# contacts is free too (network_break_contact, docs/structure.md; start 0.5, the middle
 # of [0, 1], a priori); default: w = 0, the law without it.
-if [ "${CONTACT_BREAK:-0}" = 1 ]; then free="$free, network_break_contact_fabric"; fi
+if [ "${CONTACT_BREAK:-0}" = 1 ]; then free="$free, network_break_contact"; fi
 # ALIGNED_PRODUCTION=1: the production of the structural stress is gated by the load-bearing
-# fabric's alignment, zeta^n ((1 + s)/2)^q_p (network_production_alignment free, start 1 a priori).
-if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then free="$free, network_production_alignment"; fi
+# fabric's alignment, zeta^n ((1 + s)/2)^q_p (network_load_alignment free, start 1 a priori).
+if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then free="$free, network_load_alignment"; fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -107,8 +107,8 @@ f=$out/scene.prm
   # 0.05 a priori (Couette flows through a reversal stay well posed).
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
   echo "  set network_viscous_floor = 0.05"
-  if [ "${CONTACT_BREAK:-0}" = 1 ]; then echo "  set network_break_contact_fabric = $(awk "BEGIN { print 0.5 * ($scale) }")"; fi
-  if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_production_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
+  if [ "${CONTACT_BREAK:-0}" = 1 ]; then echo "  set network_break_contact = $(awk "BEGIN { print 0.5 * ($scale) }")"; fi
+  if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
     echo "  set ${kv%%=*} = $(awk "BEGIN { print ${kv#*=} * ($scale) }")"

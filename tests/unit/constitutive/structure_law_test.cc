@@ -241,14 +241,14 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
   // aligned production (q_p = 1.7).
   for (const char* w : {"", "0", "0.6"}) {
     const bool full = *w != 0;
-    SCOPED_TRACE(full ? std::string("full law, network_break_contact_fabric = ") + w : "one-fabric law");
+    SCOPED_TRACE(full ? std::string("full law, network_break_contact = ") + w : "one-fabric law");
     auto s = full ? structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"},
                                 {"network_fabric_rate", "0.8"}, {"network_creation_alignment", "1.6"},
                                 {"network_viscous", "5"}, {"network_alignment", "0.3"},
                                 {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
                                 {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
-                                {"network_break_phi_reference", "0.58"}, {"network_break_contact_fabric", w},
-                                {"network_production_alignment", std::string(w) == "0.6" ? "1.7" : "0"}})
+                                {"network_break_phi_reference", "0.58"}, {"network_break_contact", w},
+                                {"network_load_alignment", std::string(w) == "0.6" ? "1.7" : "0"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -343,7 +343,7 @@ TEST(StructuredZR, DestructionAcrossStatesSparesTheDenserNetwork) {
 }
 
 
-// network_break_contact_fabric w: the contacts open by the alignment of the measured contact
+// network_break_contact w: the contacts open by the alignment of the measured contact
 // fabric (turned within a strain ~ ln 2/beta after a reversal), creation still waits for the
 // slow load-bearing fabric (docs/structure.md). It must shorten the destruction and leave
 // the rebuild delayed; it must not act where the two fabrics agree.
@@ -370,7 +370,7 @@ TEST(StructuredZR, DestructionByTheContactFabricEndsWhenItTurnsWhileCreationWait
   };
   auto with_w = [&](const char* w, std::map<std::string, std::string> extra = {}) {
     auto kv = keys;
-    kv["network_break_contact_fabric"] = w;
+    kv["network_break_contact"] = w;
     for (const auto& [k, v] : extra) kv[k] = v;
     return structured(kv);
   };
@@ -389,8 +389,8 @@ TEST(StructuredZR, DestructionByTheContactFabricEndsWhenItTurnsWhileCreationWait
   // Must not act: (1) without a load-bearing fabric both alignments are the measured one, w is
   // ignored exactly; (2) with beta_n = beta the two fabrics evolve alike from the same steady
   // start, s_a = s_n, and w changes nothing beyond rounding; (3) steady simple shear at any w.
-  const Run c0 = reversal(*structured({{"network_break_contact_fabric", "0"}}));
-  const Run c1 = reversal(*structured({{"network_break_contact_fabric", "1"}}));
+  const Run c0 = reversal(*structured({{"network_break_contact", "0"}}));
+  const Run c1 = reversal(*structured({{"network_break_contact", "1"}}));
   EXPECT_EQ(c0.zeta_min, c1.zeta_min);
   EXPECT_EQ(c0.zeta_at_03, c1.zeta_at_03);
   const Run e0 = reversal(*with_w("0", {{"network_fabric_rate", "20"}})), e1 = reversal(*with_w("1", {{"network_fabric_rate", "20"}}));
@@ -408,7 +408,7 @@ TEST(StructuredZR, DestructionByTheContactFabricEndsWhenItTurnsWhileCreationWait
   }
 }
 
-// network_production_alignment q_p: the structural stress is produced as zeta^n ((1 + s)/2)^q_p
+// network_load_alignment q_p: the structural stress is produced as zeta^n ((1 + s)/2)^q_p
 // (the fabric factor of stress = coordination x force x fabric). With no destruction (k_d =
 // 0) the network stays whole through a reversal, as the DEM's nearly does at phi = 0.62, yet
 // the pressure must dip while the load-bearing fabric points the old way; with q_p = 0 the
@@ -417,7 +417,7 @@ TEST(StructuredZR, AlignedProductionLowersThePressureOfAWholeNetworkAfterARevers
   const double g = 0.1;
   std::map<std::string, std::string> keys = {{"network_break", "0"}, {"network_fabric_rate", "0.8"}};
   auto plain = structured(keys);
-  keys["network_production_alignment"] = "2";
+  keys["network_load_alignment"] = "2";
   auto aligned = structured(keys);
   const auto a = reversal_numbers(*plain, g, 100.0, 140.0), b = reversal_numbers(*aligned, g, 100.0, 140.0);
   std::printf("q_p = 0: p_min/p_ss %.4g, zeta_min %.4g; q_p = 2: p_min/p_ss %.3g at strain %.3g, zeta_min %.4g, p90 %.3g\n",
