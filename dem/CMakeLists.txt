@@ -15,6 +15,9 @@ find_package(OpenMP COMPONENTS CXX)
 if(GF_DEM_SOURCES)
   add_library(grainflow_dem ${GF_DEM_SOURCES})
   target_link_libraries(grainflow_dem PUBLIC grainflow_common Eigen3::Eigen Threads::Threads)
+  # sqrt without errno, so that the pair loop's packets of contacts use packed square roots
+  # (dem/contact/force_loop.h); nothing in the engine reads errno.
+  target_compile_options(grainflow_dem PRIVATE -fno-math-errno)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(grainflow_dem PUBLIC OpenMP::OpenMP_CXX)
   else()

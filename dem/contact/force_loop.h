@@ -18,6 +18,20 @@
 
 namespace grainflow::dem::contact {
 
+/// Contacts of one batch of the pair loop, structure of arrays: the loop finds the touching
+/// pairs of a stretch of the list one by one, then computes their normals and turns their
+/// tangential springs on packets of contacts (square roots and divisions, which bound the
+/// loop, two or more at a time), then adds the forces one contact at a time in pair order.
+/// Each contact's arithmetic is the same as one at a time, so the forces are too.
+struct ContactBatch {
+  static constexpr int kSize = 64;
+  std::uint32_t k[kSize], i[kSize], j[kSize];
+  unsigned char fresh[kSize];
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize], r2[kSize], sum_r[kSize], dvx[kSize], dvz[kSize];
+  alignas(64) double nx[kSize], ny[kSize], nz[kSize], delta[kSize];
+  alignas(64) double xix[kSize], xiy[kSize], xiz[kSize];
+};
+
 /// Pairs [k0, k1) of the visit order (the list itself, or the contact shell's pair indices
 /// c.shell): forces into f/tq, sums into s, age events and touching pairs into out (in pair
 /// order).
@@ -42,68 +56,92 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
   EnergyTally e;
   // Equal masses (monodisperse): one reduced mass for every pair.
   const double m_red_uniform = c.uniform_reduced_mass;
-  for (std::size_t q = k0; q < k1; ++q) {
-    const std::size_t k = shell ? shell[q] : q;
-    const std::uint32_t i = I[k], j = J[k];
-    V3 d = load(x[i]) - load(x[j]);
-    double dvz;
-    const double dvx = box.minimum_image(d, dvz);
-    const double r2 = d.squaredNorm();
-    const double sum_r = rad[i] + rad[j];
-    if (r2 >= sum_r * sum_r) {
-      if (active[k]) {
-        active[k] = 0;
-        if (lifetimes) out.ended.push_back(t - hist[k].t_created);
-        if constexpr (kEnergy) {
-          e.dissipated += normal.end_energy(hist[k]);
-          if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[k]);
+  ContactBatch b;
+  std::size_t q = k0;
+  while (q < k1) {
+    // 1. The touching pairs of the next stretch, in pair order; pairs that part end here.
+    int m = 0;
+    for (; q < k1 && m < ContactBatch::kSize; ++q) {
+      const std::size_t k = shell ? shell[q] : q;
+      const std::uint32_t i = I[k], j = J[k];
+      V3 d = load(x[i]) - load(x[j]);
+      double dvz;
+      const double dvx = box.minimum_image(d, dvz);
+      const double r2 = d.squaredNorm();
+      const double sum_r = rad[i] + rad[j];
+      if (r2 >= sum_r * sum_r) {
+        if (active[k]) {
+          active[k] = 0;
+          if (lifetimes) out.ended.push_back(t - hist[k].t_created);
+          if constexpr (kEnergy) {
+            e.dissipated += normal.end_energy(hist[k]);
+            if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[k]);
+          }
         }
+        continue;
       }
-      continue;
+      ContactHistory& h = hist[k];
+      const bool fresh = !active[k];
+      if (fresh) {
+        active[k] = 1;
+        h = ContactHistory{};
+        h.t_created = t;
+      }
+      b.k[m] = std::uint32_t(k), b.i[m] = i, b.j[m] = j, b.fresh[m] = fresh;
+      b.dx[m] = d.a, b.dy[m] = d.b, b.dz[m] = d.c, b.r2[m] = r2, b.sum_r[m] = sum_r, b.dvx[m] = dvx, b.dvz[m] = dvz;
+      if constexpr (Tangential::kActive) b.xix[m] = h.xi[0], b.xiy[m] = h.xi[1], b.xiz[m] = h.xi[2];
+      ++m;
     }
-    const double r = std::sqrt(r2), inv_r = 1.0 / r;  // one division, not three: the divider is the loop's bottleneck
-    const V3 n = inv_r * d;
-    const double delta = sum_r - r;
-    ContactHistory& h = hist[k];
-    const bool fresh = !active[k];
-    if (fresh) {
-      active[k] = 1;
-      h = ContactHistory{};
-      h.t_created = t;
+    // 2. Normals, overlaps and turned tangential springs, packets of contacts at a time.
+    for (int a = 0; a < m; ++a) {
+      const double r = std::sqrt(b.r2[a]), inv_r = 1.0 / r;
+      b.nx[a] = inv_r * b.dx[a], b.ny[a] = inv_r * b.dy[a], b.nz[a] = inv_r * b.dz[a];
+      b.delta[a] = b.sum_r[a] - r;
     }
-    const V3 vij(v[i].data()[0] - v[j].data()[0] - dvx, v[i].data()[1] - v[j].data()[1],
-                 v[i].data()[2] - v[j].data()[2] - dvz);
-    const double vn = vij.dot(n);
-    const double m_red = m_red_uniform > 0 ? m_red_uniform : mass[i] * mass[j] / (mass[i] + mass[j]);
-    const double fn = normal.template force<kEnergy>(h, fresh, delta, -vn, m_red, dt, e);
-    V3 F = fn * n;
-    if constexpr (Tangential::kActive) {
-      const V3 vc = vij - (rad[i] * load(w[i]) + rad[j] * load(w[j])).cross(n);
-      const V3 vt = vc - vc.dot(n) * n;
-      const V3 ft = tangential.template force<kEnergy>(h, fresh, n, vt, fn, dt, e);
-      F += ft;
-      const V3 nxf = n.cross(ft);
-      subtract_from(tq[i], rad[i] * nxf);
-      subtract_from(tq[j], rad[j] * nxf);
-    }
-    add_to(f[i], F);
-    subtract_from(f[j], F);
-    if constexpr (kEnergy) {
-      s.virial_yx += d.y() * F.x();
-      s.virial_yz += d.y() * F.z();
-    }
-    if constexpr (kMeasure) {
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) s.virial[3 * a + b] += d[a] * F[b];
-      s.fabric[0] += n.x() * n.x();
-      s.fabric[1] += n.y() * n.y();
-      s.fabric[2] += n.z() * n.z();
-      s.fabric[3] += n.x() * n.y();
-      s.fabric[4] += n.x() * n.z();
-      s.fabric[5] += n.y() * n.z();
-      ++s.contacts;
-      if (touching) out.touching.push_back(std::uint32_t(k));
-      if (live_ages) out.live.emplace_back(t - h.t_created, fn);
+    if constexpr (Tangential::kActive)
+      for (int a = 0; a < m; ++a) Tangential::turn(b.xix[a], b.xiy[a], b.xiz[a], b.nx[a], b.ny[a], b.nz[a]);
+    // 3. Forces, one contact at a time in pair order.
+    for (int a = 0; a < m; ++a) {
+      const std::uint32_t i = b.i[a], j = b.j[a];
+      const std::size_t k = b.k[a];
+      ContactHistory& h = hist[k];
+      const bool fresh = b.fresh[a];
+      const V3 n(b.nx[a], b.ny[a], b.nz[a]);
+      const V3 vij(v[i].data()[0] - v[j].data()[0] - b.dvx[a], v[i].data()[1] - v[j].data()[1],
+                   v[i].data()[2] - v[j].data()[2] - b.dvz[a]);
+      const double vn = vij.dot(n);
+      const double m_red = m_red_uniform > 0 ? m_red_uniform : mass[i] * mass[j] / (mass[i] + mass[j]);
+      const double fn = normal.template force<kEnergy>(h, fresh, b.delta[a], -vn, m_red, dt, e);
+      V3 F = fn * n;
+      if constexpr (Tangential::kActive) {
+        const V3 vc = vij - (rad[i] * load(w[i]) + rad[j] * load(w[j])).cross(n);
+        const V3 vt = vc - vc.dot(n) * n;
+        const V3 ft = tangential.template force<kEnergy>(h, V3(b.xix[a], b.xiy[a], b.xiz[a]), vt, fn, dt, e);
+        F += ft;
+        const V3 nxf = n.cross(ft);
+        subtract_from(tq[i], rad[i] * nxf);
+        subtract_from(tq[j], rad[j] * nxf);
+      }
+      add_to(f[i], F);
+      subtract_from(f[j], F);
+      if constexpr (kEnergy) {
+        s.virial_yx += b.dy[a] * F.x();
+        s.virial_yz += b.dy[a] * F.z();
+      }
+      if constexpr (kMeasure) {
+        const V3 d(b.dx[a], b.dy[a], b.dz[a]);
+        for (int u = 0; u < 3; ++u)
+          for (int z = 0; z < 3; ++z) s.virial[3 * u + z] += d[u] * F[z];
+        s.fabric[0] += n.x() * n.x();
+        s.fabric[1] += n.y() * n.y();
+        s.fabric[2] += n.z() * n.z();
+        s.fabric[3] += n.x() * n.y();
+        s.fabric[4] += n.x() * n.z();
+        s.fabric[5] += n.y() * n.z();
+        ++s.contacts;
+        if (touching) out.touching.push_back(std::uint32_t(k));
+        if (live_ages) out.live.emplace_back(t - h.t_created, fn);
+      }
     }
   }
   if constexpr (kEnergy) {

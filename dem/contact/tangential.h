@@ -22,18 +22,23 @@ struct CoulombSpring {
   double kt = 0.0;
   double mu = 0.0;
 
+  /// Keeps xi in the tangent plane of the current normal n as the pair turns: projected,
+  /// then rescaled to its old length (a zero or fresh xi stays as it is). Plain doubles,
+  /// no branches, so that the force loop runs it on packets of contacts (force_loop.h).
+  static void turn(double& x, double& y, double& z, double nx, double ny, double nz) {
+    const double m2 = x * x + y * y + z * z;
+    const double c = x * nx + y * ny + z * nz;
+    const double px = x - c * nx, py = y - c * ny, pz = z - c * nz;
+    const double p2 = px * px + py * py + pz * pz;
+    const double s = p2 > 0 ? std::sqrt(m2 / p2) : 1.0;
+    x = m2 > 0 ? px * s : x;
+    y = m2 > 0 ? py * s : y;
+    z = m2 > 0 ? pz * s : z;
+  }
+  /// Force from the turned displacement xi (turn()) and the tangential velocity vt.
   template <bool kEnergy>
-  V3 force(ContactHistory& h, bool fresh, const V3& n, const V3& vt, double fn, double dt, EnergyTally& e) const {
-    V3 xi = fresh ? V3() : V3(h.xi[0], h.xi[1], h.xi[2]);
+  V3 force(ContactHistory& h, V3 xi, const V3& vt, double fn, double dt, EnergyTally& e) const {
     V3 xi_old;
-    if (!fresh) {
-      const double m2 = xi.squaredNorm();
-      if (m2 > 0) {
-        xi -= xi.dot(n) * n;
-        const double p2 = xi.squaredNorm();
-        if (p2 > 0) xi *= std::sqrt(m2 / p2);
-      }
-    }
     if constexpr (kEnergy) xi_old = xi;
     const V3 step = vt * dt;
     xi += step;
