@@ -6,20 +6,27 @@
 #   reference: Run/Threads = 1, Run/Sort = false, Run/Contact shell = 0, every statistic of the scene;
 #   threads:   Run/Threads = 2, Run/Sort = false, Run/Contact shell = 0;
 #   sorted:    Run/Threads = 1, Run/Sort = true, the default contact shell, Run/Statistics = stress (the skips).
-# usage: examples/dem/steady_stress_variants.sh [BUILD_DIR=build] [END_TIME=100] [SEEDS=1..4]
+# usage: [OUT=dir] examples/dem/steady_stress_variants.sh [BUILD_DIR=build] [END_TIME=100] [SEEDS=1..4]
+# (a variant whose ensemble_steady.csv is already in OUT is not run again)
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$(dirname "$HERE")")"
 BUILD=${1:-$ROOT/build}
 END=${2:-100}
 SEEDS=${3:-1..4}
-OUT=$(mktemp -d /tmp/steady_stress_variants.XXXXXX)
+OUT=${OUT:-$(mktemp -d /tmp/steady_stress_variants.XXXXXX)}
+# Waiting threads sleep rather than spin: on a machine shared with other jobs libgomp's
+# default spinning made the two-thread runs many times slower than one (docs/dem.md).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 GF="$BUILD/grainflow"
 [ -x "$GF" ] || { echo "no grainflow executable at $GF" >&2; exit 2; }
 common=(-s "Shear/End time=$END" -s "Run/Seeds=$SEEDS" -s "Run/Checkpoint interval=0" --no-progress)
-"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/reference"
-"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=2 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/threads"
-"$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=true -s Run/Statistics=stress \
+[ -f "$OUT/reference/ensemble_steady.csv" ] ||
+  "$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/reference"
+[ -f "$OUT/threads/ensemble_steady.csv" ] ||
+  "$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=2 -s Run/Sort=false -s "Run/Contact shell=0" -o "$OUT/threads"
+[ -f "$OUT/sorted/ensemble_steady.csv" ] ||
+  "$GF" dem "$HERE/seed003_steady.prm" "${common[@]}" -s Run/Threads=1 -s Run/Sort=true -s Run/Statistics=stress \
   -o "$OUT/sorted"
 python3 - "$OUT" <<'PY'
 import csv, math, sys
