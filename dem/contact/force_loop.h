@@ -94,8 +94,10 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
     }
     // 2. Normals, overlaps and turned tangential springs, packets of contacts at a time.
     for (int a = 0; a < m; ++a) {
-      const double r = std::sqrt(b.r2[a]), inv_r = 1.0 / r;
-      b.nx[a] = inv_r * b.dx[a], b.ny[a] = inv_r * b.dy[a], b.nz[a] = inv_r * b.dz[a];
+      // Three divisions, not one reciprocal: d / r is the normal the reference runs were
+      // made with, to the last bit (on packets the divisions cost little more).
+      const double r = std::sqrt(b.r2[a]);
+      b.nx[a] = b.dx[a] / r, b.ny[a] = b.dy[a] / r, b.nz[a] = b.dz[a] / r;
       b.delta[a] = b.sum_r[a] - r;
     }
     if constexpr (Tangential::kActive)
