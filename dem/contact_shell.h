@@ -31,7 +31,7 @@ class ContactShell {
   /// radius: `max_displacement` is the largest peculiar displacement since the refresh,
   /// `strain` = int |gamma_dot| dt since the refresh.
   bool needs_refresh(double max_displacement, double strain) const {
-    return 2 * max_displacement + strain * (reach_ + width_) > width_;
+    return skin_may_be_closed(max_displacement, strain, reach_, width_);
   }
   /// Peculiar displacement of slot i at the last refresh.
   const Vec3& reference(std::size_t i) const { return reference_[i]; }

@@ -13,6 +13,14 @@
 
 namespace grainflow::dem {
 
+/// A list of the pairs closer than r = d_max + skin at its build may miss a pair now in
+/// contact once 2 max |peculiar displacement| + |strain| (r + skin) exceeds the skin: the
+/// test of the Verlet list and of the contact shell (contact_shell.h), each with its own r
+/// and skin.
+inline bool skin_may_be_closed(double max_peculiar_displacement, double strain, double r, double skin) {
+  return 2 * max_peculiar_displacement + strain * (r + skin) > skin;
+}
+
 class NeighbourList {
  public:
   /// Builds the list on `threads` threads (the list is the same for every thread count).
@@ -20,7 +28,7 @@ class NeighbourList {
   /// True if the list may have become incomplete: `max_peculiar_displacement` is the largest
   /// displacement relative to the streaming profile since the build, `strain` = int |gamma_dot| dt.
   bool needs_rebuild(double max_peculiar_displacement, double strain) const {
-    return 2 * max_peculiar_displacement + strain * (r_list_ + skin_) > skin_;
+    return skin_may_be_closed(max_peculiar_displacement, strain, r_list_, skin_);
   }
 
   /// The slots in the order of the cells of size >= cell (x fastest, then y, then z),

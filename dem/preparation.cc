@@ -90,12 +90,7 @@ void Simulation::prepare(double gamma_dot0) {
   const double target = std::cbrt(vol / scene_.particles.volume_fraction);
   prep_.start_box = st.lattice_box;
   prep_.target_box = target;
-  {
-    double m0 = p_.mass[0];
-    bool uniform = true;
-    for (double m : p_.mass) uniform = uniform && m == m0;
-    ctx_.uniform_reduced_mass = uniform ? 0.5 * m0 : 0.0;
-  }
+  note_uniform_spheres();
   step_ = 0;
   box_.gamma_dot = 0.0;
   box_.offset = 0.0;

@@ -58,14 +58,6 @@ Simulation::Simulation(const SceneConfig& scene, std::unique_ptr<Protocol> proto
   ctx_.threads = threads_;
 }
 
-namespace {
-double uniform_reduced_mass(const Particles& p) {
-  for (double m : p.mass)
-    if (m != p.mass[0]) return 0.0;
-  return p.mass.empty() ? 0.0 : 0.5 * p.mass[0];
-}
-}  // namespace
-
 Simulation::~Simulation() = default;
 
 std::string Simulation::fingerprint() const {
@@ -161,10 +153,12 @@ void Simulation::rebuild_neighbours() {
 }
 
 void Simulation::note_uniform_spheres() {
-  uniform_inv_mass_ = uniform_inv_inertia_ = 0.0;
+  uniform_inv_mass_ = uniform_inv_inertia_ = ctx_.uniform_reduced_mass = 0.0;
   if (p_.size() == 0) return;
-  if (std::all_of(p_.inv_mass.begin(), p_.inv_mass.end(), [&](double m) { return m == p_.inv_mass[0]; }))
+  if (std::all_of(p_.mass.begin(), p_.mass.end(), [&](double m) { return m == p_.mass[0]; })) {
+    ctx_.uniform_reduced_mass = 0.5 * p_.mass[0];
     uniform_inv_mass_ = p_.inv_mass[0];
+  }
   if (std::all_of(p_.inv_inertia.begin(), p_.inv_inertia.end(), [&](double m) { return m == p_.inv_inertia[0]; }))
     uniform_inv_inertia_ = p_.inv_inertia[0];
 }
@@ -362,7 +356,7 @@ void Simulation::initialise() {
     prepare(g0);
   } else {
     const InitialState st = make_initial_state(scene_, g0, p_, box_);
-    ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
+    note_uniform_spheres();
     step_ = 0;
     if (st.lattice_box > st.target_box * (1 + 1e-12)) compress(st.target_box);
   }
@@ -370,7 +364,6 @@ void Simulation::initialise() {
   sorting_ = scene_.run.sort;
   rebuild_neighbours();
   refresh_shell();
-  note_uniform_spheres();
   evaluate_forces(true);
   if (want_energy_) {
     power_prev_ = shear_power();
@@ -581,7 +574,7 @@ void Simulation::read_state(std::istream& in) {
   for (std::size_t i = 0; i < n; ++i) p_.set_sphere(i, radius[i], mass[i]);
   p_.id = id;
   sorting_ = scene_.run.sort;
-  ctx_.uniform_reduced_mass = uniform_reduced_mass(p_);
+  note_uniform_spheres();
   read_pod(in, box_.L);
   read_pod(in, box_.offset);
   read_pod(in, box_.gamma_dot);
@@ -617,7 +610,6 @@ void Simulation::read_state(std::istream& in) {
   }
   // The shell is not in the checkpoint: any valid shell gives the same forces.
   refresh_shell();
-  note_uniform_spheres();
 }
 
 }  // namespace grainflow::dem

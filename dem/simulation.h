@@ -96,8 +96,9 @@ class Simulation {
   void read_state(std::istream& in);  // a checkpoint after its fingerprint
   /// zeroed: f and torque are already zero (the first half-kick zeroes them as it reads them).
   void evaluate_forces(bool measure, bool zeroed = false);
-  /// Equal inverse masses / inertias of every sphere (0: they differ): the kicks then read
-  /// no per-particle array for them.
+  /// Equal masses / inertias of every sphere (0: they differ): one reduced mass for the
+  /// pair loop, and the kicks read no per-particle array for them. Called once the spheres
+  /// exist (they do not change afterwards).
   void note_uniform_spheres();
   double uniform_inv_mass_ = 0.0, uniform_inv_inertia_ = 0.0;
   void rebuild_neighbours();
