@@ -28,7 +28,7 @@ class DenseLaw final : public CoefficientLaw {
     const double g = std::max(gamma_eq, gamma_min_);
     Coefficients k;
     double* c[4] = {&k.c1, &k.c2, &k.c3, &k.c4};
-    for (int i = 0; i < 4; ++i) *c[i] = A_[i] * std::pow(g, n_[i]);
+    for (int i = 0; i < 4; ++i) *c[i] = A_[i] * power(g, n_[i]);
     k.tau_p = dense_tau_p(kappa_, g);
     k.tau_f = tau_f_;
     return k;
@@ -39,7 +39,7 @@ class DenseLaw final : public CoefficientLaw {
     const double g = gamma_eq;
     Coefficients d;
     double* c[4] = {&d.c1, &d.c2, &d.c3, &d.c4};
-    for (int i = 0; i < 4; ++i) *c[i] = A_[i] * n_[i] * std::pow(g, n_[i] - 1);
+    for (int i = 0; i < 4; ++i) *c[i] = n_[i] == 0 ? 0.0 : A_[i] * n_[i] * power(g, n_[i] - 1);
     d.tau_p = dense_tau_p_derivative(kappa_, g);
     d.tau_f = 0;
     return d;
@@ -48,6 +48,9 @@ class DenseLaw final : public CoefficientLaw {
   double gamma_min() const override { return gamma_min_; }
 
  private:
+  // g^n for g > 0. The exponents 0 and 1 (constant and linear coefficients, the common case)
+  // are exact without std::pow, which was a fifth of a dense-law Couette run.
+  static double power(double g, double n) { return n == 0 ? 1.0 : n == 1 ? g : std::pow(g, n); }
   double kappa_, gamma_min_, tau_f_;
   double A_[4], n_[4];
 };

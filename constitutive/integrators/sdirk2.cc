@@ -5,8 +5,21 @@
 namespace grainflow::constitutive::sdirk2 {
 
 void StageData::factor(double gh) {
+  // A 7-entry state whose last entry is decoupled (the ZR stress and phi: row and column 6 of J
+  // are zero off the diagonal) is the 6 x 6 stress block and a scalar. Partial pivoting on the
+  // whole matrix would never pick row 6 for columns 0-5 and eliminates nothing with it, so the
+  // split is the same factorization (equal to round-off: Eigen's 7 x 7 kernels order some sums
+  // differently) for less work.
   fixed7_ = J.rows() == 7;
   if (fixed7_) {
+    split6_ = (J.row(6).head<6>().array() == 0).all() && (J.col(6).head<6>().array() == 0).all();
+    if (split6_) {
+      Mat6 M = -gh * J.topLeftCorner<6, 6>();
+      M.diagonal().array() += 1.0;
+      lu6_.compute(M);
+      last_ = 1.0 - gh * J(6, 6);
+      return;
+    }
     Mat7 M = -gh * J;
     M.diagonal().array() += 1.0;
     lu7_.compute(M);
@@ -18,10 +31,15 @@ void StageData::factor(double gh) {
 }
 
 void StageData::solve(const State& rhs, State& out) const {
-  if (fixed7_)
+  if (fixed7_ && split6_) {
+    out.resize(7);
+    out.head<6>() = lu6_.solve(rhs.head<6>());
+    out[6] = rhs[6] / last_;
+  } else if (fixed7_) {
     out = lu7_.solve(rhs);
-  else
+  } else {
     out = lu_.solve(rhs);
+  }
 }
 
 void solve_stage(const Model& model, const State& base, double gh, const Mat3& L, const Mat3& Ldot,

@@ -31,8 +31,11 @@ struct StageData {
   // The ZR state (7 entries) is factorized at fixed size (unrolled, on the stack: the
   // dynamic-size LU of a 7 x 7 matrix was a tenth of a Couette run); other sizes dynamically.
   using Mat7 = Eigen::Matrix<double, 7, 7>;
-  bool fixed7_ = false;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  bool fixed7_ = false, split6_ = false;  // split6_: the last entry decoupled (factor())
   Eigen::PartialPivLU<Mat7> lu7_;
+  Eigen::PartialPivLU<Mat6> lu6_;
+  double last_ = 1;  // 1 - gh J(6, 6) when split
   Eigen::MatrixXd M_;  // I - gh J
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
