@@ -52,6 +52,7 @@ int run_flow_command(const std::vector<std::string>& args) {
   j["dofs"] = r.stats.dofs;
   j["steps"] = r.stats.steps;
   j["newton_iterations"] = r.stats.newton_iterations;
+  j["stress_updates"] = r.stats.stress_updates;  // integration steps of quadrature points (the work)
   j["step_cuts"] = r.stats.step_cuts;
   if (settings.discretization.tolerance > 0) {
     // Error-controlled steps: what the controller did and the largest estimated error of the
@@ -68,7 +69,7 @@ int run_flow_command(const std::vector<std::string>& args) {
   write_file_atomic(settings.output.directory + "/summary.json", j.dump(2) + "\n");
   // The wall time in a file of its own: summary.json depends on the scene only (docs/reliability.md).
   write_file_atomic(settings.output.directory + "/performance.json",
-                    nlohmann::json{{"run_seconds", r.stats.run_seconds}}.dump(2) + "\n");
+                    nlohmann::json{{"run_seconds", r.stats.run_seconds}, {"estimate_seconds", r.stats.estimate_seconds}}.dump(2) + "\n");
   j["run_seconds"] = r.stats.run_seconds;
   outputs.finish();
   std::cout << j.dump(2) << "\n";

@@ -40,6 +40,9 @@ constexpr double kToleranceUnit = 3.0;
 // refine/coarsen passes per change of the mesh (a pass refines or coarsens by one level).
 constexpr int kMaxLevel = 24, kMaxPasses = 40;
 constexpr std::size_t kZeroMemory = 20;
+// Newton keeps the tangent of an earlier step while each iteration reduces the residual at
+// least this much (CouetteSolver::step).
+constexpr double kSlowContraction = 0.1;
 }  // namespace
 
 namespace {
@@ -162,6 +165,7 @@ void CouetteSolver::setup_system() {
   qp_.sigma.assign(np, Mat3::Zero());
   qp_.sigma_trial.assign(np, Mat3::Zero());
   dsdg_.assign(np, 0.0);
+  tangent_in_hand_ = false;
   stats_.cells = int(triangulation_.n_active_cells());
   stats_.dofs = int(n);
   stats_.max_cells = std::max(stats_.max_cells, stats_.cells);
@@ -375,6 +379,7 @@ void CouetteSolver::apply_jump(double t) {
   u_n_ = u_;
   u_nm1_ = u_;
   have_history_ = false;
+  tangent_in_hand_ = false;
 }
 
 // Residual of the step at the current iterate u_ (all rows; the wall rows are the reactions):
@@ -395,9 +400,10 @@ double CouetteSolver::assemble_residual(double t1, double h, const BdfCoefficien
       point_values(qp_, u_, p, u, g);
       point_values(qp_, history_, p, hist, dummy);
       qp_.g_trial[p] = g;
-      update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p],
-                   want_tangent && !settings_.discretization.difference_tangent ? &dsdg_[p] : nullptr);
+      const bool difference = settings_.discretization.difference_tangent;
+      update_point(p, g, h, qp_.y_trial[p], qp_.sigma_trial[p], want_tangent && !difference ? &dsdg_[p] : nullptr);
       const double s = qp_.sigma_trial[p](0, 1);
+      if (want_tangent && difference) dsdg_[p] = difference_tangent(p, h);
       const double ut = bdf.a0 * u + hist;
       const double f = mms_.body_force ? mms_.body_force(qp_.x[p], t1) : 0.0;
       const double wj = qp_.wJxW[p], k = qp_.k[p];
@@ -441,32 +447,34 @@ void CouetteSolver::update_point(std::size_t p, double g, double h, constitutive
   ++stats_.stress_updates;
 }
 
+// The baseline to the consistent tangent (Discretization/difference_tangent): d sigma_xy /
+// d gamma_dot at point p as a one-sided difference of the stress update from the trial state
+// (one extra update per point, accurate to ~1e-7 relative).
+double CouetteSolver::difference_tangent(std::size_t p, double h) {
+  const double g = qp_.g_trial[p];
+  const double dg = 1e-7 * std::max({std::abs(g), std::abs(qp_.g[p]), gamma_scale_});
+  constitutive::State y;
+  Mat3 sigma;
+  update_point(p, g + dg, h, y, sigma);
+  return (sigma(0, 1) - qp_.sigma_trial[p](0, 1)) / dg;
+}
+
 // Jacobian of the residual: rho a0 M + integral (d s / d gamma_dot) gamma_dot(phi_i) gamma_dot(phi_j) w dx.
-// Only d sigma_xy / d L_xy of the consistent tangent enters: the column the integration step
-// returned with the trial stress. The baseline (difference_tangent) takes it as a one-sided
-// difference of the stress update in gamma_dot instead (one extra update per point, accurate
-// to ~1e-7 relative).
-void CouetteSolver::assemble_matrix(double h, const BdfCoefficients& bdf) {
+// Only d sigma_xy / d L_xy of the consistent tangent enters (dsdg_, taken with a residual:
+// the column the integration step returned with the trial stress, or difference_tangent).
+void CouetteSolver::assemble_matrix(const BdfCoefficients& bdf) {
   const double rho = settings_.material.density;
   const unsigned int nd = qp_.dofs_per_cell, nq = qp_.n_q;
   system_matrix_ = 0;
   dealii::FullMatrix<double> cell_matrix(nd, nd);
   std::vector<dealii::types::global_dof_index> local(nd);
   std::vector<double> gi(nd);
-  constitutive::State y;
-  Mat3 sigma;
   for (std::size_t c = 0; c < qp_.cells(); ++c) {
     cell_matrix = 0;
     for (unsigned int i = 0; i < nd; ++i) local[i] = qp_.dofs[c * nd + i];
     for (unsigned int q = 0; q < nq; ++q) {
       const std::size_t p = c * nq + q;
-      double dsdg = dsdg_[p];
-      if (settings_.discretization.difference_tangent) {
-        const double g = qp_.g_trial[p];
-        const double dg = 1e-7 * std::max({std::abs(g), std::abs(qp_.g[p]), gamma_scale_});
-        update_point(p, g + dg, h, y, sigma);
-        dsdg = (sigma(0, 1) - qp_.sigma_trial[p](0, 1)) / dg;
-      }
+      const double dsdg = dsdg_[p];
       const double wj = qp_.wJxW[p], k = qp_.k[p];
       const double* phi = &qp_.phi[p * nd];
       const double* dphi = &qp_.dphi[p * nd];
@@ -519,11 +527,19 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
       tol > 0 ? 1e-3 * tol * stress_scale_ *
                     std::max(weight(settings_.geometry.lower()), weight(settings_.geometry.upper()))
               : 0.0;
+  double previous = INFINITY;  // the residual norm of the last iteration
   for (int it = 0; it < 25; ++it) {
     double scale = 0, norm = 0;
     try {
-      // After a negligible Newton update this residual is the last: no tangent needed.
-      norm = assemble_residual(t1, h, bdf, scale, !small_update);
+      // The consistent tangent costs about as much as the stress update itself, and it changes
+      // little from one step to the next (the Newton matrix's rho a0 M part, the one that
+      // follows h, is always current): it is taken with a residual only when none is in hand
+      // (the first step, after a jump of the wall speed, a new mesh or a failed step) or when
+      // the iterations with the one in hand contract by less than kSlowContraction; otherwise
+      // the matrix keeps the tangent of an earlier step (a chord iteration). After a negligible
+      // Newton update this residual is the last: no tangent needed.
+      bool with_tangent = !small_update && !tangent_in_hand_;
+      norm = assemble_residual(t1, h, bdf, scale, with_tangent);
       if (!std::isfinite(norm)) {
         failure_ = "non-finite residual";
         return false;
@@ -532,20 +548,29 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
         stats_.newton_iterations += it;
         return true;
       }
-      assemble_matrix(h, bdf);
+      if (!with_tangent && norm > kSlowContraction * previous) {
+        norm = assemble_residual(t1, h, bdf, scale, true);
+        with_tangent = true;
+      }
+      tangent_in_hand_ = tangent_in_hand_ || with_tangent;
+      previous = norm;
+      assemble_matrix(bdf);
       solve();
     } catch (const NumericalError& e) {
       failure_ = e.what();
+      tangent_in_hand_ = false;
       return false;
     }
     u_ += du_;
     const double dn = du_.linfty_norm();
     if (!std::isfinite(dn)) {
       failure_ = "non-finite Newton update";
+      tangent_in_hand_ = false;
       return false;
     }
     small_update = dn <= 1e-13 * u_scale;
   }
+  tangent_in_hand_ = false;
   failure_ = "Newton did not converge in 25 iterations";
   return false;
 }

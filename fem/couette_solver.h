@@ -80,12 +80,14 @@ class CouetteSolver {
   /// Residual and trial stresses (with their tangent if asked) at u_ for the step (h, bdf,
   /// history term); returns its norm.
   double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale, bool want_tangent);
-  /// Newton matrix at the trial state of the last assemble_residual.
-  void assemble_matrix(double h, const BdfCoefficients& bdf);
+  /// Newton matrix with the tangent in dsdg_ (from this or an earlier assemble_residual).
+  void assemble_matrix(const BdfCoefficients& bdf);
   /// The integration step at point p to shear rate g over h; with dsdg, d sigma_xy / d gamma_dot
   /// from the consistent tangent. Throws NumericalError naming the point where it fails.
   void update_point(std::size_t p, double g, double h, constitutive::State& y, constitutive::Mat3& sigma,
                     double* dsdg = nullptr);
+  /// d sigma_xy / d gamma_dot at point p by a difference of the stress update (the baseline).
+  double difference_tangent(std::size_t p, double h);
   void solve();
   /// Solves the step from t of h, quartered on a Newton failure (not accepted); returns the
   /// step solved.
@@ -117,6 +119,7 @@ class CouetteSolver {
   QuadratureHistory qp_;
   std::unique_ptr<constitutive::Integrator> integrator_;
   std::vector<double> dsdg_;  // d sigma_xy / d gamma_dot at the trial state (the Newton matrix)
+  bool tangent_in_hand_ = false;  // dsdg_ is from this mesh and wall motion (step())
   double h_prev_ = 0;
   StepHistory estimate_history_;      // controlled steps: wall stresses and sigma_xy at past ends
   std::vector<double> controlled_, local_error_;
