@@ -46,6 +46,24 @@ std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<s
   return rows;
 }
 
+// summary.json against its reference: numbers (also inside objects and arrays) to 1e-10 of
+// their size (at least 1), as the CSV columns; run times skipped; anything else exactly.
+void expect_same_summary(const nlohmann::json& ref, const nlohmann::json& now, const std::string& where) {
+  if (ref.is_number() && now.is_number()) {
+    EXPECT_NEAR(now.get<double>(), ref.get<double>(), 1e-10 * std::max(1.0, std::abs(ref.get<double>()))) << where;
+  } else if (ref.is_object() && now.is_object()) {
+    for (const auto& [key, value] : ref.items()) {
+      ASSERT_TRUE(now.contains(key)) << where << "/" << key;
+      if (key.find("seconds") != std::string::npos) continue;  // run time, not a result
+      expect_same_summary(value, now[key], where + "/" + key);
+    }
+  } else if (ref.is_array() && now.is_array() && ref.size() == now.size()) {
+    for (std::size_t i = 0; i < ref.size(); ++i) expect_same_summary(ref[i], now[i], where + "/" + std::to_string(i));
+  } else {
+    EXPECT_EQ(now, ref) << where;
+  }
+}
+
 // docs/reference/<command>.prm is the command's --print-parameters, byte for byte: the
 // listing is deterministic, so any difference is a declaration that changed without the
 // reference (rerun scripts/make_references.sh).
@@ -92,15 +110,7 @@ TEST(ReferenceOutput, PointExamplesMatchTheirResults) {
     }
     const auto ja = nlohmann::json::parse(read(ref + "/summary.json"));
     const auto jb = nlohmann::json::parse(read(dir + "/summary.json"));
-    for (const auto& [key, value] : ja.items()) {
-      ASSERT_TRUE(jb.contains(key)) << key;
-      if (key.find("seconds") != std::string::npos) continue;  // run time, not a result
-      if (value.is_number())
-        EXPECT_NEAR(jb[key].get<double>(), value.get<double>(), 1e-10 * std::max(1.0, std::abs(value.get<double>())))
-            << key;
-      else
-        EXPECT_EQ(jb[key], value) << key;
-    }
+    expect_same_summary(ja, jb, "");
   }
 }
 
