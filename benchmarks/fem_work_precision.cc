@@ -160,6 +160,18 @@ void newton_matrix_line(const std::string& type, const Overrides& o, int repeats
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line into a log (the full run takes minutes)
+  for (int a = 1; a < argc; ++a)
+    if (std::strcmp(argv[a], "--help") == 0 || std::strcmp(argv[a], "-h") == 0) {
+      std::printf("usage: fem_work_precision [--quick | --newton] [--scenes 123456]\n"
+                  "  Work-precision of the Couette solvers (docs/flow.md, Work-precision): the moving wall's\n"
+                  "  stress error against a converged reference versus CPU seconds of the solver's thread.\n"
+                  "  --quick      one repeat, Tolerance 1e-2 ... 1e-4, three fixed-step levels, reference 1e-6\n"
+                  "  --newton     only the Newton-matrix line (analytic against difference tangent)\n"
+                  "  --scenes S   the scenes to run, by number: 1 planar Jeffreys reversal, 2 cylindrical\n"
+                  "               Jeffreys start-up + reversal, 3 / 4 planar / cylindrical dense-law cessation,\n"
+                  "               5 / 6 planar / cylindrical dense-law reversal (default 123456)\n");
+      return 0;
+    }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool newton_only = argc > 1 && std::strcmp(argv[1], "--newton") == 0;  // only the Newton-matrix line
   std::string only = "123456";

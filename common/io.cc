@@ -181,10 +181,15 @@ void Progress::update(double done) {
   last_ = now;
   last_fraction_ = fraction;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0.0;
   std::ostringstream line;
   line << label_ << ": " << std::fixed << std::setprecision(1) << 100 * fraction << " %, elapsed "
-       << std::setprecision(0) << elapsed << " s, ETA " << eta << " s";
+       << std::setprecision(0) << elapsed << " s, ETA ";
+  // Below 1 % done the rate is the start-up's (set-up, the first small steps): an ETA from it
+  // would be off by orders of magnitude, so none is given.
+  if (fraction >= 0.01)
+    line << elapsed * (1 - fraction) / fraction << " s";
+  else
+    line << "--";
   std::cerr << (tty_ ? "\r" : "") << line.str() << (tty_ ? "   " : "\n") << std::flush;
 }
 

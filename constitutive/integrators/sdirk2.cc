@@ -5,24 +5,37 @@
 namespace grainflow::constitutive::sdirk2 {
 
 void StageData::factor(double gh) {
-  // A 7-entry state whose last entry is decoupled (the ZR stress and phi: row and column 6 of J
-  // are zero off the diagonal) is the 6 x 6 stress block and a scalar. Partial pivoting on the
-  // whole matrix would never pick row 6 for columns 0-5 and eliminates nothing with it, so the
-  // split is the same factorization (equal to round-off: Eigen's 7 x 7 kernels order some sums
-  // differently) for less work.
+  // The ZR state (7 entries: the stress in Voigt order xx, yy, zz, xy, xz, yz, then phi) falls
+  // apart into blocks that J does not couple (zero entries off the blocks): phi is decoupled
+  // from the stress, and in a shear in the x-y plane (the Couette flows) the in-plane stress
+  // (xx, yy, zz, xy) from the out-of-plane pair (xz, yz). Partial pivoting on the whole matrix
+  // would never pick a row of another block (it is zero in the column) and eliminates nothing
+  // with it, so the blocks give the same factorization (equal to round-off: Eigen's kernels
+  // of another size order some sums differently) for a third of the work.
   fixed7_ = J.rows() == 7;
   if (fixed7_) {
-    split6_ = (J.row(6).head<6>().array() == 0).all() && (J.col(6).head<6>().array() == 0).all();
-    if (split6_) {
+    auto zero = [&](int r0, int nr, int c0, int nc) { return (J.block(r0, c0, nr, nc).array() == 0).all(); };
+    const bool phi_apart = zero(6, 1, 0, 6) && zero(0, 6, 6, 1);
+    blocks_ = !phi_apart                              ? Blocks::whole
+              : zero(0, 4, 4, 2) && zero(4, 2, 0, 4) ? Blocks::in_plane_out_of_plane_phi
+                                                      : Blocks::stress_phi;
+    last_ = 1.0 - gh * J(6, 6);
+    if (blocks_ == Blocks::in_plane_out_of_plane_phi) {
+      Mat4 A = -gh * J.topLeftCorner<4, 4>();
+      A.diagonal().array() += 1.0;
+      lu4_.compute(A);
+      Mat2 B = -gh * J.block<2, 2>(4, 4);
+      B.diagonal().array() += 1.0;
+      lu2_.compute(B);
+    } else if (blocks_ == Blocks::stress_phi) {
       Mat6 M = -gh * J.topLeftCorner<6, 6>();
       M.diagonal().array() += 1.0;
       lu6_.compute(M);
-      last_ = 1.0 - gh * J(6, 6);
-      return;
+    } else {
+      Mat7 M = -gh * J;
+      M.diagonal().array() += 1.0;
+      lu7_.compute(M);
     }
-    Mat7 M = -gh * J;
-    M.diagonal().array() += 1.0;
-    lu7_.compute(M);
     return;
   }
   M_ = -gh * J;
@@ -31,14 +44,24 @@ void StageData::factor(double gh) {
 }
 
 void StageData::solve(const State& rhs, State& out) const {
-  if (fixed7_ && split6_) {
-    out.resize(7);
-    out.head<6>() = lu6_.solve(rhs.head<6>());
-    out[6] = rhs[6] / last_;
-  } else if (fixed7_) {
-    out = lu7_.solve(rhs);
-  } else {
+  if (!fixed7_) {
     out = lu_.solve(rhs);
+    return;
+  }
+  out.resize(7);
+  switch (blocks_) {
+    case Blocks::in_plane_out_of_plane_phi:
+      out.head<4>() = lu4_.solve(rhs.head<4>());
+      out.segment<2>(4) = lu2_.solve(rhs.segment<2>(4));
+      out[6] = rhs[6] / last_;
+      break;
+    case Blocks::stress_phi:
+      out.head<6>() = lu6_.solve(rhs.head<6>());
+      out[6] = rhs[6] / last_;
+      break;
+    case Blocks::whole:
+      out = lu7_.solve(rhs);
+      break;
   }
 }
 

@@ -32,10 +32,16 @@ struct StageData {
   // dynamic-size LU of a 7 x 7 matrix was a tenth of a Couette run); other sizes dynamically.
   using Mat7 = Eigen::Matrix<double, 7, 7>;
   using Mat6 = Eigen::Matrix<double, 6, 6>;
-  bool fixed7_ = false, split6_ = false;  // split6_: the last entry decoupled (factor())
+  using Mat4 = Eigen::Matrix<double, 4, 4>;
+  using Mat2 = Eigen::Matrix<double, 2, 2>;
+  bool fixed7_ = false;
+  // The blocks of a 7-entry J that factor() found uncoupled: stress 0-3 | 4-5 | phi, stress | phi, none.
+  enum class Blocks { in_plane_out_of_plane_phi, stress_phi, whole } blocks_ = Blocks::whole;
   Eigen::PartialPivLU<Mat7> lu7_;
   Eigen::PartialPivLU<Mat6> lu6_;
-  double last_ = 1;  // 1 - gh J(6, 6) when split
+  Eigen::PartialPivLU<Mat4> lu4_;
+  Eigen::PartialPivLU<Mat2> lu2_;
+  double last_ = 1;  // 1 - gh J(6, 6) (phi apart)
   Eigen::MatrixXd M_;  // I - gh J
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
