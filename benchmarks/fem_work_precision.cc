@@ -243,9 +243,8 @@ int main(int argc, char** argv) {
     // s_ref = s + (s - s_4) / 3. Checks: how far the extrapolation moves it, and the run at
     // 4 ref_tol on the reference's mesh against the one on the mesh of 4 ref_tol (the same time
     // error: their difference is the space error of the coarser mesh, an upper bound of the
-    // reference's). The dense-law scenes' reference is at 1e-6 (good to ~1e-6): at 1e-7 scene 3's
-    // did not end within 10 CPU minutes (docs/flow.md), so their sweep stops at 1e-5.
-    const double ref_tol = quick || !jeffreys_scene ? 1e-6 : 1e-7;
+    // reference's).
+    const double ref_tol = quick ? 1e-6 : 1e-7;
     const Run fine = run(controlled(0, ref_tol)), loose = run(controlled(0, 4 * ref_tol)),
               finer_mesh = run(controlled(0, 4 * ref_tol), 1, false, ref_tol);
     Run ref = fine;

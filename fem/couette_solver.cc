@@ -503,6 +503,11 @@ void CouetteSolver::solve() {
   direct_.solve(du_.begin());
 }
 
+double CouetteSolver::newton_tolerance() const {
+  return 1e-3 * settings_.discretization.tolerance * stress_scale_ *
+         std::max(weight(settings_.geometry.lower()), weight(settings_.geometry.upper()));
+}
+
 bool CouetteSolver::step(double t, double h, bool bdf2) {
   const double t1 = t + h;
   const BdfCoefficients bdf = bdf2 ? BdfCoefficients::bdf2(h, h_prev_) : BdfCoefficients::euler(h);
@@ -523,10 +528,7 @@ bool CouetteSolver::step(double t, double h, bool bdf2) {
   // times the weight) at 1e-3 of the tolerance: the test relative to the row scale, which
   // rho u / h dominates for small h, left an error floor far above small tolerances.
   const double tol = settings_.discretization.tolerance;
-  const double absolute =
-      tol > 0 ? 1e-3 * tol * stress_scale_ *
-                    std::max(weight(settings_.geometry.lower()), weight(settings_.geometry.upper()))
-              : 0.0;
+  const double absolute = tol > 0 ? newton_tolerance() : 0.0;
   double previous = INFINITY;  // the residual norm of the last iteration
   for (int it = 0; it < 25; ++it) {
     double scale = 0, norm = 0;
@@ -717,6 +719,17 @@ double CouetteSolver::controlled_step(double t, double h, StepController& contro
   // next step (after the dense-law cessation at Tolerance 1e-6 the steps shrank from there to
   // 1e-16, where the wall reactions, rho (u - u_n) / h in the residual, are round-off).
   const double h_min = h_jump_;
+  // A local error below the accuracy the step is solved to is the solve's, not the step's:
+  // Newton stops at a residual of newton_tolerance() (a wall stress times the wall's weight),
+  // which leaves the wall stresses uncertain by about as much, and Milne's difference
+  // amplifies that by ~1.5. Below kSolveNoise times it the step is not refined: with the
+  // per-unit-step criterion alone, a wall the layer has not reached yet (its stress constant
+  // but for the solve's noise) held the steps after a jump at the first step's length for
+  // ever (planar dense reversal at Tolerance 1e-7: 3e-11 for minutes). It bites only where
+  // h / (t - t_jump) < kSolveNoise * 1e-3 / kToleranceUnit, far below the steps' growth.
+  constexpr double kSolveNoise = 10;
+  const double solve_noise[2] = {kSolveNoise * newton_tolerance() / weight(settings_.geometry.lower()),
+                                 kSolveNoise * newton_tolerance() / weight(settings_.geometry.upper())};
   for (;;) {
     h = solve_step(t, h);
     const auto [s0, s1] = wall_stresses();
@@ -726,7 +739,8 @@ double CouetteSolver::controlled_step(double t, double h, StepController& contro
       estimate_history_.local_error(t + h, controlled_, local_error_);
       const double allowed = d.tolerance * kToleranceUnit * h / (t + h - t_jump_);
       for (std::size_t i = 0; i < local_error_.size(); ++i)
-        err = std::max(err, std::abs(local_error_[i]) / (allowed * std::max(stress_scale_, std::abs(controlled_[i]))));
+        err = std::max(err, std::abs(local_error_[i]) /
+                                std::max(allowed * std::max(stress_scale_, std::abs(controlled_[i])), solve_noise[i]));
     }
     if (err > 1 && h > h_min) {
       ++stats_.rejected_steps;

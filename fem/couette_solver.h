@@ -77,6 +77,8 @@ class CouetteSolver {
   void apply_jump(double t);
   /// Newton on one coupled step from t over h; false if it did not converge.
   bool step(double t, double h, bool bdf2);
+  // Newton's stopping residual under error control (a stress times the weight, CouetteSolver::step).
+  double newton_tolerance() const;
   /// Residual and trial stresses (with their tangent if asked) at u_ for the step (h, bdf,
   /// history term); returns its norm.
   double assemble_residual(double t1, double h, const BdfCoefficients& bdf, double& scale, bool want_tangent);

@@ -313,5 +313,30 @@ TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) 
   EXPECT_LE(e_with / peak, 3 * tol);
 }
 
+// The steps after a jump at a small tolerance: on the dense-law planar reversal from the steady
+// state the fixed wall does not feel the reversal for a while, its stress constant but for the
+// solve's noise (Newton stops at 1e-3 Tolerance), which the per-unit-step criterion, allowed
+// error ~ Tolerance h / (t - t_jump), took for a step error: at Tolerance 1e-7 the steps stayed
+// at the first step's 3e-11 (minutes for 1e-6 of time). The error test now ignores errors
+// below 10 x the solve's accuracy. Measured: 8567 steps (1532 rejected) to t - t_jump = 1e-6,
+// ~3500 per decade, which is the moving wall's own error control (the layer's stress ~
+// (t - t_jump)^(-1/2) allows h / (t - t_jump) ~ sqrt(3 Tolerance)); without the floor 33170.
+TEST(CouetteErrorControl, StepsAfterAJumpGrowPastTheSolvesNoise) {
+  auto scene = make_scene({{"Material/Coefficient law", "dense"}, {"Material/c1", "0"}, {"Material/c2", "2"},
+                           {"Material/c3", "0"}, {"Material/c4", "2"}, {"Material/kappa", "1"},
+                           {"Material/tau_f", "inf"}, {"Material/gamma_min", "1e-6"},
+                           {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
+                           {"Boundary/Switch time", "1"}, {"Boundary/End time", "1.000001"},
+                           {"Output/Interval", "0.125"}, {"Discretization/Degree", "3"},
+                           {"Discretization/Cells", "0"}, {"Discretization/Time step", "0.125"},
+                           {"Discretization/Tolerance", "1e-7"}});
+  const auto r = run_couette(scene.settings, *scene.model);
+  std::printf("dense reversal, Tolerance 1e-7, to 1e-6 after the jump: %ld steps, %ld rejected, %.2f s\n",
+              long(r.stats.steps), long(r.stats.rejected_steps), r.stats.run_seconds);
+  EXPECT_LT(r.stats.steps, 10000);
+  ASSERT_FALSE(r.wall.empty());
+  EXPECT_NEAR(r.wall.back().t, 1.000001, 1e-12);
+}
+
 }  // namespace
 }  // namespace grainflow::fem::testing
