@@ -18,6 +18,18 @@ if(GF_DEM_SOURCES)
   # sqrt without errno, so that the pair loop's packets of contacts use packed square roots
   # (dem/contact/force_loop.h); nothing in the engine reads errno.
   target_compile_options(grainflow_dem PRIVATE -fno-math-errno)
+  # The pair loop's packets (square roots and divisions) as wide as the machine that builds
+  # grainflow has them (AVX2: 4 doubles, AVX-512: 8, against SSE2's 2). -ffp-contract=off keeps
+  # every operation what it is on SSE2 (no fused multiply-adds): the same bytes, only faster
+  # (docs/dem.md, Performance). Off for a binary that must run on other machines.
+  option(GRAINFLOW_NATIVE_DEM "Build the DEM engine for the instruction set of this machine" ON)
+  if(GRAINFLOW_NATIVE_DEM)
+    include(CheckCXXCompilerFlag)
+    check_cxx_compiler_flag("-march=native" GF_HAVE_MARCH_NATIVE)
+    if(GF_HAVE_MARCH_NATIVE)
+      target_compile_options(grainflow_dem PRIVATE -march=native -ffp-contract=off)
+    endif()
+  endif()
   if(OpenMP_CXX_FOUND)
     target_link_libraries(grainflow_dem PUBLIC OpenMP::OpenMP_CXX)
   else()
