@@ -25,15 +25,16 @@ LMP=$(command -v lmp || command -v lmp_serial || true)
 [ -x "$GF" ] || { echo "no grainflow executable at $GF" >&2; exit 2; }
 [ -n "$LMP" ] || { echo "LAMMPS (lmp) not found: apt-get install lammps" >&2; exit 2; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# Threads that wait for each other sleep instead of spinning (libgomp spins by default, which
-# on a machine shared with other jobs costs more than the threads gain: docs/dem.md).
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+# Waiting threads: libgomp's default (spin a while, then sleep), which is what a user's run
+# gets. On a machine shared with other jobs set OMP_WAIT_POLICY=passive from outside; on this
+# idle virtual machine passive waiting made two threads 5 x slower than one, and a shorter
+# spin (GOMP_SPINCOUNT=10000) cost 3 % (docs/dem.md).
 N=$((4 * CELLS * CELLS * CELLS))
 WORK=$(mktemp -d /tmp/dem_vs_lammps.XXXXXX)
 AVG=$(awk -v e="$END" 'BEGIN{print e/2}')
 echo "case: seed-003 dry, N = $N, phi = 0.6, mu = 0.3, e = 0.8, Kn = 40000, gamma_dot = 0.1, t = 0..$END, $REPS repetitions"
 echo "work directory: $WORK"
-echo "load before: $(uptime); OMP_WAIT_POLICY=$OMP_WAIT_POLICY"
+echo "load before: $(uptime); OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset} GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-unset}"
 
 # One grainflow run: prints "wall_us cpu_us" per particle-step.
 gf_run() {  # threads tag
