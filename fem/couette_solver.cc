@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "common/io.h"
+#include "common/parameters.h"
 #include "constitutive/stress_update.h"
 #include "fem/common/gauss_transfer.h"
 #include "fem/couette_output.h"
@@ -823,6 +824,36 @@ double CouetteSolver::first_step_after_jump() const {
   return std::min(h, std::max(kFirstStep * diffusion, h / std::pow(2.0, 20)));
 }
 
+// The momentum equation rho du/dt = d sigma_xy / dx is parabolic only while the stress rises
+// with the shear rate at a fixed structure: with d sigma_xy / d gamma_dot < 0 (for the ZR
+// family c4 / 2 < 0) the shortest waves grow fastest and without bound, and the flow runs to
+// 1e150 within a few time units (a table calibrated with c4 = -306 did exactly that, from
+// round-off, at t = 16 of a steady planar flow). Probed at the steady state of the nominal
+// rate (the scene's own state; the point driver has no momentum equation and is not
+// checked); a failed steady state is left to the run.
+void CouetteSolver::check_well_posed() const {
+  const double phi = settings_.material.volume_fraction, g = gamma_scale_, dg = 1e-4 * g;
+  constitutive::State y;
+  try {
+    y = model_.steady_state(simple_shear(g), phi);
+  } catch (const std::exception&) {
+    return;
+  }
+  if (!y.allFinite()) return;
+  const double s_plus = model_.stress(y, simple_shear(g + dg))(0, 1), s_minus = model_.stress(y, simple_shear(g - dg))(0, 1);
+  const double eta = (s_plus - s_minus) / (2 * dg);
+  const double s = std::abs(model_.stress(y, simple_shear(g))(0, 1));
+  if (std::isfinite(eta) && eta < -1e-9 * s / g) {
+    std::ostringstream m;
+    m << "Material: the instantaneous viscosity d sigma_xy / d gamma_dot at a fixed structure is " << eta
+      << " < 0 at the steady state of phi = " << phi << ", gamma_dot = " << g
+      << " (for the Zhang-Rauenzahn family c4 / 2: Material/<Coefficient law>/c4, or the c4 of the table's "
+         "calibration file): the Couette flow's momentum equation is then ill-posed (a negative viscosity "
+         "amplifies the shortest waves without bound); the point driver (grainflow point) can still integrate it";
+    throw InputError(m.str());
+  }
+}
+
 CouetteResult CouetteSolver::run() {
   const double start = wall_seconds();
   setup_mesh();
@@ -830,6 +861,7 @@ CouetteResult CouetteSolver::run() {
   set_initial_state();
   gamma_scale_ = std::max(std::abs(settings_.boundary.wall_speed) / (settings_.geometry.upper() - settings_.geometry.lower()),
                           1e-10);
+  check_well_posed();
   {
     // Absolute tolerances of cvode scale with the steady stress at the nominal shear rate.
     constitutive::IntegrationSettings integration = settings_.integration;

@@ -129,6 +129,8 @@ class CouetteSolver {
   // The first step after a jump of the wall speed (Time step / 2^Switch substeps; with Cells = 0
   // also within the diffusion time of the moving-wall cell).
   double first_step_after_jump() const;
+  // Refuses a law whose instantaneous viscosity is negative (InputError naming the key).
+  void check_well_posed() const;
   double h_jump_ = 0;  // first_step_after_jump() of this run
   std::vector<WallSample> companion_;  // the run at companion_ratio_ times the tolerance
   double companion_ratio_ = 1;

@@ -94,5 +94,28 @@ TEST(CouetteIntegration, ExactOnANonAffineLawIsAnInputError) {
   }
 }
 
+// A law whose stress falls with the shear rate at a fixed structure (c4 < 0: a negative
+// instantaneous viscosity) makes the momentum equation ill-posed: refused before the first
+// step with an error naming c4, where the run would otherwise grow round-off to 1e150 (a
+// table calibrated with c4 = -306 did, at t = 16 of a steady planar flow). c4 = 0 is
+// admissible (the Maxwell limit) and runs.
+TEST(CouetteIntegration, NegativeInstantaneousViscosityIsAnInputError) {
+  Overrides o = planar_reversal("implicit", 0.01);
+  o["Material/c4"] = "-0.2";
+  auto scene = make_scene(o);
+  try {
+    run_couette(scene.settings, *scene.model);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("instantaneous viscosity"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("c4"), std::string::npos) << e.what();
+  }
+  o["Material/c4"] = "0";
+  o["Boundary/End time"] = "1.25";
+  auto maxwell = make_scene(o);
+  const auto r = run_couette(maxwell.settings, *maxwell.model);
+  EXPECT_NEAR(r.wall.back().t, 1.25, 1e-12);
+}
+
 }  // namespace
 }  // namespace grainflow::fem::testing
