@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "fem_test_support.h"
 
@@ -82,16 +84,21 @@ TEST(CouetteIntegration, AnalyticTangentGivesTheDifferenceTangentSolution) {
   EXPECT_LT(a.stats.stress_updates, b.stats.stress_updates);
 }
 
-TEST(CouetteIntegration, ExactOnANonAffineLawIsAnInputError) {
-  Overrides o = planar_reversal("exact", 0.01);
-  o["Material/Model"] = "structured_zr";
+// The run of scene o stops with an InputError whose message names every one of `words`.
+void expect_input_error(const Overrides& o, const std::vector<std::string>& words) {
   auto scene = make_scene(o);
   try {
     run_couette(scene.settings, *scene.model);
-    FAIL() << "no error";
+    ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("exact"), std::string::npos) << e.what();
+    for (const auto& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
   }
+}
+
+TEST(CouetteIntegration, ExactOnANonAffineLawIsAnInputError) {
+  Overrides o = planar_reversal("exact", 0.01);
+  o["Material/Model"] = "structured_zr";
+  expect_input_error(o, {"exact"});
 }
 
 // A law whose stress falls with the shear rate at a fixed structure (c4 < 0: a negative
@@ -102,14 +109,7 @@ TEST(CouetteIntegration, ExactOnANonAffineLawIsAnInputError) {
 TEST(CouetteIntegration, NegativeInstantaneousViscosityIsAnInputError) {
   Overrides o = planar_reversal("implicit", 0.01);
   o["Material/c4"] = "-0.2";
-  auto scene = make_scene(o);
-  try {
-    run_couette(scene.settings, *scene.model);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("instantaneous viscosity"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("c4"), std::string::npos) << e.what();
-  }
+  expect_input_error(o, {"instantaneous viscosity", "c4"});
   o["Material/c4"] = "0";
   o["Boundary/End time"] = "1.25";
   auto maxwell = make_scene(o);
