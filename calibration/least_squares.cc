@@ -26,6 +26,10 @@ Eigen::MatrixXd jacobian(const LeastSquaresProblem& q, const Eigen::VectorXd& p,
   return J;
 }
 
+// The largest damping (relative to the diagonal of J^T J) of a step that may end the
+// iteration on a small change.
+constexpr double kConvergedDamping = 1.0;
+
 }  // namespace
 
 LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen::VectorXd& p0,
@@ -58,9 +62,14 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen
         p = p_new;
         r = r_new;
         rss = rss_new;
+        // A small change or step means convergence only for a step near Gauss-Newton's: after
+        // rejections the damping is large and the accepted step tiny whatever the distance to
+        // the minimum (a clean exponential stopped at T = 3.5 for 6 with the damping at 8e7).
+        // A minimum the damped steps cannot leave ends in the branch below.
+        const bool gauss_newton_like = lambda <= kConvergedDamping;
         lambda = std::max(lambda / 5, 1e-12);
         improved = true;
-        if (change < o.relative_tolerance || step_size < o.step_tolerance) res.converged = true;
+        if (gauss_newton_like && (change < o.relative_tolerance || step_size < o.step_tolerance)) res.converged = true;
         break;
       }
       lambda *= 10;

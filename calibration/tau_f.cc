@@ -20,6 +20,11 @@ double serial_tau_f(const RunSummary& s, const std::string& where) {
   throw InputError(where + ": serial contact law without R and K in summary.json (contact_law parameters)");
 }
 
+namespace {
+// The share of the stress after the fast drop that must decay for T to be read as tau_f.
+constexpr double kMinDecayShare = 0.5;
+}  // namespace
+
 DecayFit fit_cessation_decay(const DemRun& run, StressPart part, double skip) {
   const auto& s = run.stress;
   const std::size_t k0 = run.protocol.switch_index;
@@ -86,9 +91,13 @@ DecayFit fit_cessation_decay(const DemRun& run, StressPart part, double skip) {
   if (k > 3 * sk) {
     const double T0 = std::max(0.05 * d.window, std::min(d.window, 1.0 / k));
     const auto r = solve_least_squares(q, Eigen::Vector3d(d.s_end, d.s_after - d.s_end, T0));
-    // Resolved: decay time inside the window, relative error below 1/2, and a real drop.
+    // Resolved: decay time inside the window, relative error below 1/2, a real drop, and a
+    // relaxation of the stress rather than a settling onto a residual that stays: in the
+    // model a finite tau_f takes the whole stress after the drop to zero, so at least half of
+    // it must decay in the fit. (A dry packing's last 1 % settling in T = 0.37 onto a
+    // residual of 3.82, once read as tau_f, gave the demo a c4 of -306: docs/calibration.md.)
     if (r.converged && !r.at_bound[2] && r.p[2] < d.window && r.sigma[2] < 0.5 * r.p[2] &&
-        std::abs(r.p[1]) > 3 * std::sqrt(r.residual_variance)) {
+        std::abs(r.p[1]) > 3 * std::sqrt(r.residual_variance) && std::abs(r.p[1]) >= kMinDecayShare * std::abs(d.s_after)) {
       d.decays = true;
       d.T = r.p[2];
       d.sigma_T = r.sigma[2];
