@@ -335,7 +335,7 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
 
   // Validation: every reversal (held out of every fit) and every cessation (held out of the
   // steady fit only), with the parameters of each mode.
-  for (const auto& st : res.states) {
+  for (auto& st : res.states) {
     auto run_all = [&](const ParametersFile& f, const std::string& mode) {
       const auto model = table_model(f, true);
       for (const DemRun* r : st.reversal_runs) res.validations.push_back(validate(*r, *model, settings.part, mode, true));
@@ -348,8 +348,25 @@ CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSetti
     if (st.reversal_runs.empty())
       res.notes.push_back("state phi = " + num(st.phi) + ", gamma_dot = " + num(st.gamma_dot) +
                           ": no reversal run, no held-out validation there");
+    for (const auto& n : flow_admissibility_notes(st.steady_point, "steady")) st.notes.push_back(n);
+    if (st.transient)
+      for (const auto& n : flow_admissibility_notes(st.transient->point, "transient")) st.notes.push_back(n);
   }
   return res;
+}
+
+std::vector<std::string> flow_admissibility_notes(const CalibrationPoint& p, const std::string& mode) {
+  std::vector<std::string> notes;
+  const Estimate& c4 = p.c[3];
+  if (std::isfinite(c4.value) && c4.value < 0) {
+    std::ostringstream m;
+    m << mode << " fit: c4 = " << c4.value;
+    if (std::isfinite(c4.sigma)) m << " +- " << c4.sigma;
+    m << " < 0, a negative instantaneous viscosity: the point driver integrates this law, Couette flows refuse it "
+         "(their momentum equation would be ill-posed; docs/flow.md, Known limits)";
+    notes.push_back(m.str());
+  }
+  return notes;
 }
 
 }  // namespace grainflow::calibration

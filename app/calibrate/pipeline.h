@@ -73,6 +73,11 @@ std::vector<DemRun> read_runs(const std::vector<std::string>& dirs, const FitSet
 
 CalibrationResult calibrate_runs(const std::vector<DemRun>& runs, const FitSettings& settings);
 
+/// What the Couette flows will refuse in a calibrated point (a negative c4, the
+/// instantaneous viscosity: fem::CouetteSolver::check_well_posed), as notes for the report;
+/// `mode` names the fit (steady, transient). Empty when nothing is.
+std::vector<std::string> flow_admissibility_notes(const CalibrationPoint& p, const std::string& mode);
+
 /// Writes DIR/parameters.json (and parameters_transient.json in mode both),
 /// DIR/validation.csv, DIR/report.md and the PNG plots.
 void write_calibration(const CalibrationResult& result, const std::string& dir,
