@@ -6,6 +6,9 @@
 
 #include <cmath>
 
+#include "fem/common/couette_settings.h"
+#include "fem/common/mesh_steps.h"
+
 namespace grainflow::fem {
 
 std::unique_ptr<CouetteSolver> make_couette_solver(const CouetteSettings& settings, const constitutive::Model& model,
@@ -27,14 +30,33 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
                           const ManufacturedTerms& mms) {
   auto solver = make_couette_solver(settings, model, mms);
   if (!(settings.discretization.tolerance > 0)) return solver->run();
+  // Cells from the tolerance: the companion is the run its own tolerance gives, so its space
+  // error too is ratio times this run's (both ~ Tolerance) and the estimate covers both. Where
+  // the law needs the wall layer and neither this run's mesh nor that of 4 x Tolerance has one
+  // (loose tolerances: the bulk's wall cell is small enough by the rule), the error the missing
+  // layer leaves is the same in both and a looser companion would not see it (the dense-law
+  // reversals at 1e-2: estimate 0.10 x the error). There the companion is the finer run at
+  // Tolerance / 4, whose mesh has the layer.
+  const double tol = settings.discretization.tolerance;
+  double ratio = kCompanionRatio;
+  if (settings.discretization.cells_from_tolerance) {
+    const auto& d = settings.discretization;
+    const double rate = std::abs(settings.boundary.wall_speed) / (settings.geometry.upper() - settings.geometry.lower());
+    const bool layer = d.wall_layer == WallLayer::always ||
+                       (d.wall_layer == WallLayer::automatic &&
+                        needs_wall_layer(model, settings.material.volume_fraction, std::max(rate, 1e-10)));
+    const auto type = settings.geometry.type;
+    if (layer && mesh_for_tolerance(tol, type).wall_cells == 0 &&
+        mesh_for_tolerance(kCompanionRatio * tol, type).wall_cells == 0 &&
+        mesh_for_tolerance(tol / kCompanionRatio, type).wall_cells > 0)
+      ratio = 1 / kCompanionRatio;
+  }
   CouetteSettings loose = settings;
-  loose.discretization.tolerance *= kCompanionRatio;
+  loose.discretization.tolerance *= ratio;
   // Its steps follow its own tolerance alone: the largest step scales like the rest (steps ~
   // Tolerance^-1/2) and output times are not breakpoints, so where the steps of this run are
   // capped the companion's differ too; it is interpolated at this run's step ends.
-  loose.discretization.time_step *= std::sqrt(kCompanionRatio);
-  // Cells from the tolerance: the companion is the run its own tolerance gives, so its space
-  // error too is ratio times this run's (both ~ Tolerance) and the estimate covers both.
+  loose.discretization.time_step *= std::sqrt(ratio);
   if (settings.discretization.cells_from_tolerance)
     use_mesh_for_tolerance(loose.discretization, loose.discretization.tolerance, settings.geometry.type);
   loose.output.directory.clear();
@@ -42,7 +64,7 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   loose.output.profiles_at.clear();
   loose.output.progress = false;
   const CouetteResult companion = make_couette_solver(loose, model, mms)->run();
-  solver->set_companion(companion.wall, kCompanionRatio);
+  solver->set_companion(companion.wall, ratio);
   CouetteResult r = solver->run();
   r.stats.estimate_seconds = companion.stats.run_seconds;
   r.stats.run_seconds += companion.stats.run_seconds;

@@ -794,8 +794,9 @@ double CouetteSolver::estimated_error(const WallSample& w) const {
       s.second += l * companion_[j].s_upper;
     }
   }
-  // The error is proportional to the tolerance: e = (s_companion - s) / (ratio - 1).
-  return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / (companion_ratio_ - 1);
+  // The error is proportional to the tolerance: e = (s_companion - s) / (ratio - 1) (a finer
+  // companion, ratio < 1, divides by a negative number: the magnitude is the estimate).
+  return std::max(std::abs(s.first - w.s_lower), std::abs(s.second - w.s_upper)) / std::abs(companion_ratio_ - 1);
 }
 
 // With Cells = 0 and a law that needs it (fem::needs_wall_layer) the moving-wall cell is small

@@ -313,6 +313,46 @@ TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) 
   EXPECT_LE(e_with / peak, 3 * tol);
 }
 
+// The dense-law planar reversal from the steady state (the benchmark's scene 5 material: yield
+// stress 0.5 in units of the steady stress), reversed at t = 1, Cells = 0.
+Overrides dense_planar_reversal(double tol, double end) {
+  return {{"Material/Coefficient law", "dense"}, {"Material/c1", "0"}, {"Material/c2", "2"},
+          {"Material/c3", "0"}, {"Material/c4", "2"}, {"Material/kappa", "1"},
+          {"Material/tau_f", "inf"}, {"Material/gamma_min", "1e-6"},
+          {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
+          {"Boundary/Switch time", "1"}, {"Boundary/End time", num(end)},
+          {"Output/Interval", "0.125"}, {"Discretization/Degree", "3"},
+          {"Discretization/Cells", "0"}, {"Discretization/Time step", "0.125"},
+          {"Discretization/Tolerance", num(tol)}};
+}
+
+// At a loose tolerance the mesh from the tolerance has no wall layer (the bulk's wall cell is
+// within the rule), nor has that of 4 x Tolerance, so a looser companion shares the error the
+// missing layer leaves and does not see it: on the dense-law planar reversal at 1e-2 the
+// estimate was 0.10 x the error. The companion is then the finer run at Tolerance / 4 (with the
+// layer): the estimate must be within 3 x of the error against a run at 1e-5.
+TEST(CouetteErrorControl, EstimateSeesTheMissingWallLayerAtLooseTolerances) {
+  auto rows = [&](double tol) {
+    auto scene = make_scene(dense_planar_reversal(tol, 2.0));
+    return run_couette(scene.settings, *scene.model).wall;
+  };
+  const auto ref = rows(1e-5), loose = rows(1e-2);
+  double err = 0, est = 0, peak = 0;
+  std::size_t k = 0;
+  for (const auto& w : loose) {
+    if (!w.row || w.t <= 0) continue;
+    while (k < ref.size() && !(ref[k].row && std::abs(ref[k].t - w.t) < 1e-9)) ++k;
+    ASSERT_LT(k, ref.size()) << w.t;
+    err = std::max(err, std::abs(w.s_upper - ref[k].s_upper));
+    est = std::max(est, w.error_estimate);
+  }
+  for (const auto& w : ref)
+    if (w.row) peak = std::max(peak, std::abs(w.s_upper));
+  std::printf("dense reversal, Tolerance 1e-2: error %.2e of the peak, estimate / error %.2f\n", err / peak, est / err);
+  EXPECT_LE(est, 3 * err);
+  EXPECT_GE(est, err / 3);
+}
+
 // The steps after a jump at a small tolerance: on the dense-law planar reversal from the steady
 // state the fixed wall does not feel the reversal for a while, its stress constant but for the
 // solve's noise (Newton stops at 1e-3 Tolerance), which the per-unit-step criterion, allowed
@@ -322,14 +362,7 @@ TEST(CouetteErrorControl, JeffreysReversalWithoutTheWallLayerMeetsTheTolerance) 
 // ~3500 per decade, which is the moving wall's own error control (the layer's stress ~
 // (t - t_jump)^(-1/2) allows h / (t - t_jump) ~ sqrt(3 Tolerance)); without the floor 33170.
 TEST(CouetteErrorControl, StepsAfterAJumpGrowPastTheSolvesNoise) {
-  auto scene = make_scene({{"Material/Coefficient law", "dense"}, {"Material/c1", "0"}, {"Material/c2", "2"},
-                           {"Material/c3", "0"}, {"Material/c4", "2"}, {"Material/kappa", "1"},
-                           {"Material/tau_f", "inf"}, {"Material/gamma_min", "1e-6"},
-                           {"Boundary/Protocol", "reversal"}, {"Boundary/Initial state", "steady"},
-                           {"Boundary/Switch time", "1"}, {"Boundary/End time", "1.000001"},
-                           {"Output/Interval", "0.125"}, {"Discretization/Degree", "3"},
-                           {"Discretization/Cells", "0"}, {"Discretization/Time step", "0.125"},
-                           {"Discretization/Tolerance", "1e-7"}});
+  auto scene = make_scene(dense_planar_reversal(1e-7, 1.000001));
   const auto r = run_couette(scene.settings, *scene.model);
   std::printf("dense reversal, Tolerance 1e-7, to 1e-6 after the jump: %ld steps, %ld rejected, %.2f s\n",
               long(r.stats.steps), long(r.stats.rejected_steps), r.stats.run_seconds);
