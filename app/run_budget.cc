@@ -9,6 +9,8 @@
 #include "dem/api.h"
 #include "dem/scene.h"
 #include "dem/threads.h"
+#include "fem/common/couette_settings.h"
+#include "fem/common/time_stepping.h"
 #include "fem/couette.h"
 
 namespace grainflow::app {
@@ -24,7 +26,11 @@ constexpr double kDemSecondsPerParticleStep = 4e-7; // docs/dem.md: 0.28 us wall
 // 108 particles at 2 threads on the loaded machine took 13.3 s for 13471 steps against 0.42 s
 // on one thread (9.6e-4 s per step). Small multi-threaded runs are dominated by it.
 constexpr double kDemSecondsPerStepPerExtraThread = 1e-3;
-constexpr double kFlowSecondsPerCellStep = 2e-5;    // one time step per cell (Newton, SDIRK2 stress)
+// One time step per cell and degree (Newton, SDIRK2 stress, output), measured: the demo's
+// fixed-step planar reversal (40 Q2 cells, 1356 steps, VTU frames) 4e-6, the dense planar
+// reversal at Tolerance 1e-4 / 1e-6 (16 / 40 Q3 cells, companion included) 1.7e-6; rounded up.
+constexpr double kFlowSecondsPerCellStep = 5e-6;
+constexpr double kControlledStepsPerJump = 10;       // x Tolerance^(-1/2): error-controlled steps after a jump
 
 // Bytes held per stored row and per object (measured sizes of the structures, rounded up).
 constexpr double kPointBytesPerSample = 200;        // t, L, sigma, state header
@@ -78,10 +84,19 @@ RunEstimate estimate_flow(const fem::CouetteSettings& s) {
   RunEstimate e;
   const auto& d = s.discretization;
   double cells = d.cells;
+  if (d.cells_from_tolerance) cells = fem::mesh_for_tolerance(d.tolerance, s.geometry.type).cells;
   if (d.refinement == fem::Refinement::adaptive) cells *= std::pow(1.6, d.adaptive_cycles);
   const double dofs = cells * d.degree + 1;
-  // Steps: the fixed step, plus the halved steps after each jump of the wall speed.
-  const double steps = s.boundary.end_time / d.time_step + 2.0 * (d.switch_substeps + 1);
+  // Steps: the fixed step, plus the halved steps after each jump of the wall speed. Under error
+  // control, per jump (the start from rest is one) about kControlledStepsPerJump / sqrt(Tolerance)
+  // (docs/flow.md, Work-precision: 1035, 9884, 29182 steps at 1e-4, 1e-6, 1e-7 on the planar
+  // reversal, 1874 and 18491 at 1e-4 and 1e-6 on the start-up + cessation), and the companion
+  // run of the estimate about half as many again.
+  double steps = s.boundary.end_time / d.time_step + 2.0 * (d.switch_substeps + 1);
+  if (d.tolerance > 0) {
+    const double jumps = std::max<double>(1, double(fem::WallMotion(s.boundary).jumps().size()));
+    steps = 1.5 * (s.boundary.end_time / d.time_step + jumps * kControlledStepsPerJump / std::sqrt(d.tolerance));
+  }
   const double interval = s.output.interval;
   const double rows = interval > 0 ? s.boundary.end_time / interval + 1 : steps;
   const double frames = interval > 0 && s.output.vtu ? s.boundary.end_time / interval + 1 : 0;

@@ -165,8 +165,12 @@ CouetteSettings parse_couette_settings_from(const ParameterValues& geometry, con
   d.adaptive_cycles = int(discretization.integer("Adaptive cycles"));
   d.switch_substeps = int(discretization.integer("Switch substeps"));
   d.tolerance = discretization.real("Tolerance");
-  if (!(d.tolerance == 0 || (d.tolerance >= 1e-12 && d.tolerance <= 0.1)))
-    throw InputError("Discretization/Tolerance must be 0 (fixed steps) or lie in [1e-12, 0.1]");
+  // Below 1e-8 Newton's stopping residual (1e-3 Tolerance of the steady stress) nears the
+  // round-off of the residual rows just after a jump; 1e-7 is the smallest measured
+  // (the benchmark's references, docs/flow.md).
+  if (!(d.tolerance == 0 || (d.tolerance >= 1e-8 && d.tolerance <= 0.1)))
+    throw InputError("Discretization/Tolerance must be 0 (fixed steps) or lie in [1e-8, 0.1] (below 1e-8 the "
+                     "wall stress cannot be solved to the accuracy the error control needs)");
   d.transient_refinement = discretization.boolean("Transient refinement");
   if (d.transient_refinement && !(d.tolerance > 0))
     throw InputError("Discretization/Transient refinement needs Discretization/Tolerance > 0");

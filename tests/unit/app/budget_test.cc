@@ -10,6 +10,7 @@
 #include "app/run_budget.h"
 #include "cli_helpers.h"
 #include "common/budget.h"
+#include "fem/common/couette_settings.h"
 
 namespace grainflow::app {
 namespace {
@@ -47,6 +48,31 @@ TEST(Budget, PointEstimateFollowsTheSettings) {
   EXPECT_LT(e.memory_bytes, 2e6);
   // Output/Interval = 1e-12 (issue 17: ~100 GB reserved): far over 4 GB.
   EXPECT_GT(estimate_point(10, 1e-12, 0, 0, 3).memory_bytes, 1e15);
+}
+
+// An error-controlled flow is estimated from its tolerance, not from Time step: the steps after
+// a jump grow like Tolerance^(-1/2) (docs/flow.md, Work-precision: 1035 and 9884 on the dense
+// planar reversal at 1e-4 and 1e-6) and Cells = 0 takes the mesh of the tolerance. Before, a
+// run at Tolerance 1e-12 was estimated at 342 steps and 38 s.
+TEST(Budget, ControlledFlowEstimateFollowsTheTolerance) {
+  fem::CouetteSettings s;
+  s.boundary.protocol = "reversal";
+  s.boundary.switch_time = 1;
+  s.boundary.end_time = 3;
+  s.boundary.initial_steady = true;
+  s.discretization.degree = 3;
+  s.discretization.cells_from_tolerance = true;
+  s.discretization.time_step = 0.125;
+  auto at = [&](double tol) {
+    s.discretization.tolerance = tol;
+    return estimate_flow(s);
+  };
+  const RunEstimate loose = at(1e-4), tight = at(1e-6);
+  EXPECT_GT(loose.steps, 1035);       // the run's own steps, the companion's on top
+  EXPECT_LT(loose.steps, 3 * 1035);
+  EXPECT_GT(tight.steps / loose.steps, 5.0);
+  EXPECT_LT(tight.steps / loose.steps, 15.0);
+  EXPECT_GT(tight.seconds / loose.seconds, tight.steps / loose.steps);  // and more cells
 }
 
 TEST(BudgetCommand, OverBudgetRunsStopBeforeTheyStartAndDryRunPrintsTheEstimate) {

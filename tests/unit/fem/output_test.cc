@@ -108,7 +108,7 @@ TEST(FlowErrors, NonFiniteValuesStopTheRunAndKeepTheFiles) {
 }
 
 // With a Tolerance, wall.csv carries the step and the error estimate (finite, positive after
-// t = 0); a tolerance outside [1e-12, 0.1] is an InputError naming the key.
+// t = 0); a tolerance outside [1e-8, 0.1] is an InputError naming the key.
 TEST(FlowCommand, ToleranceAddsStepAndErrorEstimateColumns) {
   Overrides o = jeffreys_material(1.0, 0.0, 1.0);
   o["Boundary/End time"] = "0.5";
@@ -127,7 +127,7 @@ TEST(FlowCommand, ToleranceAddsStepAndErrorEstimateColumns) {
       EXPECT_GT(w.time_step, 0) << w.t;
     }
   std::filesystem::remove_all(scene.settings.output.directory);
-  for (const char* bad : {"1e-13", "-1", "0.5"}) {
+  for (const char* bad : {"1e-9", "-1", "0.5"}) {
     o["Discretization/Tolerance"] = bad;
     const auto sections = scene_sections(o);
     try {
