@@ -3,11 +3,17 @@
 // (864 ... 110592), a fixed simulated time each (the default 10 shears to strain 1), on
 // THREADS threads (default 1). Prints wall and CPU microseconds per particle-step and the
 // ratio to N = 864 (aim: within 1.3).
-// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1]
+// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...]
+//   the optional list replaces the sizes 4 m^3 (e.g. 110592, which the lattice start fills
+//   from 4 x 31^3 sites at random); the ratio is then to the first size of the list.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "dem/api.h"
 
@@ -16,18 +22,25 @@ int main(int argc, char** argv) {
   const double end = argc > 1 ? std::atof(argv[1]) : 10.0;
   const int max_cells = argc > 2 ? std::atoi(argv[2]) : 48;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
-  std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/N=864");
+  std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/first");
+  std::vector<long> sizes;
+  if (argc > 4) {
+    std::stringstream list(argv[4]);
+    for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atol(item.c_str()));
+  } else {
+    for (int m = 6; m <= max_cells; m *= 2) sizes.push_back(4L * m * m * m);
+  }
   double ref = 0;
-  for (int m = 6; m <= max_cells; m *= 2) {
+  for (const long n : sizes) {
     SceneConfig s;
-    s.particles.number = 4L * m * m * m;
+    s.particles.number = n;
     s.shear.end_time = end;
     s.run.statistics = {"stress"};
     s.run.sample_interval = 0.1;
     s.run.threads = threads;
     RunOptions o;
     o.progress = false;
-    const auto dir = (std::filesystem::temp_directory_path() / ("dem_scaling_" + std::to_string(m))).string();
+    const auto dir = (std::filesystem::temp_directory_path() / ("dem_scaling_" + std::to_string(n))).string();
     const std::clock_t c0 = std::clock();
     const auto r = run(s, dir, o);
     const double cpu = 1e6 * double(std::clock() - c0) / CLOCKS_PER_SEC / (double(r.steps) * double(r.particles));
