@@ -99,7 +99,8 @@ std::vector<SectionSpec> couette_sections() {
         "of the wall stresses, per unit step since the last jump, PI control, rejection; Time step the largest) "
         "for an error of the wall stresses of about Tolerance times max(steady wall stress at U, |stress|); "
         "wall.csv then has the columns time_step and wall_stress_error_estimate (from a companion run at 4 x "
-        "Tolerance) [-]"},
+        "Tolerance, or at Tolerance / 4 where the wall layer the law needs is missing from both meshes); 0 or "
+        "1e-8 ... 0.1 [-]"},
        {"Transient refinement", "false", K::Bool, 0, 0, "",
         "with a Tolerance: refine the mesh during the run around the moving zeros of gamma_dot (where a "
         "rate-dependent relaxation such as the dense law's has a kink; cells shrink with the Tolerance) and "
