@@ -7,7 +7,6 @@
 #include <cmath>
 
 #include "fem/common/couette_settings.h"
-#include "fem/common/mesh_steps.h"
 
 namespace grainflow::fem {
 
@@ -40,13 +39,8 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   const double tol = settings.discretization.tolerance;
   double ratio = kCompanionRatio;
   if (settings.discretization.cells_from_tolerance) {
-    const auto& d = settings.discretization;
-    const double rate = std::abs(settings.boundary.wall_speed) / (settings.geometry.upper() - settings.geometry.lower());
-    const bool layer = d.wall_layer == WallLayer::always ||
-                       (d.wall_layer == WallLayer::automatic &&
-                        needs_wall_layer(model, settings.material.volume_fraction, std::max(rate, 1e-10)));
     const auto type = settings.geometry.type;
-    if (layer && mesh_for_tolerance(tol, type).wall_cells == 0 &&
+    if (uses_wall_layer(settings, model) && mesh_for_tolerance(tol, type).wall_cells == 0 &&
         mesh_for_tolerance(kCompanionRatio * tol, type).wall_cells == 0 &&
         mesh_for_tolerance(tol / kCompanionRatio, type).wall_cells > 0)
       ratio = 1 / kCompanionRatio;

@@ -46,6 +46,13 @@ constexpr std::size_t kZeroMemory = 20;
 constexpr double kSlowContraction = 0.1;
 }  // namespace
 
+bool uses_wall_layer(const CouetteSettings& s, const constitutive::Model& model) {
+  const auto& d = s.discretization;
+  if (d.wall_layer != WallLayer::automatic) return d.wall_layer == WallLayer::always;
+  const double rate = std::abs(s.boundary.wall_speed) / (s.geometry.upper() - s.geometry.lower());
+  return needs_wall_layer(model, s.material.volume_fraction, std::max(rate, 1e-10));
+}
+
 namespace {
 // Cells = 0: the wall layer of the mesh from the tolerance stays only where the law needs it
 // (fem::needs_wall_layer, docs/flow.md "The wall layer: which laws need it"); without it the
@@ -54,11 +61,7 @@ namespace {
 CouetteSettings with_wall_layer_decided(CouetteSettings s, const constitutive::Model& model) {
   auto& d = s.discretization;
   if (!d.cells_from_tolerance) return s;
-  if (d.wall_layer == WallLayer::automatic) {
-    const double rate = std::abs(s.boundary.wall_speed) / (s.geometry.upper() - s.geometry.lower());
-    d.wall_layer = needs_wall_layer(model, s.material.volume_fraction, std::max(rate, 1e-10)) ? WallLayer::always
-                                                                                              : WallLayer::never;
-  }
+  d.wall_layer = uses_wall_layer(s, model) ? WallLayer::always : WallLayer::never;
   if (d.wall_layer == WallLayer::never) {
     d.cells -= d.wall_cells;
     d.wall_cells = 0;

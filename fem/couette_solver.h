@@ -35,6 +35,10 @@ namespace grainflow::fem {
 
 class CouetteOutput;
 
+/// Whether a Cells = 0 scene keeps the wall layer of its mesh: Wall layer = always, or
+/// automatic and the law needs it at the nominal shear rate (fem::needs_wall_layer).
+bool uses_wall_layer(const CouetteSettings& s, const constitutive::Model& model);
+
 class CouetteSolver {
  public:
   CouetteSolver(const CouetteSettings& settings, const constitutive::Model& model, const ManufacturedTerms& mms);
