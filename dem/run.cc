@@ -167,7 +167,8 @@ std::string make_summary(const Simulation& sim, const RunResult& perf) {
 std::string make_performance(const Simulation& sim, const RunResult& perf) {
   nlohmann::json j = {{"steps", perf.steps}, {"particles", perf.particles}, {"wall_seconds", perf.wall_seconds},
                       {"us_per_particle_step", perf.us_per_particle_step},
-                      {"neighbour_builds", sim.neighbours().builds}};
+                      {"neighbour_builds", sim.neighbours().builds},
+                      {"contact_shell_refreshes", sim.shell().refreshes}};
   if (sim.prepared()) j["preparation_wall_seconds"] = sim.preparation().wall_seconds;
   return j.dump(2) + "\n";
 }

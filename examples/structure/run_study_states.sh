@@ -78,6 +78,12 @@ if [ "${CONTACT_BREAK:-0}" = 1 ]; then free="$free, network_break_contact"; fi
 # ALIGNED_PRODUCTION=1: the production of the structural stress is gated by the load-bearing
 # fabric's alignment, zeta^n ((1 + s)/2)^q_p (network_load_alignment free, start 1 a priori).
 if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then free="$free, network_load_alignment"; fi
+# JAMMING=1: the stress-force-fabric relation near jamming, p ~ (Z - Z_c)^n: the coordination
+# of a packing that carries no stress (Z_offset, start 3 a priori: below the isostatic value
+# of frictional spheres, above a rattler-free loose packing) and the exponent n of the
+# production zeta^n (start 2) are free; zeta = (Z - Z_offset) / (Z_ss - Z_offset) is then the
+# network's share above that threshold. Default: Z_offset = 0, n = 1 (zeta = Z / Z_ss).
+if [ "${JAMMING:-0}" = 1 ]; then free="$free, Z_offset, network_exponent"; fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -108,6 +114,10 @@ f=$out/scene.prm
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
   echo "  set network_viscous_floor = 0.05"
   if [ "${CONTACT_BREAK:-0}" = 1 ]; then echo "  set network_break_contact = $(awk "BEGIN { print 0.5 * ($scale) }")"; fi
+  if [ "${JAMMING:-0}" = 1 ]; then
+    echo "  set Z offset = $(awk "BEGIN { print 3 * ($scale) }")"
+    echo "  set network_exponent = $(awk "BEGIN { print 2 * ($scale) }")"
+  fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
