@@ -51,6 +51,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
   if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
+  if (!(p_.unloading >= 0)) throw InputError("Material/structured_zr/network_unloading must be non-negative");
   if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
     throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
@@ -175,7 +176,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
-  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + k_d * e) * S +
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
                             production_factor(y, L) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
   if (p_.a_renewal > 0 && g > 0) {
@@ -236,7 +237,9 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const Vec6 S = y.head<6>();
   const double k_d = break_rate(phi), dk_d_dphi = -p_.kappa_break * k_d;
   J = Eigen::MatrixXd::Zero(state_size(), state_size());
-  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + k_d * e);
+  // The structural stress is lost at u k_d e (u = network_unloading), the network at k_d e.
+  const double u = p_.unloading;
+  J.topLeftCorner<6, 6>() = corotational_relaxation_operator(k.W, c.inv_tau() + u * k_d * e);
   // Production zeta^n h_p, h_p = ((1 + s)/2)^q_p (1 when q_p = 0).
   const double h_p = p_.q_production != 0 ? positive_power(hp, p_.q_production) : 1.0;
   const Vec6 P = to_voigt(production(phi, k, c));
@@ -244,12 +247,12 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   if (p_.q_production != 0)
     J.block<6, 6>(0, bi) += positive_power(zeta, p_.n_zeta) * 0.5 * positive_power_derivative(hp, p_.q_production) * P * ds_db;
   if (wc == 0) {  // one alignment (the arithmetic of the law without w)
-    J.block<6, 6>(0, bi) += (-k_d * de_ds * S + dv_ds * T) * ds_db;
+    J.block<6, 6>(0, bi) += (-u * k_d * de_ds * S + dv_ds * T) * ds_db;
   } else {
-    J.block<6, 6>(0, bi) += -k_d * de_ds * S * dsd_db + dv_ds * T * ds_db;
-    J.block<6, 6>(0, kFabric) += -k_d * de_ds * S * dsd_da;
+    J.block<6, 6>(0, bi) += -u * k_d * de_ds * S * dsd_db + dv_ds * T * ds_db;
+    J.block<6, 6>(0, kFabric) += -u * k_d * de_ds * S * dsd_da;
   }
-  J.block<6, 1>(0, kPhi) = -dk_d_dphi * e * S;
+  J.block<6, 1>(0, kPhi) = -u * dk_d_dphi * e * S;
   J(kPhi, kPhi) = -k.D.trace();
   J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e;
   J(kZeta, kPhi) = -dk_d_dphi * zeta * e;
@@ -317,7 +320,7 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
     }
   }
   y[kZeta] = zeta;
-  const double r = c.inv_tau() + break_rate(phi) * e;
+  const double r = c.inv_tau() + p_.unloading * break_rate(phi) * e;
   if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
   const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
   y.head<6>() = A6.fullPivLu().solve(-to_voigt(production_factor(y, L) * production(phi, k, c)));
@@ -353,6 +356,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.phi_break = v.real("network_break_phi_reference");
   p.w_break_contact = v.real("network_break_contact");
   p.q_production = v.real("network_load_alignment");
+  p.unloading = v.real("network_unloading");
   return p;
 }
 
@@ -402,6 +406,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: q_p, production of the structural stress zeta^n ((1 + s)/2)^q_p, s the alignment of the fabric "
        "that drives the network (0: zeta^n; > 0: contacts carry load as their fabric is aligned with the compression) "
        "[-]"},
+      {"network_unloading", "1", K::Double, 0, 64, "",
+       "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
+       "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "
+       "near jamming does) [-]"},
       {"network_break_contact", "0", K::Double, 0, 1, "",
        "structured_zr: w, share of the measured contact fabric in the alignment that destroys contacts and their "
        "stress, s_d = (1 - w) s_n + w s_a (needs network_fabric_rate > 0; 0: the load-bearing fabric alone; 1: "

@@ -69,6 +69,11 @@ struct StructureParameters {
   // proportion to how their (load-bearing) fabric is aligned with the compression, the
   // fabric factor of the stress-force-fabric relation (docs/structure.md).
   double q_production = 0.0;  // 0: zeta^n alone (the law without it) [-]
+  // The structural stress is lost at u k_d e while contacts are destroyed at k_d e: u = 1, a
+  // destroyed contact takes its share of the stress with it; u > 1, the network unloads
+  // faster than it loses contacts (near jamming the stress is a steep function of Z: the DEM
+  // at phi = 0.6 keeps 92 % of its contacts and 53 % of its pressure after a 90-degree turn).
+  double unloading = 1.0;  // [-]
 };
 
 class StructuredZR final : public Model {

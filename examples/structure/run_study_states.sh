@@ -84,6 +84,10 @@ if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then free="$free, network_load_alignment"
 # production zeta^n (start 2) are free; zeta = (Z - Z_offset) / (Z_ss - Z_offset) is then the
 # network's share above that threshold. Default: Z_offset = 0, n = 1 (zeta = Z / Z_ss).
 if [ "${JAMMING:-0}" = 1 ]; then free="$free, Z_offset, network_exponent"; fi
+# UNLOADING=1: network_unloading u free (start 1, the law without it): the structural stress
+# is lost at u times the rate the contacts are (after a 90-degree turn the DEM at phi 0.6
+# keeps 92 % of its contacts and 53 % of its pressure).
+if [ "${UNLOADING:-0}" = 1 ]; then free="$free, network_unloading"; fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"

@@ -248,7 +248,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
                                 {"network_break_exponent", "2.3"}, {"network_viscous_floor", "0.05"},
                                 {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
                                 {"network_break_phi_reference", "0.58"}, {"network_break_contact", w},
-                                {"network_load_alignment", std::string(w) == "0.6" ? "1.7" : "0"}})
+                                {"network_load_alignment", std::string(w) == "0.6" ? "1.7" : "0"},
+                                {"network_unloading", std::string(w) == "0.6" ? "3.5" : "2.5"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -436,6 +437,34 @@ TEST(StructuredZR, AlignedProductionLowersThePressureOfAWholeNetworkAfterARevers
     const Mat3 L = simple_shear(rate);
     const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
     EXPECT_LT((aligned->stress(aligned->steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm());
+  }
+}
+
+// network_unloading u: the structural stress is lost at u k_d e while contacts go at k_d e.
+// The network's own history does not depend on u (zeta, the fabrics), only how much load it
+// sheds as it loses contacts: with u = 4 the pressure minimum after a reversal is about the
+// u-th power of the u = 1 one's share lost to destruction, i.e. deeper, at the same zeta_min;
+// u = 1 is the law without the key, and steady simple shear (e = 0) is unchanged.
+TEST(StructuredZR, UnloadingShedsTheStressFasterThanTheContactsWithTheSameNetwork) {
+  const double g = 0.1;
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
+  auto one = structured(keys);
+  keys["network_unloading"] = "1";
+  auto explicit_one = structured(keys);
+  keys["network_unloading"] = "4";
+  auto four = structured(keys);
+  const auto a = reversal_numbers(*one, g, 100.0, 140.0), b = reversal_numbers(*four, g, 100.0, 140.0);
+  const auto c = reversal_numbers(*explicit_one, g, 100.0, 140.0);
+  std::printf("u = 1: p_min/p_ss %.4g zeta_min %.4g; u = 4: p_min/p_ss %.4g zeta_min %.4g\n", a.p_min / a.p_ss,
+              a.zeta_min, b.p_min / b.p_ss, b.zeta_min);
+  EXPECT_EQ(c.p_min, a.p_min);  // the default is u = 1, bit for bit
+  EXPECT_NEAR(b.zeta_min, a.zeta_min, 1e-6);
+  EXPECT_LT(b.p_min / b.p_ss, 0.5 * (a.p_min / a.p_ss));
+  auto z = zr_dense();
+  for (double rate : {0.01, 0.1, 3.0}) {
+    const Mat3 L = simple_shear(rate);
+    const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
+    EXPECT_LT((four->stress(four->steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm());
   }
 }
 
