@@ -34,14 +34,10 @@ struct ContactBatch {
 
 /// Pairs [k0, k1) of the visit order (the list itself, or the contact shell's pair indices
 /// c.shell): forces into f/tq, sums into s, age events and touching pairs into out (in pair
-/// order). stream_epilogue (one thread, the whole list): c.epilogue runs on each particle as
-/// soon as its force is complete, while its data are still in cache. The pairs (i < j) come
-/// ordered by i, so once the loop has reached the pairs of i0, no later pair touches a
-/// particle below i0: those forces are final. The epilogue sees each particle once, in
-/// ascending order, with the force it would see after the loop: the same arithmetic.
+/// order).
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_range(const Normal& normal, const Tangential& tangential, ForceContext& c, std::size_t k0, std::size_t k1,
-                Vec3* __restrict f, Vec3* __restrict tq, PairSums& s, PairScratch& out, bool stream_epilogue = false) {
+                Vec3* __restrict f, Vec3* __restrict tq, PairSums& s, PairScratch& out) {
   const std::uint32_t* __restrict shell = c.shell ? c.shell->data() : nullptr;
   const Particles& p = *c.particles;
   const LeesEdwardsBox& box = *c.box;
@@ -62,7 +58,6 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
   const double m_red_uniform = c.uniform_reduced_mass;
   ContactBatch b;
   std::size_t q = k0;
-  std::size_t final_below = 0;  // particles [0, final_below) have had the epilogue
   while (q < k1) {
     // 1. The touching pairs of the next stretch, in pair order; pairs that part end here.
     int m = 0;
@@ -150,15 +145,7 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
         if (live_ages) out.live.emplace_back(t - h.t_created, fn);
       }
     }
-    if (stream_epilogue && q < k1) {
-      const std::size_t next_first = I[shell ? shell[q] : q];
-      if (next_first > final_below) {
-        out.epilogue_value += c.epilogue(c.epilogue_data, final_below, next_first);
-        final_below = next_first;
-      }
-    }
   }
-  if (stream_epilogue) out.epilogue_value += c.epilogue(c.epilogue_data, final_below, p.size());
   if constexpr (kEnergy) {
     s.stored_energy += e.stored;
     s.dissipated_energy += e.dissipated;
@@ -195,10 +182,11 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
     } else {
       used = team_size();
     }
-    out.epilogue_value = 0.0;
-    pair_range<Normal, Tangential, kMeasure, kEnergy>(normal, tangential, c, k0, k1, f, tq, out.sums, out,
-                                                      T == 1 && c.epilogue != nullptr);
-    if (T == 1) return;
+    pair_range<Normal, Tangential, kMeasure, kEnergy>(normal, tangential, c, k0, k1, f, tq, out.sums, out);
+    if (T == 1) {
+      if (c.epilogue) out.epilogue_value = c.epilogue(c.epilogue_data, 0, n);
+      return;
+    }
 #ifdef _OPENMP
 #pragma omp barrier
 #endif

@@ -77,9 +77,7 @@ struct ForceContext {
   /// Per-particle work that needs only the particle's own complete force (the second
   /// half-kick of the step): run by each thread on its part of the particles inside the
   /// loop's parallel region, which saves the step one more region (docs/dem.md, "Threads").
-  /// On one thread it runs inside the pair loop, on each particle once its force is final
-  /// (force_loop.h), instead of as a pass of its own. The values it returns are summed into
-  /// epilogue_sum.
+  /// The values it returns are summed in thread order into epilogue_sum.
   using Epilogue = double (*)(void* data, std::size_t begin, std::size_t end);
   Epilogue epilogue = nullptr;
   void* epilogue_data = nullptr;
