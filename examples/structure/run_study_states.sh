@@ -34,7 +34,7 @@ if [ -n "${ROUND:-}" ]; then
   python3 - "$data" "$out/rounded" "$ROUND" <<'PY'
 import os, shutil, sys
 src, dst, digits = sys.argv[1], sys.argv[2], int(sys.argv[3])
-for root, dirs, files in os.walk(src):
+for root, dirs, files in os.walk(src, followlinks=True):  # subsets of runs may be links
     rel = os.path.relpath(root, src)
     os.makedirs(os.path.join(dst, rel), exist_ok=True)
     for f in files:
