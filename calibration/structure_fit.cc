@@ -30,7 +30,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_fabric_rate", "network_creation_alignment",
                                                  "network_break_exponent", "network_viscous_floor", "fabric_renewal",
                                                  "network_break_phi_slope", "network_break_contact",
-                                                 "network_load_alignment", "network_unloading", "Z_ss", "Z_offset"};
+                                                 "network_load_alignment", "network_unloading", "network_rigidity",
+                                                 "Z_ss", "Z_offset"};
   return names;
 }
 
@@ -71,6 +72,9 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
         if (model.state_size() > StructuredZR::kNetworkFabric)
           y.segment<6>(StructuredZR::kNetworkFabric) = run.fabric.front();
       }
+      // sigma = h(zeta) sp + ...: the measured stress is what the network carries.
+      if (const auto* s = dynamic_cast<const StructuredZR*>(&model))
+        y.head<6>() /= s->carried_share(y[StructuredZR::kZeta]);
     }
   }
   const auto* law = dynamic_cast<const StructuredZR*>(&model);
@@ -135,6 +139,7 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "network_break_contact") return {0, 1, 0.5};
   if (name == "network_load_alignment") return {0, 16, 1};
   if (name == "network_unloading") return {0, 64, 1};
+  if (name == "network_rigidity") return {0, 0.99, 0.5};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

@@ -51,6 +51,8 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.r_break >= 1)) throw InputError("Material/structured_zr/network_break_exponent must be at least 1");
   if (!(p_.a_renewal >= 0 && p_.a_renewal <= a_max)) throw InputError("Material/structured_zr/fabric_renewal must be in [0, 2/sqrt 3]");
   if (!(p_.v_floor >= 0 && p_.v_floor < 1)) throw InputError("Material/structured_zr/network_viscous_floor must be in [0, 1)");
+  if (!(p_.zeta_rigid >= 0 && p_.zeta_rigid < 1))
+    throw InputError("Material/structured_zr/network_rigidity must be in [0, 1)");
   if (!(p_.unloading >= 0)) throw InputError("Material/structured_zr/network_unloading must be non-negative");
   if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
@@ -153,9 +155,20 @@ double StructuredZR::production_factor(const State& y, const Mat3& L) const {
   return z * positive_power(0.5 * (1 + alignment(y, L)), p_.q_production);
 }
 
+double StructuredZR::rigidity(double zeta) const {
+  if (p_.zeta_rigid == 0) return 1.0;
+  return std::max(0.0, zeta - p_.zeta_rigid) / (1.0 - p_.zeta_rigid);
+}
+
+double StructuredZR::rigidity_derivative(double zeta) const {
+  return p_.zeta_rigid != 0 && zeta > p_.zeta_rigid ? 1.0 / (1.0 - p_.zeta_rigid) : 0.0;
+}
+
+double StructuredZR::carried_share(double zeta) const { return std::max(rigidity(zeta), kRigidityFloor); }
+
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  return from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+  return rigidity(y[kZeta]) * from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
 }
 
 void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
@@ -176,6 +189,9 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
+  // sigma = h sp + v c4 D: the rate term keeps sigma continuous through h sp, hence / h (with
+  // a floor: a network below the rigidity threshold carries none of it).
+  if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
                             production_factor(y, L) * production(phi, k, c) + viscous_rate);
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
@@ -227,7 +243,9 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const double dG = 2 * p_.cooperative - 1 - 2 * p_.cooperative * zeta;
   // v = zeta^m ((1 + s)/2)^q multiplies the -(dc4/dt) D term T.
   const bool variable_viscous = p_.n_viscous != 0 || p_.q_alignment != 0;
-  const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot));
+  // With a rigidity threshold the c4 term enters sp divided by the carried share h_c(zeta).
+  const double hc = p_.zeta_rigid != 0 ? carried_share(zeta) : 1.0;
+  const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot)) / hc;
   const double h_v = p_.q_alignment != 0 ? positive_power(hp, p_.q_alignment) : 1.0;
   const double w = 1 - p_.v_floor;  // v = v0 + w zeta^m h_v
   const double dv_dzeta = variable_viscous ? w * positive_power_derivative(zeta, p_.n_viscous) * h_v : 0.0;
@@ -244,6 +262,11 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const double h_p = p_.q_production != 0 ? positive_power(hp, p_.q_production) : 1.0;
   const Vec6 P = to_voigt(production(phi, k, c));
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * h_p * P + dv_dzeta * T;
+  if (p_.zeta_rigid != 0 && rigidity(zeta) > kRigidityFloor) {
+    // d(1/h_c)/dzeta = -h'/h_c^2 on T / h_c = T0 / h_c^2 ... i.e. -(h'/h_c) (v T).
+    const double v = variable_viscous ? viscous_factor(y, L) : 1.0;
+    J.block<6, 1>(0, kZeta) += -(rigidity_derivative(zeta) / hc) * v * T;
+  }
   if (p_.q_production != 0)
     J.block<6, 6>(0, bi) += positive_power(zeta, p_.n_zeta) * 0.5 * positive_power_derivative(hp, p_.q_production) * P * ds_db;
   if (wc == 0) {  // one alignment (the arithmetic of the law without w)
@@ -333,7 +356,7 @@ void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) con
   const Kinematics kb(L_before), ka(L_after);
   const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
   const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
-  if (c4b != c4a) y.head<6>() += viscous_factor(y, L_after) * (c4b - c4a) * to_voigt(ka.D);
+  if (c4b != c4a) y.head<6>() += viscous_factor(y, L_after) * (c4b - c4a) * to_voigt(ka.D) / carried_share(y[kZeta]);
 }
 
 StructureParameters structure_parameters(const ParameterValues& v) {
@@ -357,6 +380,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.w_break_contact = v.real("network_break_contact");
   p.q_production = v.real("network_load_alignment");
   p.unloading = v.real("network_unloading");
+  p.zeta_rigid = v.real("network_rigidity");
   return p;
 }
 
@@ -406,6 +430,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: q_p, production of the structural stress zeta^n ((1 + s)/2)^q_p, s the alignment of the fabric "
        "that drives the network (0: zeta^n; > 0: contacts carry load as their fabric is aligned with the compression) "
        "[-]"},
+      {"network_rigidity", "0", K::Double, 0, 0.99, "",
+       "structured_zr: zeta_c > 0, the structural stress is carried by the network above this density only, sigma = "
+       "max(0, zeta - zeta_c)/(1 - zeta_c) sp + v c4 D (a packing below rigidity carries no load; 0: sigma = sp + v c4 "
+       "D) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

@@ -74,6 +74,11 @@ struct StructureParameters {
   // faster than it loses contacts (near jamming the stress is a steep function of Z: the DEM
   // at phi = 0.6 keeps 92 % of its contacts and 53 % of its pressure after a 90-degree turn).
   double unloading = 1.0;  // [-]
+  // Rigidity threshold zeta_c: sigma = h(zeta) sp + v c4 D, h = max(0, zeta - zeta_c)/(1 -
+  // zeta_c): the network carries the structural stress only above zeta_c (near jamming the
+  // DEM's pressure follows max(0, Z/Z_ss - 0.83)/0.17 at the minima of every protocol and
+  // state); 0: h = 1, the law without it.
+  double zeta_rigid = 0.0;  // [-]
 };
 
 class StructuredZR final : public Model {
@@ -132,6 +137,14 @@ class StructuredZR final : public Model {
   /// steady simple shear and whenever m = q = 0). v0 > 0 keeps the flow problem well posed
   /// when the network is gone (without it the shear stress stops depending on the rate).
   double viscous_factor(const State& y, const Mat3& L) const;
+  /// h(zeta) = max(0, zeta - zeta_c)/(1 - zeta_c), the share of sp the network carries (1
+  /// without network_rigidity); its derivative; and max(h, kRigidityFloor), the share the c4
+  /// split divides by (below the floor sigma is not kept continuous through c4 changes: the
+  /// network carries almost nothing then).
+  double rigidity(double zeta) const;
+  double rigidity_derivative(double zeta) const;
+  double carried_share(double zeta) const;
+  static constexpr double kRigidityFloor = 0.05;
   /// zeta^n ((1 + s)/2)^q_p: the share of the ZR production the network makes (zeta^n when q_p = 0).
   double production_factor(const State& y, const Mat3& L) const;
   /// The steady fabric under L (zero at rest).

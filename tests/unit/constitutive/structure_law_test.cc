@@ -249,7 +249,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
                                 {"fabric_renewal", "0.3"}, {"network_break_phi_slope", "40"},
                                 {"network_break_phi_reference", "0.58"}, {"network_break_contact", w},
                                 {"network_load_alignment", std::string(w) == "0.6" ? "1.7" : "0"},
-                                {"network_unloading", std::string(w) == "0.6" ? "3.5" : "2.5"}})
+                                {"network_unloading", std::string(w) == "0.6" ? "3.5" : "2.5"},
+                                {"network_rigidity", std::string(w) == "0.6" ? "0.2" : "0.3"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -292,6 +293,16 @@ TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
 struct ReversalNumbers {
   double p_ss, p_min, strain_p_min, zeta_min, strain_fabric_flip, strain_p90, strain_sxy_zero;
 };
+
+// Steady simple shear (s = 1, e = 0, zeta = 1) of the structured law m is the ZR one at every rate.
+void expect_steady_simple_shear_is_zr(const Model& m) {
+  auto z = zr_dense();
+  for (double rate : {0.01, 0.1, 3.0}) {
+    const Mat3 L = simple_shear(rate);
+    const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
+    EXPECT_LT((m.stress(m.steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm()) << "gamma_dot = " << rate;
+  }
+}
 
 ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, double end, double phi = 0.6) {
   ShearProtocol p{"reversal", g, t_switch, end};
@@ -432,12 +443,7 @@ TEST(StructuredZR, AlignedProductionLowersThePressureOfAWholeNetworkAfterARevers
   EXPECT_GT(b.strain_p_min, 0.2);
   EXPECT_LT(b.strain_p90, 4.0);
   // Steady simple shear (s = 1) is the ZR one at every rate.
-  auto z = zr_dense();
-  for (double rate : {0.01, 0.1, 3.0}) {
-    const Mat3 L = simple_shear(rate);
-    const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
-    EXPECT_LT((aligned->stress(aligned->steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm());
-  }
+  expect_steady_simple_shear_is_zr(*aligned);
 }
 
 // network_unloading u: the structural stress is lost at u k_d e while contacts go at k_d e.
@@ -445,27 +451,39 @@ TEST(StructuredZR, AlignedProductionLowersThePressureOfAWholeNetworkAfterARevers
 // sheds as it loses contacts: with u = 4 the pressure minimum after a reversal is about the
 // u-th power of the u = 1 one's share lost to destruction, i.e. deeper, at the same zeta_min;
 // u = 1 is the law without the key, and steady simple shear (e = 0) is unchanged.
-TEST(StructuredZR, UnloadingShedsTheStressFasterThanTheContactsWithTheSameNetwork) {
-  const double g = 0.1;
+// The reversal (gamma_dot 0.1, switch at 100) of a law with k_d = 8, k_b = 4 (zeta_min 0.60)
+// without and with key = value; the network's history must not depend on the key, and steady
+// simple shear stays the ZR one.
+std::pair<ReversalNumbers, ReversalNumbers> reversal_without_and_with(const std::string& key, const std::string& value) {
   std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
-  auto one = structured(keys);
-  keys["network_unloading"] = "1";
-  auto explicit_one = structured(keys);
-  keys["network_unloading"] = "4";
-  auto four = structured(keys);
-  const auto a = reversal_numbers(*one, g, 100.0, 140.0), b = reversal_numbers(*four, g, 100.0, 140.0);
-  const auto c = reversal_numbers(*explicit_one, g, 100.0, 140.0);
-  std::printf("u = 1: p_min/p_ss %.4g zeta_min %.4g; u = 4: p_min/p_ss %.4g zeta_min %.4g\n", a.p_min / a.p_ss,
-              a.zeta_min, b.p_min / b.p_ss, b.zeta_min);
-  EXPECT_EQ(c.p_min, a.p_min);  // the default is u = 1, bit for bit
+  const auto a = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  keys[key] = value;
+  auto with = structured(keys);
+  const auto b = reversal_numbers(*with, 0.1, 100.0, 140.0);
+  std::printf("%s = %s: p_min/p_ss %.4g -> %.4g, zeta_min %.4g -> %.4g, p90 %.3g -> %.3g\n", key.c_str(), value.c_str(),
+              a.p_min / a.p_ss, b.p_min / b.p_ss, a.zeta_min, b.zeta_min, a.strain_p90, b.strain_p90);
   EXPECT_NEAR(b.zeta_min, a.zeta_min, 1e-6);
+  expect_steady_simple_shear_is_zr(*with);
+  return {a, b};
+}
+
+TEST(StructuredZR, UnloadingShedsTheStressFasterThanTheContactsWithTheSameNetwork) {
+  const auto [a, b] = reversal_without_and_with("network_unloading", "4");
   EXPECT_LT(b.p_min / b.p_ss, 0.5 * (a.p_min / a.p_ss));
-  auto z = zr_dense();
-  for (double rate : {0.01, 0.1, 3.0}) {
-    const Mat3 L = simple_shear(rate);
-    const Mat3 sz = z->stress(z->steady_state(L, 0.6), L);
-    EXPECT_LT((four->stress(four->steady_state(L, 0.6), L) - sz).norm(), 1e-12 * sz.norm());
-  }
+  const auto [a1, b1] = reversal_without_and_with("network_unloading", "1");
+  EXPECT_EQ(b1.p_min, a1.p_min);  // the default is u = 1, bit for bit
+}
+
+// network_rigidity zeta_c: sigma = max(0, zeta - zeta_c)/(1 - zeta_c) sp + v c4 D. While the
+// network is below the threshold after a reversal it carries nothing: the pressure (v c4 D is
+// traceless) is exactly 0 there, where without the threshold it only dips; zeta's history does
+// not depend on zeta_c, and steady simple shear (zeta = 1, h = 1) is the ZR one at every rate.
+TEST(StructuredZR, ANetworkBelowRigidityCarriesNoStress) {
+  const auto [a, b] = reversal_without_and_with("network_rigidity", "0.7");
+  ASSERT_LT(b.zeta_min, 0.7);
+  EXPECT_GT(a.p_min, 0.3 * a.p_ss);
+  EXPECT_EQ(b.p_min, 0.0);
+  EXPECT_TRUE(std::isfinite(b.strain_p90));  // the pressure returns once the network is rigid again
 }
 
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
