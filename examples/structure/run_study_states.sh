@@ -88,7 +88,9 @@ if [ "${JAMMING:-0}" = 1 ]; then free="$free, Z_offset, network_exponent"; fi
 # is lost at u times the rate the contacts are (after a 90-degree turn the DEM at phi 0.6
 # keeps 92 % of its contacts and 53 % of its pressure).
 if [ "${UNLOADING:-0}" = 1 ]; then free="$free, network_unloading"; fi
-# RIGIDITY=1: network_rigidity zeta_c free (start 0.5 a priori, the middle of its range): the
+# RIGIDITY=1: network_rigidity zeta_c free (start RIGIDITY_START, default 0.5 a priori, the
+# middle of its range; the 90-degree rotation in the fit suggests ~0.83, see
+# examples/structure/README.md): the
 # structural stress is carried only by the network above zeta_c, sigma = max(0, zeta -
 # zeta_c)/(1 - zeta_c) sp + v c4 D (docs/structure.md).
 if [ "${RIGIDITY:-0}" = 1 ]; then free="$free, network_rigidity"; fi
@@ -126,7 +128,7 @@ f=$out/scene.prm
     echo "  set Z offset = $(awk "BEGIN { print 3 * ($scale) }")"
     echo "  set network_exponent = $(awk "BEGIN { print 2 * ($scale) }")"
   fi
-  if [ "${RIGIDITY:-0}" = 1 ]; then echo "  set network_rigidity = $(awk "BEGIN { print 0.5 * ($scale) }")"; fi
+  if [ "${RIGIDITY:-0}" = 1 ]; then echo "  set network_rigidity = $(awk "BEGIN { print ${RIGIDITY_START:-0.5} * ($scale) }")"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
