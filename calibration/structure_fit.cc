@@ -57,6 +57,7 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   const bool structured = model.state_size() >= StructuredZR::kFabric + 6;
 
   const bool steady_start = run.steady_start || p.steady_start;
+  const auto* law = dynamic_cast<const StructuredZR*>(&model);
   State y = steady_start ? model.steady_state(path->L(0.0), run.phi) : model.rest_state(run.phi);
   // Start-up: from rest (the jump rule with c4 at rest) or from the streaming state, whose
   // grains already move with the shear profile (the DEM start): sigma_p = 0, no jump.
@@ -73,11 +74,9 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
           y.segment<6>(StructuredZR::kNetworkFabric) = run.fabric.front();
       }
       // sigma = h(zeta) sp + ...: the measured stress is what the network carries.
-      if (const auto* s = dynamic_cast<const StructuredZR*>(&model))
-        y.head<6>() /= s->carried_share(y[StructuredZR::kZeta]);
+      if (law) y.head<6>() /= law->carried_share(y[StructuredZR::kZeta]);
     }
   }
-  const auto* law = dynamic_cast<const StructuredZR*>(&model);
   if (law && run.measured_start && !steady_start && !run.t.empty()) {
     try {
       law->check_admissible(y, "at the measured start (t = " + real_text(run.t.front()) + ") of run '" + run.label + "'");

@@ -244,7 +244,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   // v = zeta^m ((1 + s)/2)^q multiplies the -(dc4/dt) D term T.
   const bool variable_viscous = p_.n_viscous != 0 || p_.q_alignment != 0;
   // With a rigidity threshold the c4 term enters sp divided by the carried share h_c(zeta).
-  const double hc = p_.zeta_rigid != 0 ? carried_share(zeta) : 1.0;
+  const double hc = carried_share(zeta);  // 1 without network_rigidity
   const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot)) / hc;
   const double h_v = p_.q_alignment != 0 ? positive_power(hp, p_.q_alignment) : 1.0;
   const double w = 1 - p_.v_floor;  // v = v0 + w zeta^m h_v
@@ -263,7 +263,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const Vec6 P = to_voigt(production(phi, k, c));
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * h_p * P + dv_dzeta * T;
   if (p_.zeta_rigid != 0 && rigidity(zeta) > kRigidityFloor) {
-    // d(1/h_c)/dzeta = -h'/h_c^2 on T / h_c = T0 / h_c^2 ... i.e. -(h'/h_c) (v T).
+    // d/dzeta of v T0 / h_c is -(h'/h_c) v (T0 / h_c) = -(h'/h_c) v T (above the floor).
     const double v = variable_viscous ? viscous_factor(y, L) : 1.0;
     J.block<6, 1>(0, kZeta) += -(rigidity_derivative(zeta) / hc) * v * T;
   }

@@ -88,11 +88,10 @@ if [ "${JAMMING:-0}" = 1 ]; then free="$free, Z_offset, network_exponent"; fi
 # is lost at u times the rate the contacts are (after a 90-degree turn the DEM at phi 0.6
 # keeps 92 % of its contacts and 53 % of its pressure).
 if [ "${UNLOADING:-0}" = 1 ]; then free="$free, network_unloading"; fi
-# RIGIDITY=1: network_rigidity zeta_c free (start RIGIDITY_START, default 0.5 a priori, the
-# middle of its range; the 90-degree rotation in the fit suggests ~0.83, see
-# examples/structure/README.md): the
-# structural stress is carried only by the network above zeta_c, sigma = max(0, zeta -
-# zeta_c)/(1 - zeta_c) sp + v c4 D (docs/structure.md).
+# RIGIDITY=1: network_rigidity zeta_c free: the structural stress is carried only by the
+# network above zeta_c, sigma = max(0, zeta - zeta_c)/(1 - zeta_c) sp + v c4 D
+# (docs/structure.md). Start RIGIDITY_START, default 0.5 a priori (the middle of its range);
+# the 90-degree rotation in the fit alone suggests ~0.83 (examples/structure/README.md).
 if [ "${RIGIDITY:-0}" = 1 ]; then free="$free, network_rigidity"; fi
 f=$out/scene.prm
 {
