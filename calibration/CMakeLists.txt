@@ -7,6 +7,15 @@ file(GLOB_RECURSE GF_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 add_library(grainflow_calibration ${GF_CALIBRATION_SOURCES})
 target_link_libraries(grainflow_calibration PUBLIC grainflow_constitutive grainflow_common
                       Eigen3::Eigen nlohmann_json::nlohmann_json)
+# OpenMP (GCC's libgomp), when found: the structure fit integrates its runs on the process's
+# threads (OMP_NUM_THREADS); without it, one after the other. The residuals are the same.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(grainflow_calibration PRIVATE OpenMP::OpenMP_CXX)
+  # Eigen splits its large products over OpenMP's threads when it sees _OPENMP: the sums of
+  # J^T J would then depend on the thread count, and so would every iterate of the fit.
+  target_compile_definitions(grainflow_calibration PRIVATE EIGEN_DONT_PARALLELIZE)
+endif()
 # NLopt (Debian libnlopt-dev): the global phase of the structure fit (global_search.h); without
 # it the fit falls back to quasi-random (Halton) starts.
 find_package(NLopt QUIET)

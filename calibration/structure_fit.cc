@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 
 #include "common/csv_table.h"
 #include "constitutive/parameters.h"
@@ -234,22 +235,38 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     NetworkScale z;
     apply(p, m, z);
     const auto model = create_model(m);
+    // The runs are independent: integrated on the threads OpenMP gives the process, each into
+    // its own residual block, joined in run order (the same residuals on any thread count).
+    std::vector<std::vector<double>> block(runs.size());
+    std::vector<std::exception_ptr> error(runs.size());
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      try {
+        // The run's state has its own measured steady coordination number where given.
+        const NetworkScale zk = network_scale_of(runs[k], z);
+        StructureSeries series;
+        try {
+          series = structure_series(*model, runs[k], settings.integration, zk);
+        } catch (const NumericalError&) {
+          // A trial point where the model fails is a bad point, not an error of the fit.
+          series.stress.assign(runs[k].t.size(), Vec6::Constant(1e6 * settings.stress_noise));
+          series.zeta.assign(runs[k].t.size(), 1e6);
+          series.fabric.assign(runs[k].t.size(), Vec6::Constant(1e6));
+        }
+        append_residuals(runs[k], series, zk, settings, block[k], &srms[k], &zrms[k], &frms[k]);
+      } catch (...) {
+        error[k] = std::current_exception();  // no exception may leave the parallel loop
+      }
+    }
+    for (const auto& e : error)
+      if (e) std::rethrow_exception(e);
     std::vector<double> r;
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      // The run's state has its own measured steady coordination number where given.
-      const NetworkScale zk = network_scale_of(runs[k], z);
-      StructureSeries series;
-      try {
-        series = structure_series(*model, runs[k], settings.integration, zk);
-      } catch (const NumericalError&) {
-        // A trial point where the model fails is a bad point, not an error of the fit.
-        series.stress.assign(runs[k].t.size(), Vec6::Constant(1e6 * settings.stress_noise));
-        series.zeta.assign(runs[k].t.size(), 1e6);
-        series.fabric.assign(runs[k].t.size(), Vec6::Constant(1e6));
-      }
       const int first = int(r.size());
-      append_residuals(runs[k], series, zk, settings, r, &srms[k], &zrms[k], &frms[k]);
-      rows[k].resize(r.size() - std::size_t(first));
+      r.insert(r.end(), block[k].begin(), block[k].end());
+      rows[k].resize(block[k].size());
       for (std::size_t i = 0; i < rows[k].size(); ++i) rows[k][i] = first + int(i);
     }
     return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), Eigen::Index(r.size())));
@@ -261,6 +278,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     out.least_squares = std::move(g.best);
     out.search_method = g.method;
     out.global_evaluations = g.evaluations;
+    out.local_rss = g.local_rss;
   } else if (settings.search != "local") {
     throw InputError("structure fit: search must be local or global, not '" + settings.search + "'");
   }

@@ -130,6 +130,7 @@ struct StructureFitResult {
   std::vector<std::vector<int>> run_rows;
   std::string search_method;    // local, or the global method that ran (nlopt, halton)
   int global_evaluations = 0;   // objective evaluations of the global phase
+  std::vector<double> local_rss;  // global: the weighted RSS each polished start ended at
 };
 
 /// The structured_zr model of `material` (Model forced to structured_zr).

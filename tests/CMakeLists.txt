@@ -1,10 +1,15 @@
 # One GoogleTest executable per module (tests/unit/<module>/*.cc); ctest sees every test.
 include(GoogleTest)
+# OpenMP where the modules use it: the tests set the thread count (omp_set_num_threads).
+find_package(OpenMP COMPONENTS CXX)
 foreach(module constitutive dem calibration fem app)
   file(GLOB GF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/*.cc)
   if(GF_TEST_SOURCES)
     add_executable(test_${module} ${GF_TEST_SOURCES})
     target_link_libraries(test_${module} PRIVATE grainflow_${module} GTest::gtest GTest::gtest_main)
+    if(OpenMP_CXX_FOUND)
+      target_link_libraries(test_${module} PRIVATE OpenMP::OpenMP_CXX)
+    endif()
     if(module STREQUAL "fem" OR module STREQUAL "app")
   target_link_libraries(test_${module} PRIVATE grainflow_dealii)
     endif()

@@ -522,7 +522,9 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
       refit.starts = 1;
       const std::string first_search = study.fit.search_method;
       const int first_evaluations = study.fit.global_evaluations;
+      const std::vector<double> first_minima = study.fit.local_rss;
       study.fit = fit_structure(objective, refit);
+      study.fit.local_rss = first_minima;
       // The report names the search that found the minimum; the refit only polishes it.
       study.fit.search_method = first_search + " (then the least-squares refit with the undetermined keys fixed)";
       study.fit.global_evaluations = first_evaluations;
@@ -654,6 +656,15 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
      << (s.fit.global_evaluations ? " (" + std::to_string(s.fit.global_evaluations) + " evaluations in the global phase)"
                                   : std::string())
      << ", then the least-squares polish";
+  // The depth of the minimum found and of the others the polished starts reached: whether the
+  // search found one minimum from many starts, or several of similar depth.
+  md << ". Objective (sum of squared weighted residuals) at the fit: " << real_text(s.fit.least_squares.rss);
+  if (!s.fit.local_rss.empty()) {
+    std::vector<double> m = s.fit.local_rss;
+    std::sort(m.begin(), m.end());
+    md << "; the " << m.size() << " polished starts ended at";
+    for (std::size_t k = 0; k < m.size(); ++k) md << (k ? ", " : " ") << real_text(std::round(m[k] * 10) / 10);
+  }
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
      << real_text(s.settings.stress_noise) << ", Z " << real_text(s.settings.Z_noise) << ", fabric "
      << real_text(s.settings.fabric_noise) << ". Both laws share the coefficient law of `parameters.json`; "

@@ -115,6 +115,11 @@ f=$out/scene.prm
   echo "  set Seed = $seed"
   # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
   if [ -n "${GLOBAL_EVALS:-}" ]; then echo "  set Global evaluations = $GLOBAL_EVALS"; fi
+  # GLOBAL_METHOD=halton: quasi-random starts over the box, GLOBAL_SAMPLES of them evaluated
+  # and the POLISHED best polished by least squares (instead of NLopt's MLSL).
+  if [ -n "${GLOBAL_METHOD:-}" ]; then echo "  set Global method = $GLOBAL_METHOD"; fi
+  if [ -n "${GLOBAL_SAMPLES:-}" ]; then echo "  set Global samples = $GLOBAL_SAMPLES"; fi
+  if [ -n "${POLISHED:-}" ]; then echo "  set Polished starts = $POLISHED"; fi
   # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
   # of what the law's form can reach (nothing is held out then).
   if [ "${FIT_REVERSAL:-0}" = 1 ]; then echo "  set Fit reversal = true"; fi

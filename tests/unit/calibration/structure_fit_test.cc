@@ -8,6 +8,10 @@
 #include <cstdlib>
 #include <random>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "calibration/structure_fit.h"
 #include "structure_synthetic.h"
 
@@ -53,6 +57,38 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
     EXPECT_NEAR(fit.Z_rms[k], 1.0, 0.15) << runs[k].label;
     EXPECT_NEAR(fit.fabric_rms[k], 1.0, 0.15) << runs[k].label;
   }
+}
+
+// The fit integrates its runs on the process's threads (calibration/structure_fit.cc): the
+// residuals, hence every iterate and the result, are the same bytes on one thread and on two.
+TEST(StructureFit, OneAndTwoThreadsGiveTheSameFit) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: the fit runs on one thread";
+#else
+  const ParameterValues truth = truth_material();
+  const auto model = structured_model(truth);
+  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 3.0, 5.5, 0.01, 0.05, 0.003, 21),
+                                          synthetic(*model, "cessation", 2.0, 3.0, 5.5, 0.01, 0.05, 0.003, 22),
+                                          synthetic(*model, "steady", INFINITY, 2.0, 5.5, 0.01, 0.05, 0.003, 23)};
+  StructureFitSettings settings;
+  settings.material = truth;
+  settings.material.set("fabric_rate", "9");
+  settings.material.set("network_break", "6");
+  settings.free = {"fabric_rate", "network_break"};
+  settings.stress_noise = 0.01, settings.Z_noise = 0.05, settings.fabric_noise = 0.003;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const StructureFitResult one = fit_structure(runs, settings);
+  omp_set_num_threads(2);
+  const StructureFitResult two = fit_structure(runs, settings);
+  omp_set_num_threads(threads);
+  ASSERT_TRUE(one.least_squares.converged) << one.least_squares.message;
+  EXPECT_GT(one.least_squares.iterations, 1);  // several iterates, each one of them the same on both
+  for (int j = 0; j < int(one.value.size()); ++j) EXPECT_EQ(one.value[j], two.value[j]) << one.names[j];
+  EXPECT_EQ(one.least_squares.rss, two.least_squares.rss);
+  EXPECT_EQ(one.stress_rms, two.stress_rms);
+  EXPECT_EQ(one.run_rows, two.run_rows);
+#endif
 }
 
 TEST(StructureFit, RejectsRunsWithSeriesOfDifferentLengths) {
