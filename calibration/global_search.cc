@@ -16,6 +16,9 @@ namespace grainflow::calibration {
 
 namespace {
 
+// Iterations of the polish of each start; the best one is then polished to the end.
+constexpr int kBriefIterations = 20;
+
 // Ranges wider than this many typical sizes are sampled geometrically.
 constexpr double kLinearRange = 100.0;
 
@@ -176,13 +179,24 @@ GlobalSearchResult global_least_squares(const LeastSquaresProblem& q, const Eige
   } else {
     throw InputError("global search: unknown method '" + o.method + "' (auto, nlopt, halton)");
   }
+  // Every start gets a short polish; only the best is polished to the end (with its restarts).
+  // In a flat valley the iteration crawls: polishing each start to the end cost ~100
+  // iterations of 15 evaluations per start and chose the same valley.
+  LeastSquaresOptions brief = local;
+  brief.max_iterations = std::min(local.max_iterations, kBriefIterations);
+  brief.restarts = 0;
   bool have = false;
   for (const auto& s : starts) {
-    LeastSquaresResult r = polish(q, s, local);
+    LeastSquaresResult r = polish(q, s, brief);
     out.local_rss.push_back(r.rss);
     if (std::isfinite(r.rss) && (!have || r.rss < out.best.rss)) out.best = std::move(r), have = true;
   }
   if (!have) throw InputError("global search: the residuals are not finite at any start");
+  if (!(out.best.converged && local.restarts == 0)) {
+    LeastSquaresResult r = polish(q, out.best.p, local);
+    r.iterations += out.best.iterations;
+    if (std::isfinite(r.rss) && r.rss <= out.best.rss) out.best = std::move(r);
+  }
   return out;
 }
 

@@ -11,7 +11,8 @@
 // The box is mapped to [0, 1]^n per parameter: linearly when its range is within two decades
 // of the parameter's typical size, else geometrically (p = lower + t (exp(u ln(1 + (upper -
 // lower)/t)) - 1), t the typical size), so that rates spanning decades are sampled per
-// decade. The smallest residual sum over all polished runs wins.
+// decade. Each start gets a short LM polish (20 iterations); the one with the smallest
+// residual sum is then polished to the end (LeastSquaresOptions: iterations and restarts).
 #pragma once
 
 #include <string>
@@ -33,7 +34,7 @@ struct GlobalSearchResult {
   LeastSquaresResult best;
   std::string method;           // what ran: nlopt or halton
   int evaluations = 0;          // objective evaluations of the global phase
-  std::vector<double> local_rss;  // RSS of every polished run, in the order they ran
+  std::vector<double> local_rss;  // RSS of every start after its short polish, in the order they ran
 };
 
 /// True when built with NLopt (NLopt::nlopt found at configure time).

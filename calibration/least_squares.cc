@@ -11,11 +11,12 @@ Eigen::VectorXd clamp(const Eigen::VectorXd& p, const LeastSquaresProblem& q) {
   return p.cwiseMax(q.lower).cwiseMin(q.upper);
 }
 
-Eigen::MatrixXd jacobian(const LeastSquaresProblem& q, const Eigen::VectorXd& p, const Eigen::VectorXd& r0) {
+Eigen::MatrixXd jacobian(const LeastSquaresProblem& q, const Eigen::VectorXd& p, const Eigen::VectorXd& r0,
+                         double step) {
   const int n = int(p.size());
   Eigen::MatrixXd J(r0.size(), n);
   for (int j = 0; j < n; ++j) {
-    double h = 1e-6 * std::max(std::abs(p[j]), std::abs(q.typical[j]));
+    double h = step * std::max(std::abs(p[j]), std::abs(q.typical[j]));
     if (h == 0) h = 1e-8;
     Eigen::VectorXd pp = p;
     // Step away from an upper bound (one-sided difference inside the box).
@@ -30,9 +31,8 @@ Eigen::MatrixXd jacobian(const LeastSquaresProblem& q, const Eigen::VectorXd& p,
 // iteration on a small change.
 constexpr double kConvergedDamping = 1.0;
 
-}  // namespace
-
-LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen::VectorXd& p0,
+// One Levenberg-Marquardt run from p0 to its stop; the covariance is the caller's.
+LeastSquaresResult levenberg_marquardt(const LeastSquaresProblem& q, const Eigen::VectorXd& p0,
                                        const LeastSquaresOptions& o) {
   const int n = int(p0.size());
   if (q.lower.size() != n || q.upper.size() != n || q.typical.size() != n)
@@ -43,7 +43,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen
   double rss = r.squaredNorm();
   if (!std::isfinite(rss)) throw InputError("least squares: the residuals are not finite at the starting point");
   double lambda = 1e-3;
-  Eigen::MatrixXd J = jacobian(q, p, r);
+  Eigen::MatrixXd J = jacobian(q, p, r, o.jacobian_step);
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
     const Eigen::MatrixXd A = J.transpose() * J;
     const Eigen::VectorXd g = J.transpose() * r;
@@ -80,7 +80,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen
       res.message = "no further decrease of the residual";
       break;
     }
-    J = jacobian(q, p, r);
+    J = jacobian(q, p, r, o.jacobian_step);
     if (res.converged) {
       res.message = "converged";
       break;
@@ -91,6 +91,25 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen
   res.rss = rss;
   res.residual_count = int(r.size());
   res.jacobian = J;
+  return res;
+}
+
+}  // namespace
+
+LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen::VectorXd& p0,
+                                       const LeastSquaresOptions& o) {
+  LeastSquaresResult res = levenberg_marquardt(q, p0, o);
+  for (int k = 0; k < o.restarts; ++k) {
+    LeastSquaresResult next = levenberg_marquardt(q, res.p, o);
+    const bool gain = next.rss < res.rss * (1 - o.restart_gain);
+    next.iterations += res.iterations;
+    if (next.rss <= res.rss) res = std::move(next);
+    if (!gain) break;
+  }
+  const int n = int(res.p.size());
+  const Eigen::VectorXd& p = res.p;
+  const Eigen::MatrixXd& J = res.jacobian;
+  const double rss = res.rss;
   res.at_bound.assign(n, false);
   std::vector<int> free;
   for (int j = 0; j < n; ++j) {
@@ -98,11 +117,11 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& q, const Eigen
     res.at_bound[j] = std::abs(p[j] - q.lower[j]) < tol || std::abs(p[j] - q.upper[j]) < tol;
     if (!res.at_bound[j]) free.push_back(j);
   }
-  const int dof = int(r.size()) - int(free.size());
+  const int dof = res.residual_count - int(free.size());
   res.residual_variance = dof > 0 ? rss / dof : NAN;
   res.covariance = Eigen::MatrixXd::Zero(n, n);
   if (!free.empty()) {
-    Eigen::MatrixXd Jf(r.size(), free.size());
+    Eigen::MatrixXd Jf(J.rows(), free.size());
     for (std::size_t k = 0; k < free.size(); ++k) Jf.col(k) = J.col(free[k]);
     const Eigen::MatrixXd Af = Jf.transpose() * Jf;
     // Pseudo-inverse: an unidentifiable direction shows up as a huge variance, not a NaN.

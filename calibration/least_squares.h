@@ -22,6 +22,16 @@ struct LeastSquaresOptions {
   int max_iterations = 100;
   double relative_tolerance = 1e-8;  // stop when RSS changes by less than this (relative)
   double step_tolerance = 1e-10;     // or when the step is this small relative to typical
+  // Forward-difference step of the Jacobian, relative to max(|p|, typical). Residuals from an
+  // adaptive integration carry noise of about its tolerance eps: the step should be near
+  // sqrt(eps) (the structure fit: 1e-4 at eps = 1e-9), else the Jacobian is that noise over
+  // the step and the iteration stalls far from the minimum.
+  double jacobian_step = 1e-6;
+  // After a stop (converged, no decrease, iteration limit), start again from the end point
+  // with a fresh damping and Jacobian, up to this many times while the RSS still falls by
+  // more than restart_gain (relative): a stall in a flat valley is not a minimum.
+  int restarts = 0;
+  double restart_gain = 1e-5;
 };
 
 struct LeastSquaresResult {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "calibration/residual_correlation.h"
 #include "common/csv_table.h"
 #include "constitutive/parameters.h"
 #include "constitutive/point_driver/point_driver.h"
@@ -298,9 +299,22 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   apply(out.value, out.material, out.network);
   if (!(out.network.Z_offset < out.network.Z_ss))
     throw InputError("structure fit: Z_offset must stay below Z_ss");
-  q.residuals(out.value);  // fills the per-run RMS at the solution
+  const Eigen::VectorXd r = q.residuals(out.value);  // also fills the per-run RMS at the solution
   out.stress_rms = srms, out.Z_rms = zrms, out.fabric_rms = frms;
   out.run_rows = rows;
+  // Each run's residuals are samples of its streams (stress components, Z, fabric components,
+  // in append_residuals' order): their correlation in time scales the covariance.
+  std::vector<ResidualStream> streams;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const long ns = long(stress_components(runs[k]).size()), nz = runs[k].Z.empty() ? 0 : 1,
+               nf = runs[k].fabric.empty() ? 0 : long(fabric_components(runs[k]).size());
+    const long stride = ns + nz + nf, samples = long(runs[k].t.size());
+    if (rows[k].empty() || stride == 0) continue;
+    for (long c = 0; c < stride; ++c) streams.push_back({rows[k].front() + c, stride, samples});
+  }
+  if (out.least_squares.jacobian.rows() == r.size())
+    out.inefficiency = covariance_inefficiency(r, out.least_squares.jacobian, streams);
+  out.covariance_correlated = out.least_squares.covariance * out.inefficiency;
   if (out.search_method.empty()) out.search_method = "local";
   return out;
 }

@@ -88,6 +88,14 @@ StructureSeries structure_series(const constitutive::Model& model, const Structu
 /// network_viscous, network_cooperative, network_alignment) and Z_ss, Z_offset.
 const std::vector<std::string>& structure_fit_parameter_names();
 
+/// The least-squares options of the structure fit (see StructureFitSettings::options).
+inline LeastSquaresOptions structure_least_squares_options() {
+  LeastSquaresOptions o;
+  o.jacobian_step = 1e-4;
+  o.restarts = 3;
+  return o;
+}
+
 struct StructureFitSettings {
   /// Subsection Material with the coefficient law and starting values of the structure keys
   /// (Model is forced to structured_zr).
@@ -100,7 +108,12 @@ struct StructureFitSettings {
   double Z_noise = 1.0;
   double fabric_noise = 1.0;
   StructureIntegration integration;
-  LeastSquaresOptions options;
+  /// The residuals come from an adaptive integration (tolerance 1e-9): a Jacobian step of
+  /// ~sqrt(1e-9), and restarts from where the damped iteration stalls. Measured on the
+  /// two-state DEM study (examples/structure/README.md): with the default 1e-6 step and no
+  /// restart, 25 polished starts stopped after 6-29 iterations ("no further decrease") at 25
+  /// different residual sums spread over 0.6 %, most of them not minima.
+  LeastSquaresOptions options = structure_least_squares_options();
   /// local: starts of the least-squares search: the given values, then all free values
   /// halved, then doubled (clamped to the bounds); the smallest residual sum wins.
   /// global: calibration/global_search over the bounds of every free key, then the LM
@@ -130,7 +143,11 @@ struct StructureFitResult {
   std::vector<std::vector<int>> run_rows;
   std::string search_method;    // local, or the global method that ran (nlopt, halton)
   int global_evaluations = 0;   // objective evaluations of the global phase
-  std::vector<double> local_rss;  // global: the weighted RSS each polished start ended at
+  std::vector<double> local_rss;  // global: the weighted RSS of each start after its short polish
+  /// The residuals' statistical inefficiency at the fit (calibration/residual_correlation.h),
+  /// and the covariance it widens: least_squares.covariance counts every sample as independent.
+  double inefficiency = 1;
+  Eigen::MatrixXd covariance_correlated;
 };
 
 /// The structured_zr model of `material` (Model forced to structured_zr).

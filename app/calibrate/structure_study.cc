@@ -30,7 +30,7 @@ const std::vector<std::pair<std::string, std::string>> kStartKeys = {
     {"network_alignment", "0"}, {"network_cooperative", "0"}, {"network_fabric_rate", "0"},
     {"network_creation_alignment", "0"}, {"network_break_exponent", "1"}, {"network_viscous_floor", "0"},
     {"fabric_renewal", "0"}, {"network_break_contact", "0"}, {"network_load_alignment", "0"},
-    {"network_unloading", "1"}, {"network_rigidity", "0"}};
+    {"network_unloading", "1"}, {"network_rigidity", "0"}, {"network_break_phi_slope", "0"}};
 
 std::string real_text(double x) {
   char buf[64];
@@ -612,12 +612,14 @@ void add_band(ReversalComparison& c, const StructureRun& run, const StructureFit
     for (std::size_t i = 0; i < n; ++i) out[long(i)] = s.sxy[i], out[long(n + i)] = s.p[i];
     return out;
   };
-  PredictionBand b;
+  PredictionBand b, b_independent;
   try {
-    b = prediction_band(predict, fit.value, fit.least_squares.covariance);
+    b = prediction_band(predict, fit.value, fit.covariance_correlated);
+    b_independent = prediction_band(predict, fit.value, fit.least_squares.covariance);
   } catch (const NumericalError&) {
     return;  // a one-sigma point where the law fails: no band
   }
+  c.inefficiency = fit.inefficiency;
   ComparisonSeries& law = c.series.back();
   law.band_sxy.assign(b.sigma.data(), b.sigma.data() + n);
   law.band_p.assign(b.sigma.data() + n, b.sigma.data() + 2 * n);
@@ -638,6 +640,10 @@ void add_band(ReversalComparison& c, const StructureRun& run, const StructureFit
   c.inside_p = fraction_inside(dem.p, bp, k0, k1, 1.96);
   c.inside_noise_sxy = fraction_inside(dem.sxy, bs, k0, k1, 1.96, std::isnan(ns) ? 0.0 : ns);
   c.inside_noise_p = fraction_inside(dem.p, bp, k0, k1, 1.96, std::isnan(np) ? 0.0 : np);
+  bs.center = b_independent.center.head(long(n)), bs.sigma = b_independent.sigma.head(long(n));
+  bp.center = b_independent.center.tail(long(n)), bp.sigma = b_independent.sigma.tail(long(n));
+  c.inside_independent_sxy = fraction_inside(dem.sxy, bs, k0, k1, 1.96);
+  c.inside_independent_p = fraction_inside(dem.p, bp, k0, k1, 1.96);
 }
 
 }  // namespace
@@ -662,7 +668,7 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   if (!s.fit.local_rss.empty()) {
     std::vector<double> m = s.fit.local_rss;
     std::sort(m.begin(), m.end());
-    md << "; the " << m.size() << " polished starts ended at";
+    md << "; the " << m.size() << " starts ended their short polish (20 iterations) at";
     for (std::size_t k = 0; k < m.size(); ++k) md << (k ? ", " : " ") << real_text(std::round(m[k] * 10) / 10);
   }
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
@@ -685,9 +691,13 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
     }
     md << "\n";
   }
-  md << "| parameter | value | +- |\n|---|---|---|\n";
+  // +- counts every sample as independent; the DEM's samples and the law's misfit are
+  // correlated in time, which widens it by sqrt(g) (calibration/residual_correlation.h).
+  md << "| parameter | value | +- | +- with the residuals' correlation (g = " << real_text(std::round(10 * s.fit.inefficiency) / 10)
+     << ") |\n|---|---|---|---|\n";
   for (std::size_t j = 0; j < s.fit.names.size(); ++j)
-    md << "| " << s.fit.names[j] << " | " << real_text(s.fit.value[j]) << " | " << real_text(s.fit.sigma[j]) << " |\n";
+    md << "| " << s.fit.names[j] << " | " << real_text(s.fit.value[j]) << " | " << real_text(s.fit.sigma[j]) << " | "
+       << real_text(s.fit.sigma[j] * std::sqrt(s.fit.inefficiency)) << " |\n";
   md << "\nWeighted residual RMS (1 = fit to the noise):\n\n| run | stress | Z | fabric |\n|---|---|---|---|\n";
   for (std::size_t k = 0; k < s.objective.size(); ++k)
     md << "| " << s.objective[k] << " | " << real_text(s.fit.stress_rms[k]) << " | " << real_text(s.fit.Z_rms[k])
@@ -714,11 +724,16 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
           "strains are reversed strains; sxy is the shear stress along the current shear direction.\n\n"
        << comparison_table(c);
     if (!std::isnan(c.inside_sxy))
-      md << "\nDEM samples inside the 95 % band of structured_zr (parameter covariance, linearised) over the same "
-            "window: sigma_xy "
-         << real_text(100 * c.inside_sxy) << " %, p " << real_text(100 * c.inside_p)
-         << " %; with the DEM's per-sample scatter added: sigma_xy " << real_text(100 * c.inside_noise_sxy) << " %, p "
-         << real_text(100 * c.inside_noise_p) << " %.\n";
+      md << "\nDEM samples inside the 95 % band of structured_zr (parameter covariance, linearised, widened by the "
+            "statistical inefficiency g = "
+         << real_text(std::round(10 * c.inefficiency) / 10) << " of the fit's residuals) over the same window: sigma_xy "
+         << real_text(std::round(1000 * c.inside_sxy) / 10) << " %, p " << real_text(std::round(1000 * c.inside_p) / 10)
+         << " %; with the DEM's per-sample scatter added: sigma_xy "
+         << real_text(std::round(1000 * c.inside_noise_sxy) / 10) << " %, p "
+         << real_text(std::round(1000 * c.inside_noise_p) / 10)
+         << " %; with every sample counted as independent (g = 1): sigma_xy "
+         << real_text(std::round(1000 * c.inside_independent_sxy) / 10) << " %, p "
+         << real_text(std::round(1000 * c.inside_independent_p) / 10) << " %.\n";
     const auto &d = c.series[0], &z = c.series[1], &m = c.series[2];
     auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : NAN; };
     for (std::size_t i = 0; i < c.t.size(); ++i)

@@ -78,8 +78,12 @@ struct ReversalComparison {
   /// Reversed strain up to which NRMS, floor and excess are taken (all samples: infinite).
   double metric_strain = INFINITY;
   /// Fraction of the DEM samples after the switch inside the 95 % band of the law
-  /// (parameter band alone, and with the DEM's per-sample scatter added).
+  /// (parameter band alone, and with the DEM's per-sample scatter added); the band is that of
+  /// the covariance widened by the residuals' correlation (StructureFitResult::inefficiency),
+  /// the *_independent ones that of the samples counted as independent.
   double inside_sxy = NAN, inside_p = NAN, inside_noise_sxy = NAN, inside_noise_p = NAN;
+  double inside_independent_sxy = NAN, inside_independent_p = NAN;
+  double inefficiency = NAN;
 };
 
 /// A model along the DEM run's protocol, as ComparisonSeries (Z = scale.Z(zeta) where the

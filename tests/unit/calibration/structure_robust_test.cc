@@ -255,5 +255,61 @@ TEST(StructureFitRobust, PredictionBandCoversTheTrueSeriesAtItsNominalRate) {
   EXPECT_LT(c68, 0.88);
 }
 
+// The DEM's noise is correlated from sample to sample; counted as independent, the samples
+// give a covariance g times too small. Same fits as above on AR(1) noise with correlation
+// 0.7 per sample (g = (1 + 0.7)/(1 - 0.7) = 5.7): the band widened by the residuals' measured
+// inefficiency covers the truth at its nominal rate, the unwidened one does not.
+TEST(StructureFitRobust, BandWidenedByTheResidualsCorrelationCoversCorrelatedNoise) {
+  const ParameterValues truth = truth_material();
+  const auto model = structured_model(truth);
+  const double ns = 0.02, nz = 0.1, na = 0.006, correlation = 0.7;
+  StructureRun reversal = synthetic(*model, "reversal", 3.0, 5.0, kZss, 0, 0, 0, 1);
+  const StructureSeries exact = structure_series(*model, reversal);
+  const std::size_t n = reversal.t.size(), k0 = reversal.switch_index;
+  long inside = 0, inside_independent = 0, total = 0;
+  double g_sum = 0;
+  const int replicates = 24;
+  for (int rep = 0; rep < replicates; ++rep) {
+    const std::vector<StructureRun> runs = {
+        synthetic(*model, "steady", INFINITY, 4.0, kZss, ns, nz, na, 300 + 2 * unsigned(rep), correlation),
+        synthetic(*model, "cessation", 3.0, 4.0, kZss, ns, nz, na, 301 + 2 * unsigned(rep), correlation)};
+    StructureFitSettings s;
+    s.material = truth;
+    s.free = {"fabric_rate", "network_build", "network_break"};
+    s.network.Z_ss = kZss;
+    s.stress_noise = ns, s.Z_noise = nz, s.fabric_noise = na;
+    const StructureFitResult fit = fit_structure(runs, s);
+    ASSERT_TRUE(fit.least_squares.converged) << rep;
+    g_sum += fit.inefficiency;
+    auto predict = [&](const Eigen::VectorXd& q) {
+      ParameterValues m = fit.material;
+      for (std::size_t j = 0; j < fit.names.size(); ++j) m.set(fit.names[j], std::to_string(q[long(j)]));
+      const StructureSeries y = structure_series(*structured_model(m), reversal, {}, fit.network);
+      Eigen::VectorXd out(2 * long(n));
+      for (std::size_t i = 0; i < n; ++i)
+        out[long(i)] = y.stress[i][3], out[long(n + i)] = -(y.stress[i][0] + y.stress[i][1] + y.stress[i][2]) / 3;
+      return out;
+    };
+    const PredictionBand b = prediction_band(predict, fit.value, fit.covariance_correlated);
+    const PredictionBand b1 = prediction_band(predict, fit.value, fit.least_squares.covariance);
+    for (std::size_t i = k0; i < n; ++i) {
+      const double t_sxy = exact.stress[i][3], t_p = -(exact.stress[i][0] + exact.stress[i][1] + exact.stress[i][2]) / 3;
+      for (const auto& [j, tv] : {std::pair{long(i), t_sxy}, std::pair{long(n + i), t_p}}) {
+        inside += std::abs(b.center[j] - tv) <= 1.96 * b.sigma[j];
+        inside_independent += std::abs(b1.center[j] - tv) <= 1.96 * b1.sigma[j];
+        ++total;
+      }
+    }
+  }
+  const double c = double(inside) / double(total), c1 = double(inside_independent) / double(total);
+  std::printf("mean measured inefficiency %.2f (AR(1): %.2f); 95 %% band coverage %.3f widened, %.3f unwidened\n",
+              g_sum / replicates, (1 + correlation) / (1 - correlation), c, c1);
+  // Bounds as in the test above (24 fits: standard error 0.044 of a 95 % rate); the unwidened
+  // band is sqrt(5.7) = 2.4 times too narrow, its coverage near that of 0.82 sigma (59 %).
+  EXPECT_GT(c, 0.85);
+  EXPECT_LT(c, 1.0);
+  EXPECT_LT(c1, 0.8);
+}
+
 }  // namespace
 }  // namespace grainflow::calibration

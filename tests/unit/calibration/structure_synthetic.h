@@ -26,7 +26,8 @@ inline ParameterValues truth_material() {
 }
 
 inline StructureRun synthetic(const constitutive::Model& model, const std::string& kind, double switch_time, double end,
-                       double Z_ss, double noise_s, double noise_z, double noise_a, unsigned seed) {
+                       double Z_ss, double noise_s, double noise_z, double noise_a, unsigned seed,
+                       double correlation = 0) {
   StructureRun r;
   r.label = kind;
   r.protocol.kind = kind;
@@ -47,12 +48,19 @@ inline StructureRun synthetic(const constitutive::Model& model, const std::strin
   const char* env = std::getenv("GRAINFLOW_TEST_SEED");
   std::mt19937 rng(seed + 1000 * (env ? unsigned(std::strtoul(env, nullptr, 10)) : 0u));
   std::normal_distribution<double> n01(0.0, 1.0);
+  // correlation c > 0: AR(1) noise of unit variance from sample to sample, e_i = c e_{i-1} +
+  // sqrt(1 - c^2) xi_i (statistical inefficiency (1 + c)/(1 - c)), like the DEM's; c = 0 draws
+  // the same white noise as before.
+  const double w = std::sqrt(1 - correlation * correlation);
+  Vec6 es = Vec6::Zero(), ea = Vec6::Zero();
+  double ez = 0;
+  auto ar = [&](double& e, bool first) { return e = first ? n01(rng) : correlation * e + w * n01(rng); };
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     Vec6 sig = s.stress[i], a = s.fabric[i];
-    for (int k = 0; k < 6; ++k) sig[k] += noise_s * n01(rng), a[k] += noise_a * n01(rng);
+    for (int k = 0; k < 6; ++k) sig[k] += noise_s * ar(es[k], i == 0), a[k] += noise_a * ar(ea[k], i == 0);
     r.stress.push_back(sig);
     r.fabric.push_back(a);
-    r.Z.push_back(Z_ss * s.zeta[i] + noise_z * n01(rng));
+    r.Z.push_back(Z_ss * s.zeta[i] + noise_z * ar(ez, i == 0));
   }
   return r;
 }
