@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
 
 #include "calibration/identifiability.h"
 #include "calibration/prediction_band.h"
@@ -200,6 +201,22 @@ TEST(StructureFitRobust, IdentifiabilityNamesWhatASubsetCannotDetermine) {
   EXPECT_NE(identifiability_table(id, 0.5).find("**> 100 %**"), std::string::npos);
 }
 
+// The fitted law's sxy and p on the held-out run, as a function of the fitted keys (the
+// prediction band's f).
+std::function<Eigen::VectorXd(const Eigen::VectorXd&)> held_out_predictor(const StructureFitResult& fit,
+                                                                          const StructureRun& reversal) {
+  return [&fit, &reversal](const Eigen::VectorXd& q) {
+    const std::size_t n = reversal.t.size();
+    ParameterValues m = fit.material;
+    for (std::size_t j = 0; j < fit.names.size(); ++j) m.set(fit.names[j], std::to_string(q[long(j)]));
+    const StructureSeries y = structure_series(*structured_model(m), reversal, {}, fit.network);
+    Eigen::VectorXd out(2 * long(n));
+    for (std::size_t i = 0; i < n; ++i)
+      out[long(i)] = y.stress[i][3], out[long(n + i)] = -(y.stress[i][0] + y.stress[i][1] + y.stress[i][2]) / 3;
+    return out;
+  };
+}
+
 TEST(StructureFitRobust, PredictionBandCoversTheTrueSeriesAtItsNominalRate) {
   // 24 noise realisations of start-up + cessation; each fit (three keys) gives a covariance,
   // its band on the held-out reversal (sxy and p, noise-free truth) is compared with the truth.
@@ -222,15 +239,7 @@ TEST(StructureFitRobust, PredictionBandCoversTheTrueSeriesAtItsNominalRate) {
     s.stress_noise = ns, s.Z_noise = nz, s.fabric_noise = na;
     const StructureFitResult fit = fit_structure(runs, s);
     ASSERT_TRUE(fit.least_squares.converged) << rep;
-    auto predict = [&](const Eigen::VectorXd& q) {
-      ParameterValues m = fit.material;
-      for (std::size_t j = 0; j < fit.names.size(); ++j) m.set(fit.names[j], std::to_string(q[long(j)]));
-      const StructureSeries y = structure_series(*structured_model(m), reversal, {}, fit.network);
-      Eigen::VectorXd out(2 * long(n));
-      for (std::size_t i = 0; i < n; ++i)
-        out[long(i)] = y.stress[i][3], out[long(n + i)] = -(y.stress[i][0] + y.stress[i][1] + y.stress[i][2]) / 3;
-      return out;
-    };
+    const auto predict = held_out_predictor(fit, reversal);
     const PredictionBand b = prediction_band(predict, fit.value, fit.least_squares.covariance);
     for (std::size_t i = k0; i < n; ++i) {
       const double t_sxy = exact.stress[i][3], t_p = -(exact.stress[i][0] + exact.stress[i][1] + exact.stress[i][2]) / 3;
@@ -281,15 +290,7 @@ TEST(StructureFitRobust, BandWidenedByTheResidualsCorrelationCoversCorrelatedNoi
     const StructureFitResult fit = fit_structure(runs, s);
     ASSERT_TRUE(fit.least_squares.converged) << rep;
     g_sum += fit.inefficiency;
-    auto predict = [&](const Eigen::VectorXd& q) {
-      ParameterValues m = fit.material;
-      for (std::size_t j = 0; j < fit.names.size(); ++j) m.set(fit.names[j], std::to_string(q[long(j)]));
-      const StructureSeries y = structure_series(*structured_model(m), reversal, {}, fit.network);
-      Eigen::VectorXd out(2 * long(n));
-      for (std::size_t i = 0; i < n; ++i)
-        out[long(i)] = y.stress[i][3], out[long(n + i)] = -(y.stress[i][0] + y.stress[i][1] + y.stress[i][2]) / 3;
-      return out;
-    };
+    const auto predict = held_out_predictor(fit, reversal);
     const PredictionBand b = prediction_band(predict, fit.value, fit.covariance_correlated);
     const PredictionBand b1 = prediction_band(predict, fit.value, fit.least_squares.covariance);
     for (std::size_t i = k0; i < n; ++i) {
