@@ -314,7 +314,6 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   }
   if (out.least_squares.jacobian.rows() == r.size())
     out.inefficiency = covariance_inefficiency(r, out.least_squares.jacobian, streams);
-  out.covariance_correlated = out.least_squares.covariance * out.inefficiency;
   if (out.search_method.empty()) out.search_method = "local";
   return out;
 }

@@ -144,10 +144,9 @@ struct StructureFitResult {
   std::string search_method;    // local, or the global method that ran (nlopt, halton)
   int global_evaluations = 0;   // objective evaluations of the global phase
   std::vector<double> local_rss;  // global: the weighted RSS of each start after its short polish
-  /// The residuals' statistical inefficiency at the fit (calibration/residual_correlation.h),
-  /// and the covariance it widens: least_squares.covariance counts every sample as independent.
+  /// The residuals' statistical inefficiency g at the fit (calibration/residual_correlation.h):
+  /// least_squares.covariance counts every sample as independent, g times it does not.
   double inefficiency = 1;
-  Eigen::MatrixXd covariance_correlated;
 };
 
 /// The structured_zr model of `material` (Model forced to structured_zr).

@@ -614,11 +614,15 @@ void add_band(ReversalComparison& c, const StructureRun& run, const StructureFit
   };
   PredictionBand b, b_independent;
   try {
-    b = prediction_band(predict, fit.value, fit.covariance_correlated);
     b_independent = prediction_band(predict, fit.value, fit.least_squares.covariance);
   } catch (const NumericalError&) {
     return;  // a one-sigma point where the law fails: no band
   }
+  // The covariance g C: linearised, the band sqrt(g) times that of C (evaluated at p +- the
+  // axes of g C instead, the law leaves its domain at g ~ 80 and the band is that of the
+  // bounds, wide even in steady shear where no fitted key acts).
+  b = b_independent;
+  b.sigma *= std::sqrt(fit.inefficiency);
   c.inefficiency = fit.inefficiency;
   ComparisonSeries& law = c.series.back();
   law.band_sxy.assign(b.sigma.data(), b.sigma.data() + n);

@@ -291,8 +291,9 @@ TEST(StructureFitRobust, BandWidenedByTheResidualsCorrelationCoversCorrelatedNoi
     ASSERT_TRUE(fit.least_squares.converged) << rep;
     g_sum += fit.inefficiency;
     const auto predict = held_out_predictor(fit, reversal);
-    const PredictionBand b = prediction_band(predict, fit.value, fit.covariance_correlated);
     const PredictionBand b1 = prediction_band(predict, fit.value, fit.least_squares.covariance);
+    PredictionBand b = b1;  // linearised: the covariance g C gives sqrt(g) times the band of C
+    b.sigma *= std::sqrt(fit.inefficiency);
     for (std::size_t i = k0; i < n; ++i) {
       const double t_sxy = exact.stress[i][3], t_p = -(exact.stress[i][0] + exact.stress[i][1] + exact.stress[i][2]) / 3;
       for (const auto& [j, tv] : {std::pair{long(i), t_sxy}, std::pair{long(n + i), t_p}}) {
