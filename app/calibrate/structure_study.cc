@@ -213,6 +213,8 @@ SectionSpec structure_section() {
        "determined by the data"},
       {"Fix undetermined", "true", K::Bool, 0, 0, "",
        "fix the keys the data do not determine at their start values and fit again (the report lists them)"},
+      {"Iterations", "100", K::Integer, 1, 1e6, "",
+       "Levenberg-Marquardt iterations of the final polish, per restart (up to 3 restarts while the residual sum falls)"},
       {"Metric strain", "3", K::Double, 0, 1e300, "",
        "NRMS, noise floor and excess of the held-out runs over reversed strain 0..this"}};
   for (const auto& [k, v] : kStartKeys)
@@ -246,6 +248,7 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.determined = v.real("Determined");
   s.fix_undetermined = v.boolean("Fix undetermined");
   s.metric_strain = v.real("Metric strain");
+  s.iterations = int(v.integer("Iterations"));
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -485,6 +488,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.free = settings.free;
   fs.search = settings.search;
   fs.global = settings.global;
+  fs.options.max_iterations = settings.iterations;
   study.fit = fit_structure(objective, fs);
 
   // Which run determines which key (linearised intervals per run and for all of them); the

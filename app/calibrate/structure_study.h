@@ -34,6 +34,7 @@ struct StructureStudySettings {
   double determined = 0.5;
   bool fix_undetermined = true;
   double metric_strain = 3;  // the held-out metrics are over reversed strain 0..metric_strain
+  int iterations = 100;      // LM iterations of the final polish per restart (LeastSquaresOptions)
 };
 StructureStudySettings structure_settings(const ParameterValues& section);
 

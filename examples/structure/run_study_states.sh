@@ -120,6 +120,8 @@ f=$out/scene.prm
   if [ -n "${GLOBAL_METHOD:-}" ]; then echo "  set Global method = $GLOBAL_METHOD"; fi
   if [ -n "${GLOBAL_SAMPLES:-}" ]; then echo "  set Global samples = $GLOBAL_SAMPLES"; fi
   if [ -n "${POLISHED:-}" ]; then echo "  set Polished starts = $POLISHED"; fi
+  # ITERATIONS: Levenberg-Marquardt iterations of the final polish (default 100 per restart).
+  if [ -n "${ITERATIONS:-}" ]; then echo "  set Iterations = $ITERATIONS"; fi
   # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
   # of what the law's form can reach (nothing is held out then).
   if [ "${FIT_REVERSAL:-0}" = 1 ]; then echo "  set Fit reversal = true"; fi
