@@ -504,13 +504,23 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     subsets.push_back(all);
     Eigen::VectorXd typical(long(f.names.size()));
     for (std::size_t j = 0; j < f.names.size(); ++j) typical[long(j)] = structure_fit_bounds(f.names[j]).typical;
-    return identifiability(f.least_squares.jacobian, f.least_squares.residual_variance, f.names, f.value, typical,
-                           subsets);
+    Identifiability id = identifiability(f.least_squares.jacobian, f.least_squares.residual_variance, f.names, f.value,
+                                         typical, subsets);
+    // The same for all runs with the residuals' correlation (s^2 times g): the last column,
+    // shown beside the others; the keys fixed are those of the column before it.
+    const Identifiability wide = identifiability(f.least_squares.jacobian, f.least_squares.residual_variance * f.inefficiency,
+                                                 f.names, f.value, typical, {all});
+    id.subsets.push_back("all fitted runs, with the residuals' correlation (g = " +
+                         real_text(std::round(10 * f.inefficiency) / 10) + ")");
+    id.sigma.conservativeResize(Eigen::NoChange, id.sigma.cols() + 1);
+    id.sigma.col(id.sigma.cols() - 1) = wide.sigma.col(0);
+    id.correlation.push_back(wide.correlation.back());
+    return id;
   };
   Identifiability id = table_of(study.fit);
   study.identifiability = identifiability_table(id, settings.determined);
   if (settings.fix_undetermined) {
-    study.fixed = undetermined(id, int(id.subsets.size()) - 1, settings.determined);
+    study.fixed = undetermined(id, int(id.subsets.size()) - 2, settings.determined);
     if (!study.fixed.empty() && study.fixed.size() < fs.free.size()) {
       StructureFitSettings refit = fs;
       refit.free.clear();
@@ -713,8 +723,10 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   for (const auto& n : s.notes) md << "\nNote: " << n << "\n";
   if (!s.identifiability.empty())
     md << "\n## Identifiability\n\nOne-sigma intervals relative to max(|value|, typical size), linearised "
-          "(s^2 (J_S^T J_S)^+ with the rows S of one run or of all; s^2 of the whole fit). Bold: above the "
-          "`Determined` fraction.\n\n"
+          "(s^2 (J_S^T J_S)^+ with the rows S of one run or of all; s^2 of the whole fit; the last column g s^2, "
+          "g the statistical inefficiency of the residuals, which are correlated in time). Bold: above the "
+          "`Determined` fraction; the keys fixed are those above it in the column of all fitted runs with "
+          "s^2.\n\n"
        << s.identifiability;
 
   std::ostringstream csv;
