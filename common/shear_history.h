@@ -37,7 +37,7 @@ struct ShearHistory {
   double frequency = 1.0;
   double rotation_angle = 180.0;  // rotation: theta after the switch [degrees]
   double rate_factor = 1.0;       // rate_step: gamma_dot = rate_factor g after the switch
-  std::string history_file;       // file: the table
+  std::string history_file{};     // file: the table (an initializer: aggregates may leave it out)
 };
 
 /// Every kind, in the order the documentation lists them.
