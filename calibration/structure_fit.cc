@@ -16,6 +16,9 @@ using namespace constitutive;
 
 namespace {
 
+// Samples over all runs from which the objective's runs are integrated on several threads.
+constexpr std::size_t kParallelSamples = 2000;
+
 std::string real_text(double x) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[64];
@@ -230,6 +233,11 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     }
   };
   std::vector<double> srms(runs.size()), zrms(runs.size()), frms(runs.size());
+  // Threads pay for several runs of many samples (the DEM studies: 6 runs of 400-1300); a few
+  // short series (the synthetic tests) cost more in the threads' wake-ups than they gain.
+  std::size_t samples = 0;
+  for (const auto& run : runs) samples += run.t.size();
+  const bool parallel = runs.size() > 1 && samples >= kParallelSamples;
   std::vector<std::vector<int>> rows(runs.size());
   q.residuals = [&](const Eigen::VectorXd& p) {
     ParameterValues m;
@@ -241,7 +249,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     std::vector<std::vector<double>> block(runs.size());
     std::vector<std::exception_ptr> error(runs.size());
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (parallel)
 #endif
     for (std::size_t k = 0; k < runs.size(); ++k) {
       try {

@@ -67,9 +67,10 @@ TEST(StructureFit, OneAndTwoThreadsGiveTheSameFit) {
 #else
   const ParameterValues truth = truth_material();
   const auto model = structured_model(truth);
-  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 3.0, 5.5, 0.01, 0.05, 0.003, 21),
-                                          synthetic(*model, "cessation", 2.0, 3.0, 5.5, 0.01, 0.05, 0.003, 22),
-                                          synthetic(*model, "steady", INFINITY, 2.0, 5.5, 0.01, 0.05, 0.003, 23)};
+  // 2403 samples: enough for the fit to use its threads (kParallelSamples).
+  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 40.0, 5.5, 0.01, 0.05, 0.003, 21),
+                                          synthetic(*model, "cessation", 20.0, 40.0, 5.5, 0.01, 0.05, 0.003, 22),
+                                          synthetic(*model, "steady", INFINITY, 40.0, 5.5, 0.01, 0.05, 0.003, 23)};
   StructureFitSettings settings;
   settings.material = truth;
   settings.material.set("fabric_rate", "9");
