@@ -190,8 +190,9 @@ TEST(CommandOutputs, RerunIntoAUsedFolderReplacesTheEarlierFilesAsASet) {
   EXPECT_TRUE(complete);
   for (const auto& entry : fs::recursive_directory_iterator(d)) {
     const std::string rel = fs::relative(entry.path(), d).string();
-    if (entry.is_regular_file() && rel != OutputSet::list_name())
+    if (entry.is_regular_file() && rel != OutputSet::list_name()) {
       EXPECT_NE(std::find(second.begin(), second.end(), rel), second.end()) << rel << " is not of the second run";
+    }
   }
 }
 

@@ -37,7 +37,9 @@ TEST(DemEnsemble, RunsTimesThreadsFillTheCoresWithoutOversubscribing) {
           EXPECT_GE(p.concurrent * p.threads, std::min(runs, cores)) << cores << " " << runs;
         } else {
           EXPECT_EQ(p.threads, threads);
-          if (threads <= cores) EXPECT_LE(p.concurrent * p.threads, cores);
+          if (threads <= cores) {
+            EXPECT_LE(p.concurrent * p.threads, cores);
+          }
         }
       }
   EXPECT_EQ(plan_threads(12, 0, 2).concurrent, 2);
