@@ -111,8 +111,8 @@ struct StructureFitSettings {
   /// The residuals come from an adaptive integration (tolerance 1e-9): a Jacobian step of
   /// ~sqrt(1e-9), and restarts from where the damped iteration stalls. Measured on the
   /// two-state DEM study (examples/structure/README.md): with the default 1e-6 step and no
-  /// restart, 25 polished starts stopped after 6-29 iterations ("no further decrease") at 25
-  /// different residual sums spread over 0.6 %, most of them not minima.
+  /// restart, 25 polished starts ended at 25 different residual sums (those traced stopped
+  /// after 6-29 iterations with "no further decrease"), most of them not minima.
   LeastSquaresOptions options = structure_least_squares_options();
   /// local: starts of the least-squares search: the given values, then all free values
   /// halved, then doubled (clamped to the bounds); the smallest residual sum wins.
