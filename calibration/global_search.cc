@@ -16,9 +16,6 @@ namespace grainflow::calibration {
 
 namespace {
 
-// Iterations of the polish of each start; the best one is then polished to the end.
-constexpr int kBriefIterations = 20;
-
 // Ranges wider than this many typical sizes are sampled geometrically.
 constexpr double kLinearRange = 100.0;
 
@@ -183,7 +180,7 @@ GlobalSearchResult global_least_squares(const LeastSquaresProblem& q, const Eige
   // In a flat valley the iteration crawls: polishing each start to the end cost ~100
   // iterations of 15 evaluations per start and chose the same valley.
   LeastSquaresOptions brief = local;
-  brief.max_iterations = std::min(local.max_iterations, kBriefIterations);
+  brief.max_iterations = std::min(local.max_iterations, o.brief_iterations);
   brief.restarts = 0;
   bool have = false;
   for (const auto& s : starts) {

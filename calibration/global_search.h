@@ -11,7 +11,7 @@
 // The box is mapped to [0, 1]^n per parameter: linearly when its range is within two decades
 // of the parameter's typical size, else geometrically (p = lower + t (exp(u ln(1 + (upper -
 // lower)/t)) - 1), t the typical size), so that rates spanning decades are sampled per
-// decade. Each start gets a short LM polish (20 iterations); the one with the smallest
+// decade. Each start gets a short LM polish (brief_iterations); the one with the smallest
 // residual sum is then polished to the end (LeastSquaresOptions: iterations and restarts).
 #pragma once
 
@@ -28,6 +28,7 @@ struct GlobalSearchOptions {
   int samples = 64;             // halton: points evaluated over the box
   int polished = 16;            // halton: the best points polished by LM (>= 16 recommended)
   int evaluations = 600;        // nlopt: objective evaluations of the global phase
+  int brief_iterations = 20;    // LM iterations of each start's polish; the best is polished to the end
 };
 
 struct GlobalSearchResult {

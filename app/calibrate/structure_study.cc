@@ -506,15 +506,13 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     for (std::size_t j = 0; j < f.names.size(); ++j) typical[long(j)] = structure_fit_bounds(f.names[j]).typical;
     Identifiability id = identifiability(f.least_squares.jacobian, f.least_squares.residual_variance, f.names, f.value,
                                          typical, subsets);
-    // The same for all runs with the residuals' correlation (s^2 times g): the last column,
-    // shown beside the others; the keys fixed are those of the column before it.
-    const Identifiability wide = identifiability(f.least_squares.jacobian, f.least_squares.residual_variance * f.inefficiency,
-                                                 f.names, f.value, typical, {all});
+    // All runs with the residuals' correlation (s^2 times g: intervals sqrt(g) wider, the same
+    // correlations) as the last column; the keys fixed are those of the column before it.
     id.subsets.push_back("all fitted runs, with the residuals' correlation (g = " +
                          real_text(std::round(10 * f.inefficiency) / 10) + ")");
     id.sigma.conservativeResize(Eigen::NoChange, id.sigma.cols() + 1);
-    id.sigma.col(id.sigma.cols() - 1) = wide.sigma.col(0);
-    id.correlation.push_back(wide.correlation.back());
+    id.sigma.col(id.sigma.cols() - 1) = id.sigma.col(id.sigma.cols() - 2) * std::sqrt(f.inefficiency);
+    id.correlation.push_back(id.correlation.back());
     return id;
   };
   Identifiability id = table_of(study.fit);
@@ -686,7 +684,8 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   if (!s.fit.local_rss.empty()) {
     std::vector<double> m = s.fit.local_rss;
     std::sort(m.begin(), m.end());
-    md << "; the " << m.size() << " starts ended their short polish (20 iterations) at";
+    md << "; the " << m.size() << " starts ended their short polish (" << s.settings.global.brief_iterations
+       << " iterations) at";
     for (std::size_t k = 0; k < m.size(); ++k) md << (k ? ", " : " ") << real_text(std::round(m[k] * 10) / 10);
   }
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "

@@ -217,6 +217,21 @@ std::function<Eigen::VectorXd(const Eigen::VectorXd&)> held_out_predictor(const 
   };
 }
 
+// One replicate of the band tests: start-up and cessation with noise (seeds seed, seed + 1;
+// AR(1) correlation per sample), three keys fitted.
+StructureFitResult fit_replicate(const constitutive::Model& model, const ParameterValues& truth, double ns, double nz,
+                                 double na, unsigned seed, double correlation) {
+  const std::vector<StructureRun> runs = {
+      synthetic(model, "steady", INFINITY, 4.0, kZss, ns, nz, na, seed, correlation),
+      synthetic(model, "cessation", 3.0, 4.0, kZss, ns, nz, na, seed + 1, correlation)};
+  StructureFitSettings s;
+  s.material = truth;
+  s.free = {"fabric_rate", "network_build", "network_break"};
+  s.network.Z_ss = kZss;
+  s.stress_noise = ns, s.Z_noise = nz, s.fabric_noise = na;
+  return fit_structure(runs, s);
+}
+
 TEST(StructureFitRobust, PredictionBandCoversTheTrueSeriesAtItsNominalRate) {
   // 24 noise realisations of start-up + cessation; each fit (three keys) gives a covariance,
   // its band on the held-out reversal (sxy and p, noise-free truth) is compared with the truth.
@@ -229,15 +244,7 @@ TEST(StructureFitRobust, PredictionBandCoversTheTrueSeriesAtItsNominalRate) {
   long inside95 = 0, inside68 = 0, total = 0;
   const int replicates = 24;
   for (int rep = 0; rep < replicates; ++rep) {
-    const std::vector<StructureRun> runs = {
-        synthetic(*model, "steady", INFINITY, 4.0, kZss, ns, nz, na, 100 + 2 * unsigned(rep)),
-        synthetic(*model, "cessation", 3.0, 4.0, kZss, ns, nz, na, 101 + 2 * unsigned(rep))};
-    StructureFitSettings s;
-    s.material = truth;
-    s.free = {"fabric_rate", "network_build", "network_break"};
-    s.network.Z_ss = kZss;
-    s.stress_noise = ns, s.Z_noise = nz, s.fabric_noise = na;
-    const StructureFitResult fit = fit_structure(runs, s);
+    const StructureFitResult fit = fit_replicate(*model, truth, ns, nz, na, 100 + 2 * unsigned(rep), 0);
     ASSERT_TRUE(fit.least_squares.converged) << rep;
     const auto predict = held_out_predictor(fit, reversal);
     const PredictionBand b = prediction_band(predict, fit.value, fit.least_squares.covariance);
@@ -279,15 +286,7 @@ TEST(StructureFitRobust, BandWidenedByTheResidualsCorrelationCoversCorrelatedNoi
   double g_sum = 0;
   const int replicates = 24;
   for (int rep = 0; rep < replicates; ++rep) {
-    const std::vector<StructureRun> runs = {
-        synthetic(*model, "steady", INFINITY, 4.0, kZss, ns, nz, na, 300 + 2 * unsigned(rep), correlation),
-        synthetic(*model, "cessation", 3.0, 4.0, kZss, ns, nz, na, 301 + 2 * unsigned(rep), correlation)};
-    StructureFitSettings s;
-    s.material = truth;
-    s.free = {"fabric_rate", "network_build", "network_break"};
-    s.network.Z_ss = kZss;
-    s.stress_noise = ns, s.Z_noise = nz, s.fabric_noise = na;
-    const StructureFitResult fit = fit_structure(runs, s);
+    const StructureFitResult fit = fit_replicate(*model, truth, ns, nz, na, 300 + 2 * unsigned(rep), correlation);
     ASSERT_TRUE(fit.least_squares.converged) << rep;
     g_sum += fit.inefficiency;
     const auto predict = held_out_predictor(fit, reversal);
