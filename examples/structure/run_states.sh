@@ -6,6 +6,7 @@
 # run its protocol makes from t = 0, byte for byte, without paying for the start-up again):
 #   cessation    stopped at SWITCH, to SWITCH + 20                    -> in the fit
 #   rotation90   shear direction turned by 90 degrees at SWITCH, + 30  -> in the fit
+#   rotation45, rotation60  turned by 45 and 60 degrees, + 30           -> in the fit
 #   reversal     reversed at SWITCH, to SWITCH + 30 (reversed strain 3) -> held out
 #   rotation135  turned by 135 degrees at SWITCH, to SWITCH + 30        -> held out
 # and for seeds 1..4 a start-up from a jammed packing to t = 40         -> in the fit.
@@ -47,6 +48,11 @@ if [ "${1:-}" = "--one" ]; then
   branch rotation135 rotation $((switch + 30)) 135
   branch cessation cessation $((switch + 20)) 180
   branch rotation90 rotation $((switch + 30)) 90
+  # Smaller turns leave the fabric partly aligned with the new compression (alignment
+  # cos(theta) at the turn): with the 90-degree turn (alignment 0) and the start-ups they
+  # show how destruction grows as the alignment falls, without a turn beyond 90 degrees.
+  branch rotation45 rotation $((switch + 30)) 45
+  branch rotation60 rotation $((switch + 30)) 60
   if [ "$seed" -le 4 ]; then
     run "$d/jammed_steady_$tag" -s "Preparation/Protocol=jammed" -s "Shear/Protocol=steady" -s "Shear/End time=40"
   fi

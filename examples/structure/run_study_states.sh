@@ -1,7 +1,8 @@
 #!/bin/sh
 # The structure study of issue #14 on the data of run_states.sh: ONE structured_zr parameter
 # set for every state in DATA_DIR (phi*/), fitted by the global search on the jammed
-# start-ups, the unjammed start-ups + cessations and the 90-degree rotations; the reversals
+# start-ups, the unjammed start-ups + cessations and the rotations by 45, 60 and 90 degrees (those the
+# data have); the reversals
 # and the 135-degree rotations of every state are held out of the fit, its start values and
 # its fixed keys. The coefficient law (ZR calibration) is tabulated over the states; each
 # state maps zeta to Z with its own measured steady Z.
@@ -93,6 +94,9 @@ if [ "${UNLOADING:-0}" = 1 ]; then free="$free, network_unloading"; fi
 # (docs/structure.md). Start RIGIDITY_START, default 0.5 a priori (the middle of its range);
 # the 90-degree rotation in the fit alone suggests ~0.83 (examples/structure/README.md).
 if [ "${RIGIDITY:-0}" = 1 ]; then free="$free, network_rigidity"; fi
+# RIGIDITY_FIXED=Z: zeta_c set to Z and not fitted. The minima of the fitted rotations give it
+# without a reversal: p_min/p_ss = (Z_min/Z_ss - zeta_c)/(1 - zeta_c) at 45, 60 and 90
+# degrees gives zeta_c = 0.81-0.87 at phi 0.60 and 0.62, mean 0.84 (examples/structure/README.md).
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -135,6 +139,7 @@ f=$out/scene.prm
     echo "  set network_exponent = $(awk "BEGIN { print 2 * ($scale) }")"
   fi
   if [ "${RIGIDITY:-0}" = 1 ]; then echo "  set network_rigidity = $(awk "BEGIN { print ${RIGIDITY_START:-0.5} * ($scale) }")"; fi
+  if [ -n "${RIGIDITY_FIXED:-}" ]; then echo "  set network_rigidity = $RIGIDITY_FIXED"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
