@@ -418,6 +418,24 @@ bool held_out_protocol(const StructureRun& run) {
   return run.protocol.kind == "reversal" || (run.protocol.kind == "rotation" && run.protocol.rotation_angle > 90);
 }
 
+std::vector<TurnDip> fitted_turn_dips(const std::vector<StructureRun>& runs) {
+  std::vector<TurnDip> dips;
+  for (const auto& r : runs) {
+    if (r.protocol.kind != "rotation" || held_out_protocol(r) || r.Z.empty()) continue;
+    const ComparisonSeries dem = dem_series(r);
+    const double g = std::abs(r.protocol.shear_rate), ts = r.protocol.switch_time;
+    TurnDip d;
+    d.label = r.label;
+    d.angle = r.protocol.rotation_angle;
+    double strain_min, strain90;
+    minimum_and_rebuild(r.t, dem.Z, r.switch_index, ts, g, d.Z_min, strain_min, strain90);
+    minimum_and_rebuild(r.t, dem.p, r.switch_index, ts, g, d.p_min, strain_min, strain90);
+    if (d.p_min <= 0.95) d.zeta_c = (d.Z_min - d.p_min) / (1 - d.p_min);
+    dips.push_back(d);
+  }
+  return dips;
+}
+
 StructureStudy run_structure_study(const CalibrationResult& cal, const std::vector<DemRun>& runs,
                                    const std::string& parameters_json, const StructureStudySettings& settings) {
   StructureStudy study;
@@ -467,6 +485,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
         if (list == &objective && !(r.stress_noise > 0 && r.Z_noise > 0))
           throw InputError("Structure/Fit: the state of run '" + r.label + "' has no fit run to measure its noise");
       }
+  study.turn_dips = fitted_turn_dips(objective);
   const StructureRun& ref = *noise.front().ref;
   StructureFitSettings fs;
   fs.material.set("Coefficient law", "table");
@@ -719,6 +738,19 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   for (std::size_t k = 0; k < s.objective.size(); ++k)
     md << "| " << s.objective[k] << " | " << real_text(s.fit.stress_rms[k]) << " | " << real_text(s.fit.Z_rms[k])
        << " | " << real_text(s.fit.fabric_rms[k]) << " |\n";
+  if (!s.turn_dips.empty()) {
+    // What the fitted turns say about the rigidity threshold, from the DEM alone.
+    md << "\nDips of the fitted turns (DEM; minima of 5-sample running means over the steady value before the turn) "
+          "and the rigidity threshold each implies, zeta_c = (Z_min/Z_ss - p_min/p_ss) / (1 - p_min/p_ss); the "
+          "the law's network_rigidity is "
+       << (s.fit.material.has("network_rigidity") ? s.fit.material.text("network_rigidity") : std::string("0"))
+       << ":\n\n| run | turn | Z_min/Z_ss | p_min/p_ss | implied zeta_c |\n|---|---|---|---|---|\n";
+    for (const auto& d : s.turn_dips)
+      md << "| " << d.label << " | " << real_text(d.angle) << " deg | " << real_text(std::round(1000 * d.Z_min) / 1000)
+         << " | " << real_text(std::round(1000 * d.p_min) / 1000) << " | "
+         << (std::isnan(d.zeta_c) ? std::string("- (p does not dip)") : real_text(std::round(1000 * d.zeta_c) / 1000))
+         << " |\n";
+  }
   for (const auto& n : s.notes) md << "\nNote: " << n << "\n";
   if (!s.identifiability.empty())
     md << "\n## Identifiability\n\nOne-sigma intervals relative to max(|value|, typical size), linearised "

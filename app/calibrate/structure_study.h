@@ -6,6 +6,7 @@
 // single small DEM run fluctuates by ~30 % of its stress, an average of n runs by 1/sqrt n.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,20 @@ ComparisonSeries dem_series(const StructureRun& run);
 /// Fills the metrics of every series of c (NRMS against c.series[0], the DEM).
 void compute_metrics(ReversalComparison& c, std::size_t switch_index);
 
+/// The dip of a fitted turn of the shear direction (DEM only): the minima of Z and p over
+/// their steady values before the turn (5-sample running means, as in the comparison), and
+/// the rigidity threshold they imply if the network carries stress only above zeta_c
+/// (docs/structure.md, network_rigidity): p_min/p_ss = (Z_min/Z_ss - zeta_c)/(1 - zeta_c).
+struct TurnDip {
+  std::string label;
+  double angle = NAN, Z_min = NAN, p_min = NAN;
+  double zeta_c = NAN;  // NaN where p does not dip (p_min > 0.95): no threshold to read
+};
+
+/// The dips of the rotations in `runs` by at most 90 degrees (those a fit may see); the
+/// held-out turns and every other protocol are left out.
+std::vector<TurnDip> fitted_turn_dips(const std::vector<StructureRun>& runs);
+
 struct StructureStudy {
   StructureFitSettings settings;
   StructureFitResult fit;
@@ -105,6 +120,7 @@ struct StructureStudy {
   bool in_sample = false;  // the reversals were fitted (diagnostic)
   std::string identifiability;  // Markdown table (calibration/identifiability.h)
   std::vector<std::string> fixed;  // keys no data determined, fixed at their start values
+  std::vector<TurnDip> turn_dips;  // of the fitted turns (fitted_turn_dips of the objective)
 };
 
 /// True for the runs every structure fit holds out: reversals, and rotations of the shear

@@ -124,3 +124,48 @@ TEST(StructureStudy, SettingsNameUnknownParameters) {
 
 }  // namespace
 }  // namespace grainflow::calibration
+
+namespace grainflow::calibration {
+namespace {
+
+// A turn by `angle` at t = 10 (gamma_dot 0.5, samples every 0.1): Z and p constant before,
+// then down linearly to z_min and p_min at t = 11 and back at t = 12. The centred 5-sample
+// running mean at the tip has (0.1 + 0.2) 2/5 = 0.12 of the dip filled in (the V's slope is
+// 1 per time unit in units of the dip): it reaches 0.88 of the dip.
+StructureRun turn(const std::string& kind, double angle, double z_min, double p_min) {
+  StructureRun r;
+  r.label = kind + " " + std::to_string(angle);
+  r.protocol.kind = kind;
+  r.protocol.rotation_angle = angle;
+  r.protocol.switch_time = 10;
+  r.protocol.shear_rate = 0.5;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.1 * i;
+    if (t > 10 + 1e-9 && r.switch_index == 0) r.switch_index = std::size_t(i);
+    const double v = t <= 10 || t >= 12 ? 0.0 : 1 - std::abs(t - 11);  // 0 .. 1 .. 0
+    r.t.push_back(t);
+    r.Z.push_back(5 * (1 - v * (1 - z_min)));
+    const double p = 60 * (1 - v * (1 - p_min));
+    r.stress.push_back((Vec6() << -p, -p, -p, 20, 0, 0).finished());
+  }
+  return r;
+}
+
+TEST(StructureStudy, FittedTurnsGiveTheRigidityThresholdTheirDipsImply) {
+  // Dips of the running means: Z 1 - 0.88 (1 - 0.9) = 0.912, p 1 - 0.88 (1 - 0.5) = 0.56;
+  // zeta_c = (0.912 - 0.56) / (1 - 0.56) = 0.8 (the same as from the dips themselves: the
+  // running mean scales both by 0.88).
+  const auto dips = fitted_turn_dips({turn("rotation", 60, 0.9, 0.5), turn("reversal", 180, 0.2, 0.0),
+                                      turn("rotation", 135, 0.5, 0.1), turn("rotation", 90, 0.99, 0.99),
+                                      turn("steady", 0, 1, 1)});
+  ASSERT_EQ(dips.size(), 2u);  // the held-out turns (reversal, 135 degrees) and the start-up are left out
+  EXPECT_EQ(dips[0].angle, 60);
+  EXPECT_NEAR(dips[0].Z_min, 0.912, 1e-12);
+  EXPECT_NEAR(dips[0].p_min, 0.56, 1e-12);
+  EXPECT_NEAR(dips[0].zeta_c, 0.8, 1e-12);
+  EXPECT_NEAR(dips[1].p_min, 1 - 0.88 * 0.01, 1e-12);
+  EXPECT_TRUE(std::isnan(dips[1].zeta_c));  // p hardly dips: no threshold to read
+}
+
+}  // namespace
+}  // namespace grainflow::calibration
