@@ -742,8 +742,10 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
     // What the fitted turns say about the rigidity threshold, from the DEM alone.
     md << "\nDips of the fitted turns (DEM; minima of 5-sample running means over the steady value before the turn) "
           "and the rigidity threshold each implies, zeta_c = (Z_min/Z_ss - p_min/p_ss) / (1 - p_min/p_ss); the "
-          "the law's network_rigidity is "
-       << (s.fit.material.has("network_rigidity") ? s.fit.material.text("network_rigidity") : std::string("0"))
+          "law's network_rigidity is "
+       << real_text(s.fit.material.has("network_rigidity")
+                        ? std::round(1000 * s.fit.material.real("network_rigidity")) / 1000
+                        : 0.0)
        << ":\n\n| run | turn | Z_min/Z_ss | p_min/p_ss | implied zeta_c |\n|---|---|---|---|---|\n";
     for (const auto& d : s.turn_dips)
       md << "| " << d.label << " | " << real_text(d.angle) << " deg | " << real_text(std::round(1000 * d.Z_min) / 1000)
