@@ -1,11 +1,10 @@
 #!/bin/sh
 # The structure study of issue #14 on the data of run_states.sh: ONE structured_zr parameter
 # set for every state in DATA_DIR (phi*/), fitted by the global search on the jammed
-# start-ups, the unjammed start-ups + cessations and the rotations by 45, 60 and 90 degrees (those the
-# data have); the reversals
-# and the 135-degree rotations of every state are held out of the fit, its start values and
-# its fixed keys. The coefficient law (ZR calibration) is tabulated over the states; each
-# state maps zeta to Z with its own measured steady Z.
+# start-ups, the unjammed start-ups + cessations and the rotations by 45, 60 and 90 degrees
+# (those the data have); the reversals and the 135-degree rotations of every state are held
+# out of the fit, its start values and its fixed keys. The coefficient law (ZR calibration)
+# is tabulated over the states; each state maps zeta to Z with its own measured steady Z.
 #
 #   examples/structure/run_study_states.sh BUILD_DIR DATA_DIR OUT_DIR [SEED]
 #
@@ -97,6 +96,10 @@ if [ "${RIGIDITY:-0}" = 1 ]; then free="$free, network_rigidity"; fi
 # RIGIDITY_FIXED=Z: zeta_c set to Z and not fitted. The minima of the fitted rotations give it
 # without a reversal: p_min/p_ss = (Z_min/Z_ss - zeta_c)/(1 - zeta_c) at 45, 60 and 90
 # degrees gives zeta_c = 0.81-0.87 at phi 0.60 and 0.62, mean 0.84 (examples/structure/README.md).
+if [ -n "${RIGIDITY_FIXED:-}" ] && [ "${RIGIDITY:-0}" = 1 ]; then
+  echo "$0: RIGIDITY=1 fits network_rigidity, RIGIDITY_FIXED fixes it: set one of them" >&2
+  exit 2
+fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"

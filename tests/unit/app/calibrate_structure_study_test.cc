@@ -122,12 +122,6 @@ TEST(StructureStudy, SettingsNameUnknownParameters) {
   }
 }
 
-}  // namespace
-}  // namespace grainflow::calibration
-
-namespace grainflow::calibration {
-namespace {
-
 // A turn by `angle` at t = 10 (gamma_dot 0.5, samples every 0.1): Z and p constant before,
 // then down linearly to z_min and p_min at t = 11 and back at t = 12. The centred 5-sample
 // running mean at the tip has (0.1 + 0.2) 2/5 = 0.12 of the dip filled in (the V's slope is
