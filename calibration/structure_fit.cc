@@ -68,8 +68,6 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
   // grains already move with the shear profile (the DEM start): sigma_p = 0, no jump.
   if (!integration.streaming_start && !steady_start) model.jump(y, Mat3::Zero(), path->L(0.0));
   if (run.measured_start && !steady_start && !run.t.empty()) {
-    // The DEM's stress at t0 is that of the packing before it is sheared: structural.
-    y.head<6>() = run.stress.front();
     if (structured && !run.Z.empty()) {
       y[StructuredZR::kZeta] = std::max(0.0, scale.zeta(run.Z.front()));
       // Fewer than one contact per grain makes no fabric (a handful of pairs): isotropic then.
@@ -78,9 +76,19 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
         if (model.state_size() > StructuredZR::kNetworkFabric)
           y.segment<6>(StructuredZR::kNetworkFabric) = run.fabric.front();
       }
-      // sigma = h(zeta) sp + ...: the measured stress is what the network carries.
-      if (law) y.head<6>() /= law->carried_share(y[StructuredZR::kZeta]);
     }
+    // The DEM's stress at t0 is that of the packing before it is sheared: structural. Inside a
+    // start-up (sheared_start) the packing is sheared: the part the law carries viscously in
+    // this state (its stress with sp = 0) is not structure.
+    Vec6 structural = run.stress.front();
+    if (run.sheared_start) {
+      State bare = y;
+      bare.head<6>().setZero();
+      structural -= to_voigt(model.stress(bare, path->L(0.0)));
+    }
+    y.head<6>() = structural;
+    // sigma = h(zeta) sp + ...: the measured stress is what the network carries.
+    if (law && structured && !run.Z.empty()) y.head<6>() /= law->carried_share(y[StructuredZR::kZeta]);
   }
   if (law && run.measured_start && !steady_start && !run.t.empty()) {
     try {
@@ -330,6 +338,25 @@ NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit) 
   NetworkScale z = fit;
   if (std::isfinite(run.Z_ss)) z.Z_ss = run.Z_ss;
   return z;
+}
+
+void start_after_gap_closing(StructureRun& run, double gap_strain) {
+  if (!(gap_strain > 0) || run.steady_start || !run.measured_start || run.preparation == "jammed" || run.t.empty())
+    return;
+  const double g = std::abs(run.protocol.shear_rate), t0 = run.t.front();
+  std::size_t k = 0;
+  while (k < run.t.size() && g * (run.t[k] - t0) < gap_strain * (1 - 1e-6)) ++k;
+  if (k == 0) return;
+  if (k >= run.switch_index || k >= run.t.size())
+    throw InputError("Structure/Gap closing strain = " + real_text(gap_strain) + ": run '" + run.label +
+                     "' has no sample before its switch after that strain");
+  auto drop = [k](auto& v) {
+    if (!v.empty()) v.erase(v.begin(), v.begin() + std::ptrdiff_t(k));
+  };
+  drop(run.t), drop(run.stress), drop(run.Z), drop(run.fabric);
+  run.switch_index -= k;
+  run.protocol.t0 = run.t.front();
+  run.sheared_start = true;
 }
 
 StructureRun structure_run_of(const DemRun& run, StressPart part) {

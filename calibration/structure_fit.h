@@ -44,6 +44,10 @@ struct StructureRun {
   /// Start the law from the first sample (stress, Z, fabric) instead of its rest state: a
   /// prepared jammed packing starts under pressure with a network.
   bool measured_start = false;
+  /// The measured start lies inside a start-up (after start_after_gap_closing): the DEM's
+  /// stress there holds the law's viscous part too, which is taken off before the rest is
+  /// given to the structural stress.
+  bool sheared_start = false;
   /// Start the law in its steady state at the first rate (a run with initial_state steady, a
   /// restart branch): the measured stress then holds the viscous part too, which a measured
   /// start would count again as structure. Takes precedence over measured_start.
@@ -160,5 +164,17 @@ NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit);
 /// A DEM run as a StructureRun: stress (contact or total) from stress.csv, Z, and the fabric
 /// deviator from the columns Axx, Ayy, Azz, Axy (Axz, Ayz when present, else 0) if written.
 StructureRun structure_run_of(const DemRun& run, StressPart part);
+
+/// A start-up from a packing prepared below jamming (lattice, unjammed) first closes the gaps
+/// its preparation left: at phi = 0.6 Z rises from 0.03 to 3.3 (2/3 of its steady value)
+/// within a strain of 0.01, then over a strain of ~0.5 to the steady value. The law's one
+/// creation rate is that of a sheared network (what rebuilds it after a turn); fitted on the
+/// gap closing too it follows that instead (docs/structure.md, "Gap closing"). Drops the
+/// samples before the strain `gap_strain` from the start (|gamma_dot| (t - t0) within 1e-6
+/// of a sample's own strain counts as reached) and marks the run to start there in the measured
+/// state (sheared_start). Runs from a jammed packing, restart branches and runs without a
+/// start-up (steady_start) are left as they are; gap_strain = 0 changes nothing. Throws
+/// InputError when no sample before the run's switch is left.
+void start_after_gap_closing(StructureRun& run, double gap_strain);
 
 }  // namespace grainflow::calibration

@@ -216,7 +216,12 @@ SectionSpec structure_section() {
       {"Iterations", "100", K::Integer, 1, 1e6, "",
        "Levenberg-Marquardt iterations of the final polish, per restart (up to 3 restarts while the residual sum falls)"},
       {"Metric strain", "3", K::Double, 0, 1e300, "",
-       "NRMS, noise floor and excess of the held-out runs over reversed strain 0..this"}};
+       "NRMS, noise floor and excess of the held-out runs over reversed strain 0..this"},
+      {"Gap closing strain", "0", K::Double, 0, 1e300, "",
+       "start-ups from a packing below jamming (lattice, unjammed) are fitted and compared from the first sample at "
+       "this strain on, the law starting in the measured state there: the gaps the preparation left close first "
+       "(Z to 2/3 of steady within a strain of 0.01 at phi 0.6), faster than a sheared network is built "
+       "(docs/structure.md, Gap closing); 0: from t0"}};
   for (const auto& [k, v] : kStartKeys)
     e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
   return {"Structure", e};
@@ -249,6 +254,7 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.fix_undetermined = v.boolean("Fix undetermined");
   s.metric_strain = v.real("Metric strain");
   s.iterations = int(v.integer("Iterations"));
+  s.gap_strain = v.real("Gap closing strain");
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -444,6 +450,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   for (const auto& r : runs) {
     StructureRun s = structure_run_of(r, part);
     s.measured_start = !s.steady_start;  // a restart branch starts in the law's steady state
+    start_after_gap_closing(s, settings.gap_strain);
     (held_out_protocol(s) ? held_out : fit_runs).push_back(std::move(s));
   }
   if (fit_runs.empty()) throw InputError("Structure/Fit: no start-up, steady, cessation, rate-step or rotation run to fit");

@@ -36,6 +36,7 @@ struct StructureStudySettings {
   bool fix_undetermined = true;
   double metric_strain = 3;  // the held-out metrics are over reversed strain 0..metric_strain
   int iterations = 100;      // LM iterations of the final polish per restart (LeastSquaresOptions)
+  double gap_strain = 0;     // start-ups below jamming start at this strain (start_after_gap_closing)
 };
 StructureStudySettings structure_settings(const ParameterValues& section);
 

@@ -100,6 +100,12 @@ if [ -n "${RIGIDITY_FIXED:-}" ] && [ "${RIGIDITY:-0}" = 1 ]; then
   echo "$0: RIGIDITY=1 fits network_rigidity, RIGIDITY_FIXED fixes it: set one of them" >&2
   exit 2
 fi
+# GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
+# the law starting in the measured state there (Structure/Gap closing strain, docs/structure.md
+# "Gap closing"): the first strain of 0.01-0.02 closes the gaps the frictionless preparation
+# left (Z from 0.03 to 3.3 within a strain of 0.01 at phi 0.6), faster than any sheared network
+# is built. Default 0.03 (three samples); GAP=0 fits from t = 0, as the studies before it.
+gap=${GAP:-0.03}
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -120,6 +126,7 @@ f=$out/scene.prm
   echo "  set Free parameters = $free"
   echo "  set Search = global"
   echo "  set Seed = $seed"
+  echo "  set Gap closing strain = $gap"
   # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
   if [ -n "${GLOBAL_EVALS:-}" ]; then echo "  set Global evaluations = $GLOBAL_EVALS"; fi
   # GLOBAL_METHOD=halton: quasi-random starts over the box, GLOBAL_SAMPLES of them evaluated

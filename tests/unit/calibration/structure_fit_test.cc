@@ -92,6 +92,67 @@ TEST(StructureFit, OneAndTwoThreadsGiveTheSameFit) {
 #endif
 }
 
+// A start-up fitted from after its gap closing (Structure/Gap closing strain): the law starts
+// in the measured state there, the viscous part of the measured stress taken off before the
+// rest is the structural stress. On noise-free data of the law itself (a network-borne viscous
+// part and a rigidity threshold, so that neither is 1) the series from there is the law's own
+// series continued, to round-off; counting the viscous part as structure (the start from
+// rest's rule) is off by v c4 D at once.
+TEST(StructureFit, AStartAfterTheGapClosingContinuesTheLawFromTheMeasuredState) {
+  ParameterValues truth = truth_material();
+  truth.set("c4", "0.5");
+  truth.set("network_viscous", "2");
+  truth.set("network_rigidity", "0.3");
+  const double Z_ss = 5.5;
+  const auto model = structured_model(truth);
+  // The law's series from its rest state (no noise): the data.
+  StructureRun full = synthetic(*model, "steady", INFINITY, 3.0, Z_ss, 0, 0, 0, 31);
+  full.measured_start = true;  // as the study sets it for a start-up
+  NetworkScale scale;
+  scale.Z_ss = Z_ss;
+
+  StructureRun cut = full;
+  start_after_gap_closing(cut, 0.5);  // samples every 0.05 at g = 1: from the 11th on
+  ASSERT_EQ(cut.t.size(), full.t.size() - 10);
+  EXPECT_DOUBLE_EQ(cut.t.front(), 0.5);
+  EXPECT_DOUBLE_EQ(cut.protocol.t0, 0.5);
+  EXPECT_EQ(cut.switch_index, cut.t.size());
+  EXPECT_TRUE(cut.sheared_start);
+  const StructureSeries restarted = structure_series(*model, cut, {}, scale);
+  double worst = 0;
+  for (std::size_t i = 0; i < cut.t.size(); ++i)
+    worst = std::max(worst, (restarted.stress[i] - full.stress[i + 10]).norm() / full.stress[i + 10].norm());
+  // The implicit integrator takes the same steps over each sample interval in both: what is
+  // left is the round-off of sp = (sigma - v c4 D)/h (measured: 1e-15).
+  std::printf("restart after the gap closing: largest relative difference %.2g\n", worst);
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_LT((restarted.stress.front() - cut.stress.front()).norm(), 1e-12 * cut.stress.front().norm());
+
+  StructureRun unsheared = cut;
+  unsheared.sheared_start = false;
+  const StructureSeries wrong = structure_series(*model, unsheared, {}, scale);
+  EXPECT_GT((wrong.stress.front() - cut.stress.front()).norm(), 1e-3 * cut.stress.front().norm());
+
+  // Left as they are: a jammed packing, a restart branch, gap strain 0.
+  for (const std::string what : {"jammed", "steady start", "zero"}) {
+    StructureRun r = full;
+    if (what == "jammed") r.preparation = "jammed";
+    if (what == "steady start") r.steady_start = true;
+    start_after_gap_closing(r, what == "zero" ? 0.0 : 0.5);
+    EXPECT_EQ(r.t.size(), full.t.size()) << what;
+    EXPECT_FALSE(r.sheared_start) << what;
+  }
+  // A gap strain past the switch leaves nothing to start from: an error naming the key.
+  StructureRun reversal = synthetic(*model, "reversal", 1.0, 2.0, Z_ss, 0, 0, 0, 32);
+  reversal.measured_start = true;
+  try {
+    start_after_gap_closing(reversal, 1.5);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Gap closing strain"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StructureFit, RejectsRunsWithSeriesOfDifferentLengths) {
   StructureRun r;
   r.label = "bad";
