@@ -180,7 +180,7 @@ void append_residuals(const StructureRun& run, const StructureSeries& m, const N
   const double fabric_noise = std::isfinite(run.fabric_noise) ? run.fabric_noise : s.fabric_noise;
   double a2 = 0, b2 = 0, c2 = 0;
   long na = 0, nb = 0, nc = 0;
-  for (std::size_t i = 0; i < run.t.size(); ++i) {
+  for (std::size_t i = run.fitted_from; i < run.t.size(); ++i) {
     for (int k : stress_components(run)) {
       const double v = (m.stress[i][k] - run.stress[i][k]) / stress_noise;
       r.push_back(v), a2 += v * v, ++na;
@@ -324,7 +324,8 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const long ns = long(stress_components(runs[k]).size()), nz = runs[k].Z.empty() ? 0 : 1,
                nf = runs[k].fabric.empty() ? 0 : long(fabric_components(runs[k]).size());
-    const long stride = ns + nz + nf, samples = long(runs[k].t.size());
+    const long stride = ns + nz + nf;
+    const long samples = long(runs[k].t.size()) - long(std::min(runs[k].fitted_from, runs[k].t.size()));
     if (rows[k].empty() || stride == 0) continue;
     for (long c = 0; c < stride; ++c) streams.push_back({rows[k].front() + c, stride, samples});
   }
@@ -338,6 +339,21 @@ NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit) 
   NetworkScale z = fit;
   if (std::isfinite(run.Z_ss)) z.Z_ss = run.Z_ss;
   return z;
+}
+
+void count_shared_samples_once(std::vector<StructureRun>& runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    StructureRun& b = runs[k];
+    for (std::size_t j = 0; j < k; ++j) {
+      const StructureRun& a = runs[j];
+      if (a.Z.empty() != b.Z.empty() || a.fabric.empty() != b.fabric.empty()) continue;
+      std::size_t n = 0;
+      while (n < a.t.size() && n < b.t.size() && a.t[n] == b.t[n] && a.stress[n] == b.stress[n] &&
+             (a.Z.empty() || a.Z[n] == b.Z[n]) && (a.fabric.empty() || a.fabric[n] == b.fabric[n]))
+        ++n;
+      b.fitted_from = std::max(b.fitted_from, n);
+    }
+  }
 }
 
 void start_after_gap_closing(StructureRun& run, double gap_strain) {

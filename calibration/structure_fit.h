@@ -57,7 +57,19 @@ struct StructureRun {
   double Z_ss = NAN;
   /// The run's own noise levels (NaN: the fit's), e.g. those of its state.
   double stress_noise = NAN, Z_noise = NAN, fabric_noise = NAN;
+  /// First sample with residuals in the fit: the law is integrated from t0, the samples
+  /// before this one are another run's too (count_shared_samples_once) and count there.
+  std::size_t fitted_from = 0;
 };
+
+/// Branches of one parent hold the parent's samples up to their switch, byte for byte (the
+/// DEM's branches, docs/dem.md; also their ensemble means over the same seeds). Counted in
+/// every branch, the parent's start-up and steady shear would weigh as many times as there
+/// are branches, and the fit's covariance would count them as that many measurements. Sets
+/// each run's fitted_from past the leading samples (times, stress, Z, fabric all equal) it
+/// shares with an earlier run of the list: every sample counts once, in the first run that
+/// holds it.
+void count_shared_samples_once(std::vector<StructureRun>& runs);
 
 /// The model along a run's protocol at the run's times: stress, zeta and fabric (zeta = 1,
 /// fabric 0 for a model without them, e.g. the ZR law). Samples before switch_index are

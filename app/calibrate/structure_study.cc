@@ -465,6 +465,14 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     study.notes.push_back("diagnostic: the reversal runs are in the objective (Structure/Fit reversal = true); the "
                           "comparison below is in sample, not a prediction");
   }
+  // Branches of one parent share its start-up: each sample counts once (in the first run).
+  count_shared_samples_once(objective);
+  std::size_t shared = 0, samples = 0;
+  for (const auto& r : objective) shared += r.fitted_from, samples += r.t.size();
+  if (shared > 0)
+    study.notes.push_back(std::to_string(shared) + " of the " + std::to_string(samples) +
+                          " samples of the fitted runs are samples of an earlier fitted run too (the parent's start-up "
+                          "that its branches hold): each is counted once, in the first run that holds it");
   for (const auto& r : objective) {
     if (r.Z.empty()) throw InputError("Structure/Fit: run '" + r.label + "' has no Z column (Statistics pressure)");
     if (r.fabric.empty()) study.notes.push_back("run '" + r.label + "' has no fabric columns: fitted on stress and Z");

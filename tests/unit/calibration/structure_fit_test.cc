@@ -153,6 +153,48 @@ TEST(StructureFit, AStartAfterTheGapClosingContinuesTheLawFromTheMeasuredState) 
   }
 }
 
+// Branches of one parent hold its start-up byte for byte: those samples count once. Two
+// branches that share their samples up to the switch: the second is fitted from its switch
+// on. A run listed twice adds nothing to the fit: the same values and intervals as the run
+// alone (counted twice, the intervals shrink by 1/sqrt 2 as if it were a second measurement).
+TEST(StructureFit, SamplesThatBranchesShareCountOnce) {
+  const ParameterValues truth = truth_material();
+  const auto model = structured_model(truth);
+  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
+  std::vector<StructureRun> branches = {synthetic(*model, "cessation", 3.0, 5.0, Z_ss, ns, nz, na, 41),
+                                        synthetic(*model, "reversal", 3.0, 5.0, Z_ss, ns, nz, na, 42)};
+  const std::size_t k = branches[0].switch_index;
+  ASSERT_EQ(k, branches[1].switch_index);
+  for (std::size_t i = 0; i < k; ++i)  // the parent's samples, in both
+    branches[1].stress[i] = branches[0].stress[i], branches[1].Z[i] = branches[0].Z[i],
+    branches[1].fabric[i] = branches[0].fabric[i];
+  count_shared_samples_once(branches);
+  EXPECT_EQ(branches[0].fitted_from, 0u);
+  EXPECT_EQ(branches[1].fitted_from, k);
+
+  StructureFitSettings settings;
+  settings.material = truth;
+  settings.material.set("fabric_rate", "9");
+  settings.material.set("network_break", "6");
+  settings.free = {"fabric_rate", "network_break"};
+  settings.network.Z_ss = Z_ss;
+  settings.stress_noise = ns, settings.Z_noise = nz, settings.fabric_noise = na;
+  const StructureRun run = synthetic(*model, "steady", INFINITY, 4.0, Z_ss, ns, nz, na, 43);
+  const StructureFitResult alone = fit_structure({run}, settings);
+  std::vector<StructureRun> twice = {run, run};
+  const StructureFitResult counted_twice = fit_structure(twice, settings);
+  count_shared_samples_once(twice);
+  EXPECT_EQ(twice[1].fitted_from, run.t.size());
+  const StructureFitResult once = fit_structure(twice, settings);
+  ASSERT_TRUE(alone.least_squares.converged) << alone.least_squares.message;
+  for (Eigen::Index j = 0; j < alone.value.size(); ++j) {
+    EXPECT_EQ(once.value[j], alone.value[j]) << alone.names[j];
+    EXPECT_EQ(once.sigma[j], alone.sigma[j]) << alone.names[j];
+    EXPECT_NEAR(counted_twice.sigma[j] / alone.sigma[j], 1 / std::sqrt(2.0), 0.02) << alone.names[j];
+  }
+  EXPECT_TRUE(once.run_rows[1].empty());
+}
+
 TEST(StructureFit, RejectsRunsWithSeriesOfDifferentLengths) {
   StructureRun r;
   r.label = "bad";
