@@ -129,11 +129,14 @@ f=$out/scene.prm
   echo "  set Gap closing strain = $gap"
   # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
   if [ -n "${GLOBAL_EVALS:-}" ]; then echo "  set Global evaluations = $GLOBAL_EVALS"; fi
-  # GLOBAL_METHOD=halton: quasi-random starts over the box, GLOBAL_SAMPLES of them evaluated
-  # and the POLISHED best polished by least squares (instead of NLopt's MLSL).
-  if [ -n "${GLOBAL_METHOD:-}" ]; then echo "  set Global method = $GLOBAL_METHOD"; fi
-  if [ -n "${GLOBAL_SAMPLES:-}" ]; then echo "  set Global samples = $GLOBAL_SAMPLES"; fi
-  if [ -n "${POLISHED:-}" ]; then echo "  set Polished starts = $POLISHED"; fi
+  # GLOBAL_METHOD (default halton): quasi-random starts over the box, GLOBAL_SAMPLES (64) of
+  # them evaluated and the POLISHED (16) best polished by least squares; GLOBAL_METHOD=nlopt:
+  # NLopt's MLSL, which starts from the start values and with its 600 evaluations makes two
+  # or three local searches (start values x 0.5 ended in another valley, 19 % higher on the
+  # objective; examples/structure/README.md, "The gap closing left out").
+  echo "  set Global method = ${GLOBAL_METHOD:-halton}"
+  echo "  set Global samples = ${GLOBAL_SAMPLES:-64}"
+  echo "  set Polished starts = ${POLISHED:-16}"
   # ITERATIONS: Levenberg-Marquardt iterations of the final polish (default 100 per restart).
   if [ -n "${ITERATIONS:-}" ]; then echo "  set Iterations = $ITERATIONS"; fi
   # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
