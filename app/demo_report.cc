@@ -129,9 +129,10 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
         "density and fabric as internal state, same coefficient law) on the runs the ZR law was calibrated on, with "
         "the DEM's Z and fabric in the objective, and ran both laws on the held-out reversal.\n\n"
         "Protocols the law saw: the demo's start-up and cessation (fabric amplitude, network creation, Z_ss) "
-        "and, for the keys fixed in the scene's Structure section, the start-ups and cessations of the "
-        "structure calibration at phi = 0.60 in examples/structure/README.md (\"Issue 14\"). No reversal "
-        "entered any fit, start value or fixed key.\n\n";
+        "and, for the keys fixed in the scene's Structure section, the start-ups (unjammed and jammed), "
+        "cessations and turns of the shear direction by 45, 60 and 90 degrees of the structure study at phi = 0.60 "
+        "and 0.62 in examples/structure/README.md (\"The gap closing left out\"). No reversal and no turn by more "
+        "than 90 degrees entered any fit, start value or fixed key.\n\n";
   const std::string path = dir + "/calibration/structure.md";
   if (!fs::exists(path)) return md.str() + "(calibration/structure.md is missing)\n\n";
   std::istringstream in_md(read_text_file(path));
