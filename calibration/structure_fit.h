@@ -178,13 +178,13 @@ NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit);
 StructureRun structure_run_of(const DemRun& run, StressPart part);
 
 /// A start-up from a packing prepared below jamming (lattice, unjammed) first closes the gaps
-/// its preparation left: at phi = 0.6 Z rises from 0.03 to 3.3 (2/3 of its steady value)
-/// within a strain of 0.01, then over a strain of ~0.5 to the steady value. The law's one
+/// its preparation left: at phi = 0.6 Z rises from 0.04 to 3.4 (2/3 of its steady value)
+/// within a strain of 0.01, then over a strain of ~2 to the steady value. The law's one
 /// creation rate is that of a sheared network (what rebuilds it after a turn); fitted on the
 /// gap closing too it follows that instead (docs/structure.md, "Gap closing"). Drops the
-/// samples before the strain `gap_strain` from the start (|gamma_dot| (t - t0) within 1e-6
-/// of a sample's own strain counts as reached) and marks the run to start there in the measured
-/// state (sheared_start). Runs from a jammed packing, restart branches and runs without a
+/// samples before the strain `gap_strain` from the start (a sample within 1e-6 of gap_strain,
+/// relative, counts as reached: output times carry round-off) and marks the run to start
+/// there in the measured state (sheared_start). Runs from a jammed packing, restart branches and runs without a
 /// start-up (steady_start) are left as they are; gap_strain = 0 changes nothing. Throws
 /// InputError when no sample before the run's switch is left.
 void start_after_gap_closing(StructureRun& run, double gap_strain);

@@ -101,10 +101,9 @@ if [ -n "${RIGIDITY_FIXED:-}" ] && [ "${RIGIDITY:-0}" = 1 ]; then
   exit 2
 fi
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
-# the law starting in the measured state there (Structure/Gap closing strain, docs/structure.md
-# "Gap closing"): the first strain of 0.01-0.02 closes the gaps the frictionless preparation
-# left (Z from 0.03 to 3.3 within a strain of 0.01 at phi 0.6), faster than any sheared network
-# is built. Default 0.03 (three samples); GAP=0 fits from t = 0, as the studies before it.
+# after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
+# paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
+# from t = 0, as the studies before it.
 gap=${GAP:-0.03}
 f=$out/scene.prm
 {
