@@ -67,6 +67,9 @@ TEST(SceneErrors, NameTheLineAndTheKey) {
             "scene:2: Material/tau_pp is not a parameter (did you mean 'tau_p'?)");
   EXPECT_EQ(error_of("subsection Materials\n set c2 = 1\nend\n"), "scene:1: unknown subsection Materials (did you mean 'Material'?)");
   EXPECT_EQ(error_of("", {"Material/tau_p=-3"}), "-s Material/tau_p = -3: must be >= 0");
+  // Above an upper bound of 1e300 (no bound in the message of a value below the lower one) the
+  // message names the upper bound it broke.
+  EXPECT_EQ(error_of("", {"Material/tau_p=1e308"}), "-s Material/tau_p = 1e308: must be <= 1e+300");
 }
 
 TEST(SceneErrors, KeySetTwiceIsAnError) {
