@@ -30,7 +30,7 @@ int run_step(const std::string& label, const std::string& command, const std::ve
 int run_demo(const std::vector<std::string>& args) {
   const CommandLine cl = parse_command_line(args, {"scene=", "keep-going"});
   Scene scene(demo_sections());
-  const std::string usage = "grainflow demo [--scene FILE.prm] [-s Section/Key=value]... [-o DIR]";
+  const std::string usage = "grainflow demo [--scene FILE.prm] [-s Section/Key=value]... [-o DIR] [--dry-run] [--yes]";
   scene.load_text(embedded_dry_demo(), {});
   if (cl.help || cl.print_parameters) {
     std::cout << (cl.help ? command_help(usage,
@@ -78,8 +78,20 @@ int run_demo(const std::vector<std::string>& args) {
                                             {"Jobs", demo.text("Jobs")},
                                             {"Switch time", fmt(ts)},
                                             {"End time", fmt(te)}}) +
-                        sections_prm(scene, {"Fit", "Structure"}));
-  run_step("[1/4] DEM runs and calibration", "calibrate", {scenes + "/calibrate.prm", "-o", dir + "/calibration"});
+                        sections_prm(scene, {"Fit", "Structure", "Budget"}));
+  // The DEM sweep is the demo's cost: Budget, --dry-run and --yes are that step's
+  // (docs/reliability.md, Budgets). The steps after it need its parameters, so a dry run stops
+  // there, with the step scenes written to DIR/scenes/ for inspection.
+  std::vector<std::string> calibrate_args = {scenes + "/calibrate.prm", "-o", dir + "/calibration"};
+  if (cl.dry_run) calibrate_args.push_back("--dry-run");
+  if (cl.yes) calibrate_args.push_back("--yes");
+  run_step("[1/4] DEM runs and calibration", "calibrate", calibrate_args);
+  if (cl.dry_run) {
+    std::cout << "(the estimate of step 1, the DEM runs and the calibration; the material point, the flows and the "
+                 "report need its parameters and are not estimated: "
+              << scenes << "/ holds the step scenes)\n";
+    return 0;
+  }
   const std::string params = dir + "/calibration/parameters.json";
   const bool structured = scene.section("Structure").boolean("Fit");
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "calibration/parameters_file.h"
@@ -76,6 +77,33 @@ TEST(DemoCommand, TinyChainWritesConsistentReport) {
   };
   const double zr = first_wall_stress("flow_planar_reversal"), szr = first_wall_stress("flow_planar_reversal_structured");
   EXPECT_NEAR(szr, zr, 1e-9 * std::abs(zr));
+}
+
+// The demo's cost is its DEM sweep (step 1): --dry-run prints that step's estimate and stops
+// before any DEM step, and the demo's Budget section refuses it, naming the limit, unless
+// --yes. Before, the demo took neither and ran the whole chain under --dry-run.
+TEST(DemoCommand, DryRunAndBudgetReachTheDemSweep) {
+  const std::string dir = ::testing::TempDir() + "/demo_budget_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  const std::string bin = std::string(GRAINFLOW_BINARY);
+  const std::string dry = bin + " demo --dry-run -o " + dir + "/dry > " + dir + ".out 2>&1";
+  ASSERT_EQ(std::system(dry.c_str()), 0) << slurp(dir + ".out");
+  const std::string out = slurp(dir + ".out");
+  EXPECT_NE(out.find("estimate: "), std::string::npos) << out;
+  EXPECT_NE(out.find("DEM runs of 864 particles"), std::string::npos) << out;
+  EXPECT_NE(out.find("within the budget"), std::string::npos) << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/dry/scenes/calibrate.prm"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/dry/calibration")) << "a dry run ran the calibration";
+  EXPECT_FALSE(std::filesystem::exists(dir + "/dry/report.md"));
+
+  const std::string over = bin + " demo -s 'Budget/Max time=1' -o " + dir + "/over > " + dir + ".out 2>&1";
+  const int rc = std::system(over.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 2) << slurp(dir + ".out");
+  const std::string err = slurp(dir + ".out");
+  EXPECT_NE(err.find("would exceed its budget"), std::string::npos) << err;
+  EXPECT_NE(err.find("Budget/Max time = 1 s"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/over/calibration/runs")) << "the DEM started over the budget";
 }
 
 }  // namespace
