@@ -38,6 +38,14 @@ std::string real_text(double x) {
   return buf;
 }
 
+// A reported value to the digits a reader uses: 4 significant for an estimate, 2 for its
+// uncertainty (structure.prm keeps every digit).
+std::string sig_text(double x, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
 double pressure_of(const Vec6& s) { return -(s[0] + s[1] + s[2]) / 3; }
 double magnitude_of(const Vec6& a) {
   return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + 2 * (a[3] * a[3] + a[4] * a[4] + a[5] * a[5]));
@@ -723,8 +731,8 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
     for (std::size_t k = 0; k < m.size(); ++k) md << (k ? ", " : " ") << real_text(std::round(m[k] * 10) / 10);
   }
   md << ". Noise levels (per-sample standard deviation over the steady window): sigma_xy "
-     << real_text(s.settings.stress_noise) << ", Z " << real_text(s.settings.Z_noise) << ", fabric "
-     << real_text(s.settings.fabric_noise) << ". Both laws share the coefficient law of `parameters.json`; "
+     << sig_text(s.settings.stress_noise, 4) << ", Z " << sig_text(s.settings.Z_noise, 4) << ", fabric "
+     << sig_text(s.settings.fabric_noise, 4) << ". Both laws share the coefficient law of `parameters.json`; "
         "the fitted law is in `structure.prm`.\n\n";
   if (!s.comparisons.empty()) {
     // One line per held-out series, the metric first: what a reader checks before the rest.
@@ -747,12 +755,12 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   md << "| parameter | value | +- | +- with the residuals' correlation (g = " << real_text(std::round(10 * s.fit.inefficiency) / 10)
      << ") |\n|---|---|---|---|\n";
   for (std::size_t j = 0; j < s.fit.names.size(); ++j)
-    md << "| " << s.fit.names[j] << " | " << real_text(s.fit.value[j]) << " | " << real_text(s.fit.sigma[j]) << " | "
-       << real_text(s.fit.sigma[j] * std::sqrt(s.fit.inefficiency)) << " |\n";
+    md << "| " << s.fit.names[j] << " | " << sig_text(s.fit.value[j], 4) << " | " << sig_text(s.fit.sigma[j], 2) << " | "
+       << sig_text(s.fit.sigma[j] * std::sqrt(s.fit.inefficiency), 2) << " |\n";
   md << "\nWeighted residual RMS (1 = fit to the noise):\n\n| run | stress | Z | fabric |\n|---|---|---|---|\n";
   for (std::size_t k = 0; k < s.objective.size(); ++k)
-    md << "| " << s.objective[k] << " | " << real_text(s.fit.stress_rms[k]) << " | " << real_text(s.fit.Z_rms[k])
-       << " | " << real_text(s.fit.fabric_rms[k]) << " |\n";
+    md << "| " << s.objective[k] << " | " << sig_text(s.fit.stress_rms[k], 3) << " | " << sig_text(s.fit.Z_rms[k], 3)
+       << " | " << sig_text(s.fit.fabric_rms[k], 3) << " |\n";
   if (!s.turn_dips.empty()) {
     // What the fitted turns say about the rigidity threshold, from the DEM alone.
     md << "\nDips of the fitted turns (DEM; minima of 5-sample running means over the steady value before the turn) "
