@@ -1,8 +1,10 @@
 #include "calibration/structure_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 
 #include "calibration/residual_correlation.h"
 #include "common/csv_table.h"
@@ -333,6 +335,32 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     out.inefficiency = covariance_inefficiency(r, out.least_squares.jacobian, streams);
   if (out.search_method.empty()) out.search_method = "local";
   return out;
+}
+
+std::vector<NoiseLevels> noise_levels(const std::vector<StructureRun>& runs, const StructureFitSettings& settings) {
+  // As append_residuals: a run's own level where given, else the fit's.
+  auto level = [](double own, double fit) { return std::isfinite(own) ? own : fit; };
+  std::vector<NoiseLevels> out;
+  for (const auto& r : runs)
+    out.push_back({level(r.stress_noise, settings.stress_noise), level(r.Z_noise, settings.Z_noise),
+                   level(r.fabric_noise, settings.fabric_noise)});
+  return out;
+}
+
+void scale_noise_by_misfit(std::vector<StructureRun>& runs, const std::vector<NoiseLevels>& floor,
+                           const StructureFitSettings& settings, const StructureFitResult& fit) {
+  if (fit.stress_rms.size() != runs.size() || floor.size() != runs.size())
+    throw std::logic_error("scale_noise_by_misfit: the fit or the floor is not of these runs");
+  const std::vector<NoiseLevels> used = noise_levels(runs, settings);
+  // No residual of a quantity (NaN RMS): its level is left as it is.
+  auto scaled = [](double level, double rms, double lowest) {
+    return std::isfinite(rms) ? std::max(lowest, level * rms) : level;
+  };
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].stress_noise = scaled(used[k].stress, fit.stress_rms[k], floor[k].stress);
+    runs[k].Z_noise = scaled(used[k].Z, fit.Z_rms[k], floor[k].Z);
+    runs[k].fabric_noise = scaled(used[k].fabric, fit.fabric_rms[k], floor[k].fabric);
+  }
 }
 
 NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit) {

@@ -170,6 +170,25 @@ std::unique_ptr<constitutive::Model> structured_model(const ParameterValues& mat
 
 StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const StructureFitSettings& settings);
 
+/// The levels a run's residuals of stress, Z and fabric are divided by: its own, or the fit's
+/// where it has none.
+struct NoiseLevels {
+  double stress = NAN, Z = NAN, fabric = NAN;
+};
+std::vector<NoiseLevels> noise_levels(const std::vector<StructureRun>& runs, const StructureFitSettings& settings);
+
+/// Maximum likelihood with a variance of its own per run and quantity (stress, Z, fabric):
+/// each run's levels become the RMS of its residuals of that quantity at `fit` (the fit of
+/// these runs with these settings: the weighted RMS times the level used), but never below
+/// `floor` (the DEM's noise levels, noise_levels() before any scaling: the ML alone would give
+/// a frozen Z after a cessation, fitted to 0.09 of its noise, eleven times its weight). Where
+/// the law's misfit and not the DEM's noise sets the residuals, the noise levels let the run
+/// with the largest misfit over the smallest noise steer the fit; fitted again on the scaled
+/// levels, and repeated, the fit converges to the estimates of the model with a variance per
+/// run and quantity (docs/structure.md, "Reweighting").
+void scale_noise_by_misfit(std::vector<StructureRun>& runs, const std::vector<NoiseLevels>& floor,
+                           const StructureFitSettings& settings, const StructureFitResult& fit);
+
 /// The network scale of a run: the fit's, with the run's own Z_ss where given.
 NetworkScale network_scale_of(const StructureRun& run, const NetworkScale& fit);
 

@@ -46,6 +46,34 @@ std::string sig_text(double x, int digits) {
   return buf;
 }
 
+// Settings that polish from `fit`: its values of the free keys as start values, one local
+// start; the keys in `fixed` leave the free list and keep their start values.
+StructureFitSettings polish_from(const StructureFitSettings& fs, const StructureFitResult& fit,
+                                 const std::vector<std::string>& fixed = {}) {
+  StructureFitSettings again = fs;
+  again.free.clear();
+  for (std::size_t j = 0; j < fs.free.size(); ++j) {
+    const std::string& n = fs.free[j];
+    if (std::find(fixed.begin(), fixed.end(), n) != fixed.end()) continue;
+    again.free.push_back(n);
+    const double v = fit.value[long(j)];
+    if (n == "Z_ss") again.network.Z_ss = v;
+    else if (n == "Z_offset") again.network.Z_offset = v;
+    else again.material.set(n, real_text(v));
+  }
+  again.search = "local";
+  again.starts = 1;
+  return again;
+}
+
+// A polish of `first`: its result, with the record of the search that found the minimum.
+StructureFitResult polished(const StructureFitResult& first, StructureFitResult polish, const std::string& what) {
+  polish.search_method = first.search_method + what;
+  polish.global_evaluations = first.global_evaluations;
+  polish.local_rss = first.local_rss;
+  return polish;
+}
+
 double pressure_of(const Vec6& s) { return -(s[0] + s[1] + s[2]) / 3; }
 double magnitude_of(const Vec6& a) {
   return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + 2 * (a[3] * a[3] + a[4] * a[4] + a[5] * a[5]));
@@ -229,7 +257,12 @@ SectionSpec structure_section() {
        "start-ups from a packing below jamming (lattice, unjammed) are fitted and compared from the first sample at "
        "this strain on, the law starting in the measured state there: the gaps the preparation left close first "
        "(Z to 2/3 of steady within a strain of 0.01 at phi 0.6), faster than a sheared network is built "
-       "(docs/structure.md, Gap closing); 0: from t0"}};
+       "(docs/structure.md, Gap closing); 0: from t0"},
+      {"Reweightings", "0", K::Integer, 0, 20, "",
+       "after the fit, divide each fitted run's stress, Z and fabric residuals by their weighted RMS at the fit and "
+       "polish again, this many times (the maximum likelihood with a variance of its own per run and quantity: "
+       "where the misfit, not the DEM's noise, sets the residuals; docs/structure.md, Reweighting); 0: the DEM's "
+       "noise levels"}};
   for (const auto& [k, v] : kStartKeys)
     e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
   return {"Structure", e};
@@ -263,6 +296,7 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
   s.metric_strain = v.real("Metric strain");
   s.iterations = int(v.integer("Iterations"));
   s.gap_strain = v.real("Gap closing strain");
+  s.reweightings = int(v.integer("Reweightings"));
   for (const auto& kv : kStartKeys) s.start.set(kv.first, v.text(kv.first));
   return s;
 }
@@ -532,6 +566,22 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.global = settings.global;
   fs.options.max_iterations = settings.iterations;
   study.fit = fit_structure(objective, fs);
+  // Reweighting (scale_noise_by_misfit), then the polish again from the fit.
+  const std::vector<NoiseLevels> dem_noise = noise_levels(objective, fs);
+  for (int round = 0; round < settings.reweightings; ++round) {
+    scale_noise_by_misfit(objective, dem_noise, fs, study.fit);
+    const StructureFitSettings again = polish_from(fs, study.fit);
+    study.fit = polished(study.fit, fit_structure(objective, again), round == 0 ? " (then reweighted)" : "");
+    fs = again;
+  }
+  if (settings.reweightings > 0) {
+    std::string levels;
+    for (const auto& r : objective)
+      levels += (levels.empty() ? "" : "; ") + r.label + ": " + sig_text(r.stress_noise, 3) + ", " +
+                sig_text(r.Z_noise, 3) + ", " + sig_text(r.fabric_noise, 3);
+    study.notes.push_back("reweighted " + std::to_string(settings.reweightings) +
+                          " times: the levels (stress, Z, fabric) each fitted run's residuals are divided by: " + levels);
+  }
 
   // Which run determines which key (linearised intervals per run and for all of them); the
   // keys nothing determines are fixed at their start values and the fit is redone from the
@@ -562,26 +612,10 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   if (settings.fix_undetermined) {
     study.fixed = undetermined(id, int(id.subsets.size()) - 2, settings.determined);
     if (!study.fixed.empty() && study.fixed.size() < fs.free.size()) {
-      StructureFitSettings refit = fs;
-      refit.free.clear();
-      for (std::size_t j = 0; j < fs.free.size(); ++j) {
-        const std::string& n = fs.free[j];
-        if (std::find(study.fixed.begin(), study.fixed.end(), n) != study.fixed.end()) continue;
-        refit.free.push_back(n);
-        if (n == "Z_ss") refit.network.Z_ss = study.fit.value[long(j)];
-        else if (n == "Z_offset") refit.network.Z_offset = study.fit.value[long(j)];
-        else refit.material.set(n, real_text(study.fit.value[long(j)]));
-      }
-      refit.search = "local";
-      refit.starts = 1;
-      const std::string first_search = study.fit.search_method;
-      const int first_evaluations = study.fit.global_evaluations;
-      const std::vector<double> first_minima = study.fit.local_rss;
-      study.fit = fit_structure(objective, refit);
-      study.fit.local_rss = first_minima;
+      const StructureFitSettings refit = polish_from(fs, study.fit, study.fixed);
       // The report names the search that found the minimum; the refit only polishes it.
-      study.fit.search_method = first_search + " (then the least-squares refit with the undetermined keys fixed)";
-      study.fit.global_evaluations = first_evaluations;
+      study.fit = polished(study.fit, fit_structure(objective, refit),
+                           " (then the least-squares refit with the undetermined keys fixed)");
       fs = refit;
       std::string list;
       for (const auto& n : study.fixed) list += (list.empty() ? "" : ", ") + n;

@@ -59,6 +59,53 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
   }
 }
 
+// Reweighting (scale_noise_by_misfit): two runs of the law's own data, the cessation with ten
+// times the stress and Z noise of the start-up, both stated at the start-up's levels. After two
+// rounds of scaling and fitting again each run's levels are its own noise, so every weighted
+// residual RMS is 1 and the cessation's levels are 10 times the start-up's. The levels are RMS
+// of n unit Gaussians, relative standard deviation 1/sqrt(2 n): with ~100 samples per run,
+// Z (n ~ 100) to 7 %, stress (4 components) to 3.5 %, fabric (3) to 4 %; asserted to about
+// 3.5 of those. Without the scaling the cessation's stress RMS is near 10.
+TEST(StructureFit, ScalingTheNoiseByTheMisfitRecoversEachRunsOwnNoise) {
+  const ParameterValues truth = truth_material();
+  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
+  const auto model = structured_model(truth);
+  std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 41),
+                                    synthetic(*model, "cessation", 4.0, 5.0, Z_ss, 10 * ns, 10 * nz, na, 42)};
+  StructureFitSettings settings;
+  settings.material = truth;
+  settings.material.set("fabric_rate", "12");
+  settings.material.set("network_build", "1.2");
+  settings.network.Z_ss = Z_ss;
+  settings.stress_noise = ns, settings.Z_noise = nz, settings.fabric_noise = na;
+  StructureFitResult fit = fit_structure(runs, settings);
+  ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
+  EXPECT_GT(fit.stress_rms[1], 5.0);  // the understated noise shows
+  const std::vector<NoiseLevels> stated = noise_levels(runs, settings);
+  for (int round = 0; round < 2; ++round) {
+    scale_noise_by_misfit(runs, stated, settings, fit);
+    fit = fit_structure(runs, settings);
+    ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_NEAR(fit.stress_rms[k], 1.0, 0.12) << runs[k].label;
+    EXPECT_NEAR(fit.Z_rms[k], 1.0, 0.25) << runs[k].label;
+    EXPECT_NEAR(fit.fabric_rms[k], 1.0, 0.15) << runs[k].label;
+  }
+  // The start-up's levels stay at the stated noise or just above it: the stated level is the
+  // floor.
+  EXPECT_GE(runs[0].stress_noise / ns, 1.0);
+  EXPECT_GE(runs[0].Z_noise / nz, 1.0);
+  EXPECT_NEAR(runs[0].stress_noise / ns, 1.0, 0.12);
+  EXPECT_NEAR(runs[0].Z_noise / nz, 1.0, 0.25);
+  EXPECT_NEAR(runs[1].stress_noise / ns, 10.0, 1.2);
+  EXPECT_NEAR(runs[1].Z_noise / nz, 10.0, 2.5);
+  EXPECT_NEAR(runs[1].fabric_noise / na, 1.0, 0.15);
+  // A fit of other runs is refused, not applied to the wrong ones.
+  std::vector<StructureRun> one = {runs[0]};
+  EXPECT_THROW(scale_noise_by_misfit(one, {stated[0]}, settings, fit), std::logic_error);
+}
+
 // The fit integrates its runs on the process's threads (calibration/structure_fit.cc): the
 // residuals, hence every iterate and the result, are the same bytes on one thread and on two.
 TEST(StructureFit, OneAndTwoThreadsGiveTheSameFit) {
