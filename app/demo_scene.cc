@@ -81,32 +81,34 @@ end
 subsection Structure
   # the structured_zr law beside the ZR law, fitted with Z and the fabric (docs/structure.md).
   # No fit behind these numbers saw a reversal: the keys the demo's two runs cannot determine
-  # are fixed at the values of the structure study at phi = 0.60 and 0.62 (24 seeds each) that
-  # saw start-ups (unjammed, after their gap closing; jammed), cessations and turns of the shear
-  # direction by 45, 60 and 90 degrees, every reversal and 135-degree turn held out
-  # (examples/structure/README.md, "The gap closing left out", Halton starts): the fabric rate
-  # and renewal, the network break and its exponent, the load-bearing fabric rate, the
-  # alignment gating of creation, production and the viscous part, the viscous network
-  # exponent and the rigidity threshold. The fabric amplitude, the creation and Z_ss are
-  # fitted here on the demo's start-up and cessation, from a strain of 0.03 on (the gaps of
-  # the unjammed packing close before). The demo's reversal is in no fit.
+  # are fixed at the values of the structure study at phi = 0.58, 0.60 and 0.62 (24 seeds
+  # each; one parameter set for the three states) that saw start-ups (unjammed, after their
+  # gap closing; jammed), cessations and turns of the shear direction by 45, 60 and 90
+  # degrees, every reversal and 135-degree turn held out (examples/structure/README.md,
+  # "Three states, robustly", Halton starts): the fabric rate and renewal, the network break,
+  # its exponent and its dependence on phi, the load-bearing fabric rate, the alignment
+  # gating of creation, production and the viscous part, the viscous network exponent and the
+  # rigidity threshold. The fabric amplitude, the creation and Z_ss are fitted here on the
+  # demo's start-up and cessation, from a strain of 0.03 on (the gaps of the unjammed packing
+  # close before). The demo's reversal is in no fit.
   set Fit = true
   set Free parameters = fabric_amplitude, network_build, Z_ss
   set Gap closing strain = 0.03
-  set fabric_rate = 16.3
-  set network_build = 8.54
-  set network_break = 1.10
+  set fabric_rate = 16.66
+  set network_build = 8.60
+  set network_break = 1.454
   set network_break_exponent = 1
-  set network_fabric_rate = 9.55
-  set network_creation_alignment = 0.852
+  set network_break_phi_slope = 65.2
+  set network_fabric_rate = 12.23
+  set network_creation_alignment = 1.383
   set network_viscous = 8
-  set network_alignment = 1.12
-  set network_load_alignment = 0.934
-  set network_rigidity = 0.799
+  set network_alignment = 5.221
+  set network_load_alignment = 1.005
+  set network_rigidity = 0.7985
   # 5 % of the viscous part stays when the network is gone (a priori): keeps the Couette
   # flows well posed after the reversal
   set network_viscous_floor = 0.05
-  set fabric_renewal = 0.930
+  set fabric_renewal = 1.059
 end
 )";
 }
