@@ -161,6 +161,13 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   throw InputError("structure fit: unknown parameter '" + name + "'; known: " + known);
 }
 
+NoiseLevels noise_levels_of(const StructureRun& run, const StructureFitSettings& settings) {
+  // A run's own noise levels (its state's, or those reweighting gave it) where given, else the fit's.
+  auto level = [](double own, double fit) { return std::isfinite(own) ? own : fit; };
+  return {level(run.stress_noise, settings.stress_noise), level(run.Z_noise, settings.Z_noise),
+          level(run.fabric_noise, settings.fabric_noise)};
+}
+
 namespace {
 
 // The stress and fabric components a run's residuals compare: xx yy zz xy (fabric xx yy xy),
@@ -176,10 +183,8 @@ std::vector<int> fabric_components(const StructureRun& run) {
 // Residuals of one run, appended to r: stress xx yy zz xy, Z, fabric xx yy xy (where given).
 void append_residuals(const StructureRun& run, const StructureSeries& m, const NetworkScale& z, const StructureFitSettings& s,
                       std::vector<double>& r, double* ss, double* zs, double* fs) {
-  // A run's own noise levels (its state's) where given, else the fit's.
-  const double stress_noise = std::isfinite(run.stress_noise) ? run.stress_noise : s.stress_noise;
-  const double Z_noise = std::isfinite(run.Z_noise) ? run.Z_noise : s.Z_noise;
-  const double fabric_noise = std::isfinite(run.fabric_noise) ? run.fabric_noise : s.fabric_noise;
+  const NoiseLevels level = noise_levels_of(run, s);
+  const double stress_noise = level.stress, Z_noise = level.Z, fabric_noise = level.fabric;
   double a2 = 0, b2 = 0, c2 = 0;
   long na = 0, nb = 0, nc = 0;
   for (std::size_t i = run.fitted_from; i < run.t.size(); ++i) {
@@ -338,12 +343,8 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
 }
 
 std::vector<NoiseLevels> noise_levels(const std::vector<StructureRun>& runs, const StructureFitSettings& settings) {
-  // As append_residuals: a run's own level where given, else the fit's.
-  auto level = [](double own, double fit) { return std::isfinite(own) ? own : fit; };
   std::vector<NoiseLevels> out;
-  for (const auto& r : runs)
-    out.push_back({level(r.stress_noise, settings.stress_noise), level(r.Z_noise, settings.Z_noise),
-                   level(r.fabric_noise, settings.fabric_noise)});
+  for (const auto& r : runs) out.push_back(noise_levels_of(r, settings));
   return out;
 }
 

@@ -175,6 +175,7 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
 struct NoiseLevels {
   double stress = NAN, Z = NAN, fabric = NAN;
 };
+NoiseLevels noise_levels_of(const StructureRun& run, const StructureFitSettings& settings);
 std::vector<NoiseLevels> noise_levels(const std::vector<StructureRun>& runs, const StructureFitSettings& settings);
 
 /// Maximum likelihood with a variance of its own per run and quantity (stress, Z, fabric):

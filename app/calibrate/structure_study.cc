@@ -259,10 +259,10 @@ SectionSpec structure_section() {
        "(Z to 2/3 of steady within a strain of 0.01 at phi 0.6), faster than a sheared network is built "
        "(docs/structure.md, Gap closing); 0: from t0"},
       {"Reweightings", "0", K::Integer, 0, 20, "",
-       "after the fit, divide each fitted run's stress, Z and fabric residuals by their weighted RMS at the fit and "
-       "polish again, this many times (the maximum likelihood with a variance of its own per run and quantity: "
-       "where the misfit, not the DEM's noise, sets the residuals; docs/structure.md, Reweighting); 0: the DEM's "
-       "noise levels"}};
+       "after the fit, set each fitted run's levels of stress, Z and fabric to the RMS of its own residuals at the "
+       "fit (never below the DEM's noise) and polish again, this many times: the maximum likelihood with a variance "
+       "of its own per run and quantity, for where the misfit, not the DEM's noise, sets the residuals "
+       "(docs/structure.md, Reweighting); 0: the DEM's noise levels"}};
   for (const auto& [k, v] : kStartKeys)
     e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
   return {"Structure", e};
