@@ -21,11 +21,15 @@ namespace {
 // "Budgets"), rounded up: estimates should err on the long side.
 constexpr double kPointSecondsPerSample = 2e-6;     // one output row (cvode/exact between rows)
 constexpr double kPointSecondsPerStep = 2e-6;       // one step of a fixed-step integrator
-constexpr double kDemSecondsPerParticleStep = 4e-7; // docs/dem.md: 0.28 us wall at N = 864
+// 0.10 us per particle-step of a whole seed-003 reversal run (preparation and output included)
+// on one thread here, 0.196 us of the stepping loop on the earlier machine at load 7.4: 2e-7.
+constexpr double kDemSecondsPerParticleStep = 2e-7;
 // Each thread beyond the first adds a synchronisation per step that does not shrink with N:
-// 108 particles at 2 threads on the loaded machine took 13.3 s for 13471 steps against 0.42 s
-// on one thread (9.6e-4 s per step). Small multi-threaded runs are dominated by it.
-constexpr double kDemSecondsPerStepPerExtraThread = 1e-3;
+// 15.5 us per step measured here idle (the seed-003 reversal to t = 20 on 2 threads, 5.28 s,
+// against 7.77 s on one), rounded up to 1e-4. On a machine loaded beyond its cores libgomp's
+// spinning threads can cost ~1 ms per step (108 particles on 2 threads: 13.3 s for 13471 steps
+// against 0.42 s on one), which this does not cover (docs/reliability.md, Budgets).
+constexpr double kDemSecondsPerStepPerExtraThread = 1e-4;
 // One time step per cell and degree (Newton, SDIRK2 stress, output), measured: the demo's
 // fixed-step planar reversal (40 Q2 cells, 1356 steps, VTU frames) 4e-6, the dense planar
 // reversal at Tolerance 1e-4 / 1e-6 (16 / 40 Q3 cells, companion included) 1.7e-6; rounded up.
