@@ -74,27 +74,19 @@ std::unique_ptr<dealii::Patterns::PatternBase> make_pattern(const ParameterSpec&
 void validate(const ParameterSpec& p, const std::string& where, const std::string& value) {
   auto check_range = [&](double v) {
     if (v >= p.lower && v <= p.upper) return;
-    // The rule of the bound that was broken. A bound beyond +-1e299 stands for "none" (written
-    // inf), but a value such as 1e308 still breaks it: then it is written as the number.
-    auto number = [](double b) {
-      std::ostringstream s;
-      s << b;
-      return s.str();
-    };
-    const bool no_lower = p.lower <= -1e299, no_upper = p.upper >= 1e299;
+    // The rule of the bound that was broken, the bound written as the number it is: beyond
+    // +-1e299 it means "none" (inf in the help), but a value such as 1e308 still breaks it.
+    std::ostringstream lo, hi;
+    lo << p.lower, hi << p.upper;
     std::string rule;
-    if (v > p.upper && no_upper)
-      rule = "must be <= " + number(p.upper);
-    else if (v < p.lower && no_lower)
-      rule = "must be >= " + number(p.lower);
-    else if (!no_lower && !no_upper)
-      rule = "must be in [" + bound_text(p.lower) + ", " + bound_text(p.upper) + "]";
-    else if (no_upper && p.lower > 0 && p.lower <= 1e-299)
+    if (p.lower > -1e299 && p.upper < 1e299)
+      rule = "must be in [" + lo.str() + ", " + hi.str() + "]";
+    else if (v > p.upper)
+      rule = "must be <= " + hi.str();
+    else if (p.lower > 0 && p.lower <= 1e-299)
       rule = "must be > 0";
-    else if (no_upper)
-      rule = "must be >= " + bound_text(p.lower);
     else
-      rule = "must be <= " + bound_text(p.upper);
+      rule = "must be >= " + lo.str();
     throw InputError(where + " = " + elide(trim(value)) + ": " + rule);
   };
   switch (p.kind) {

@@ -37,7 +37,7 @@ struct StructureStudySettings {
   double metric_strain = 3;  // the held-out metrics are over reversed strain 0..metric_strain
   int iterations = 100;      // LM iterations of the final polish per restart (LeastSquaresOptions)
   double gap_strain = 0;     // start-ups below jamming start at this strain (start_after_gap_closing)
-  int reweightings = 0;      // polishes with each run's residuals over their RMS at the previous fit
+  int reweightings = 0;      // polishes after scale_noise_by_misfit (calibration/structure_fit.h)
 };
 StructureStudySettings structure_settings(const ParameterValues& section);
 

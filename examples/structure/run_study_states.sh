@@ -138,8 +138,8 @@ f=$out/scene.prm
   echo "  set Polished starts = ${POLISHED:-16}"
   # ITERATIONS: Levenberg-Marquardt iterations of the final polish (default 100 per restart).
   if [ -n "${ITERATIONS:-}" ]; then echo "  set Iterations = $ITERATIONS"; fi
-  # REWEIGHT=N: N polishes with each run's residuals over their RMS at the fit (docs/structure.md,
-  # "Reweighting").
+  # REWEIGHT=N: N polishes, each run's noise levels raised to its own misfit before each
+  # (docs/structure.md, "Reweighting").
   if [ -n "${REWEIGHT:-}" ]; then echo "  set Reweightings = $REWEIGHT"; fi
   # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
   # of what the law's form can reach (nothing is held out then).
