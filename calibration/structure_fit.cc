@@ -36,7 +36,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_viscous",  "network_cooperative", "network_alignment",
                                                  "network_fabric_rate", "network_creation_alignment",
                                                  "network_break_exponent", "network_viscous_floor", "fabric_renewal",
-                                                 "network_break_phi_slope", "network_break_contact",
+                                                 "network_break_phi_slope", "fabric_amplitude_phi_slope",
+                                                 "network_break_contact",
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
                                                  "Z_ss", "Z_offset"};
   return names;
@@ -150,6 +151,8 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "fabric_renewal") return {0, 1.15, 0.1};
   // exp(+-300 x 0.02): a factor 400 between states 0.02 apart, far beyond what the DEM shows.
   if (name == "network_break_phi_slope") return {-300, 300, 50};
+  // exp(+-100 x 0.02): a factor 7 in the fabric amplitude between states 0.02 apart (the DEM: 2).
+  if (name == "fabric_amplitude_phi_slope") return {-100, 100, 20};
   if (name == "network_break_contact") return {0, 1, 0.5};
   if (name == "network_load_alignment") return {0, 16, 1};
   if (name == "network_unloading") return {0, 64, 1};

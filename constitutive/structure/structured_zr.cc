@@ -59,6 +59,12 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
     throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
+  fabric_scale_max_ = (a_max - 1e-12) / std::max(p_.a_s, p_.a_renewal);
+}
+
+double StructuredZR::fabric_scale(double phi) const {
+  if (p_.kappa_fabric == 0) return 1.0;
+  return std::min(std::exp(-p_.kappa_fabric * (phi - p_.phi_break)), fabric_scale_max_);
 }
 
 std::vector<std::string> StructuredZR::state_names() const {
@@ -87,7 +93,7 @@ double StructuredZR::raw_alignment(const State& y, const Mat3& L) const {
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return 1.0;
   const Mat3 a = from_voigt(y.segment<6>(network_fabric_index()));
-  return -(a.array() * deviator(k.D).array()).sum() / (network_scale() * k.gamma_eq);
+  return -(a.array() * deviator(k.D).array()).sum() / (network_scale(y[kPhi]) * k.gamma_eq);
 }
 
 double StructuredZR::alignment(const State& y, const Mat3& L) const {
@@ -98,7 +104,7 @@ double StructuredZR::raw_contact_alignment(const State& y, const Mat3& L) const 
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return 1.0;
   const Mat3 a = from_voigt(y.segment<6>(kFabric));
-  return -(a.array() * deviator(k.D).array()).sum() / (m_ * k.gamma_eq);
+  return -(a.array() * deviator(k.D).array()).sum() / (alignment_scale(y[kPhi]) * k.gamma_eq);
 }
 
 double StructuredZR::contact_alignment(const State& y, const Mat3& L) const {
@@ -194,22 +200,25 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
                             production_factor(y, L) * production(phi, k, c) + viscous_rate);
-  ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + p_.a_s * Dd));
+  const double f = fabric_scale(phi);  // the fabric amplitudes at this phi: a_s f, a_c f
+  ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + f * p_.a_s * Dd));
   if (p_.a_renewal > 0 && g > 0) {
     // The measured fabric is a contact average: contacts created at the rate C join it with
     // the fabric of new contacts, -a_c D'/g, as a share C / zeta of the network per unit time.
     const double C = std::max(0.0, p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta));
     const double rho = C / std::max(zeta, kRenewalFloor);
-    ydot.segment<6>(kFabric) += to_voigt(rho * (-p_.a_renewal / g * Dd - a));
+    ydot.segment<6>(kFabric) += to_voigt(rho * (-f * p_.a_renewal / g * Dd - a));
   }
   if (p_.beta_network > 0) {
     const Mat3 an = from_voigt(y.segment<6>(kNetworkFabric));
-    ydot.segment<6>(kNetworkFabric) = to_voigt(spin_terms(an, k.W) - p_.beta_network * (g * an + p_.a_s * Dd));
+    ydot.segment<6>(kNetworkFabric) = to_voigt(spin_terms(an, k.W) - p_.beta_network * (g * an + f * p_.a_s * Dd));
   }
 }
 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
-  if (law_->depends_on_phi()) {
+  // Central differences where phi enters beyond k_d(phi): the coefficient law or the fabric
+  // amplitude (below, f = 1).
+  if (law_->depends_on_phi() || p_.kappa_fabric != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -224,7 +233,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   // s is clipped to [-1, 1]: no dependence on the fabric beyond (the left derivative at s = 1).
   const double s_raw = raw_alignment(y, L);
   const Eigen::Matrix<double, 1, 6> ds_db =
-      g > 0 && std::abs(s_raw) <= 1 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale() * g))
+      g > 0 && std::abs(s_raw) <= 1 ? Eigen::Matrix<double, 1, 6>(-contraction_gradient(Dd) / (network_scale(phi) * g))
                                     : Eigen::Matrix<double, 1, 6>::Zero();
   // The destruction alignment s_d = (1 - w) s + w s_a: its gradients with respect to the
   // driving fabric b and (w > 0) to the measured fabric a.
@@ -300,13 +309,13 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
     J.block<6, 6>(kNetworkFabric, kNetworkFabric) = corotational_relaxation_operator(k.W, p_.beta_network * g);
 }
 
-Mat3 StructuredZR::steady_fabric(const Mat3& L) const { return steady_fabric(L, p_.beta); }
+Mat3 StructuredZR::steady_fabric(const Mat3& L, double phi) const { return steady_fabric_of_rate(L, phi, p_.beta); }
 
-Mat3 StructuredZR::steady_fabric(const Mat3& L, double beta) const {
+Mat3 StructuredZR::steady_fabric_of_rate(const Mat3& L, double phi, double beta) const {
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return Mat3::Zero();
   const Eigen::Matrix<double, 6, 6> A = corotational_relaxation_operator(k.W, beta * k.gamma_eq);
-  return from_voigt(A.fullPivLu().solve(to_voigt(beta * p_.a_s * deviator(k.D))));
+  return from_voigt(A.fullPivLu().solve(to_voigt(beta * fabric_scale(phi) * p_.a_s * deviator(k.D))));
 }
 
 State StructuredZR::steady_state(const Mat3& L, double phi) const {
@@ -317,8 +326,8 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
   if (k.gamma_eq > 0) {
     const double g = k.gamma_eq;
     const Mat3 Dd = deviator(k.D);
-    y.segment<6>(kFabric) = to_voigt(steady_fabric(L));
-    if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric(L, p_.beta_network));
+    y.segment<6>(kFabric) = to_voigt(steady_fabric(L, phi));
+    if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric_of_rate(L, phi, p_.beta_network));
     // With fabric renewal the measured fabric depends on the creation rate, hence on zeta:
     // a fixed point (in simple shear zeta = 1, nothing is created and one pass is exact).
     for (int it = 0; it < (p_.a_renewal > 0 ? 200 : 1); ++it) {
@@ -339,7 +348,8 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
       const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
       const double rho = C / std::max(zeta, kRenewalFloor);
       const Eigen::Matrix<double, 6, 6> M = corotational_relaxation_operator(k.W, p_.beta * g + rho);
-      y.segment<6>(kFabric) = M.fullPivLu().solve(to_voigt((p_.beta * p_.a_s + rho * p_.a_renewal / g) * Dd));
+      y.segment<6>(kFabric) =
+          M.fullPivLu().solve(to_voigt(fabric_scale(phi) * (p_.beta * p_.a_s + rho * p_.a_renewal / g) * Dd));
     }
   }
   y[kZeta] = zeta;
@@ -377,6 +387,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.a_renewal = v.real("fabric_renewal");
   p.kappa_break = v.real("network_break_phi_slope");
   p.phi_break = v.real("network_break_phi_reference");
+  p.kappa_fabric = v.real("fabric_amplitude_phi_slope");
   p.w_break_contact = v.real("network_break_contact");
   p.q_production = v.real("network_load_alignment");
   p.unloading = v.real("network_unloading");
@@ -425,7 +436,12 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: kappa, destruction across states k_d(phi) = k_d exp(-kappa (phi - phi_ref)) (> 0: a denser "
        "packing opens fewer contacts; 0: the same k_d at every phi) [-]"},
       {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
-       "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break [-]"},
+       "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break and the fabric amplitudes are "
+       "fabric_amplitude and fabric_renewal [-]"},
+      {"fabric_amplitude_phi_slope", "0", K::Double, -1000, 1000, "",
+       "structured_zr: lambda, fabric amplitudes across states a_s(phi) = a_s f, a_c(phi) = a_c f, f = exp(-lambda (phi "
+       "- phi_ref)), held where the larger reaches 2/sqrt 3 (> 0: a looser packing has a more anisotropic fabric; 0: "
+       "the same amplitude at every phi) [-]"},
       {"network_load_alignment", "0", K::Double, 0, 16, "",
        "structured_zr: q_p, production of the structural stress zeta^n ((1 + s)/2)^q_p, s the alignment of the fabric "
        "that drives the network (0: zeta^n; > 0: contacts carry load as their fabric is aligned with the compression) "

@@ -59,7 +59,12 @@ struct StructureParameters {
   // Destruction across states: k_d(phi) = k_d exp(-kappa (phi - phi_ref)); kappa > 0: a denser
   // packing has less room to open its contacts (docs/structure.md).
   double kappa_break = 0.0;   // [-]
-  double phi_break = 0.6;     // phi_ref [-]
+  double phi_break = 0.6;     // phi_ref, the reference volume fraction of both phi dependences [-]
+  // Fabric amplitude across states: every fabric target (steady, load-bearing, renewal) scales
+  // with f(phi) = exp(-lambda (phi - phi_ref)), held so that the targets stay inside the
+  // fabric domain: the DEM's steady |dev A| is 0.14 / 0.071 / 0.057 at phi 0.58 / 0.60 / 0.62
+  // (a looser packing carries its load on fewer, more aligned contacts; docs/structure.md).
+  double kappa_fabric = 0.0;  // lambda; 0: one amplitude at every phi [-]
   // Share w of the measured contact fabric in the alignment that destroys contacts and their
   // stress, s_d = (1 - w) s_n + w s_a (only with a load-bearing fabric, beta_n > 0): the
   // contacts along the old compression axis open as the contact fabric turns, while creation
@@ -104,8 +109,11 @@ class StructuredZR final : public Model {
   /// k_d at the volume fraction phi (network_break, network_break_phi_slope).
   double break_rate(double phi) const;
   const StructureParameters& parameters() const { return p_; }
-  /// m: -a:D'/g of the steady fabric in simple shear (the normalisation of the alignment).
-  double alignment_scale() const { return m_; }
+  /// f(phi) = exp(-lambda (phi - phi_ref)) (fabric_amplitude_phi_slope), at most the factor
+  /// that takes the larger of a_s, a_c to 2/sqrt 3; 1 when lambda = 0.
+  double fabric_scale(double phi) const;
+  /// m: -a:D'/g of the steady fabric in simple shear at phi (the normalisation of the alignment).
+  double alignment_scale(double phi) const { return m_ * fabric_scale(phi); }
   /// The misfit e = 2 g ((1 - s_d)/2)^r (r = 1: g (1 - s_d)) at state y under L, s_d the
   /// destruction alignment (break_alignment): in [0, 2 g] because s_d is (0 in steady simple
   /// shear and at rest).
@@ -147,20 +155,21 @@ class StructuredZR final : public Model {
   static constexpr double kRigidityFloor = 0.05;
   /// zeta^n ((1 + s)/2)^q_p: the share of the ZR production the network makes (zeta^n when q_p = 0).
   double production_factor(const State& y, const Mat3& L) const;
-  /// The steady fabric under L (zero at rest).
-  Mat3 steady_fabric(const Mat3& L) const;
+  /// The steady fabric under L at phi (zero at rest).
+  Mat3 steady_fabric(const Mat3& L, double phi) const;
 
  private:
   /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
   Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
-  /// The steady fabric of rate beta under L.
-  Mat3 steady_fabric(const Mat3& L, double beta) const;
+  /// The steady fabric of rate beta under L at phi.
+  Mat3 steady_fabric_of_rate(const Mat3& L, double phi, double beta) const;
   int network_fabric_index() const { return p_.beta_network > 0 ? kNetworkFabric : kFabric; }
-  double network_scale() const { return p_.beta_network > 0 ? m_network_ : m_; }
+  double network_scale(double phi) const { return (p_.beta_network > 0 ? m_network_ : m_) * fabric_scale(phi); }
   std::unique_ptr<CoefficientLaw> law_;
   StructureParameters p_;
   double m_, m_network_ = 0;
+  double fabric_scale_max_ = 1;  // f at which max(a_s, a_c) f = 2/sqrt 3
 };
 
 /// The structure parameters from subsection Material (keys fabric_rate, fabric_amplitude,

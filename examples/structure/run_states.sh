@@ -16,7 +16,8 @@
 #   examples/structure/run_states.sh BUILD_DIR OUT_DIR NSEEDS "0.58 0.60 0.62" [JOBS] [N]
 #
 # Runs go to OUT_DIR/phi<PHI>/<protocol>_sNN (log beside it); a run whose summary.json exists
-# is skipped. JOBS seed-states at a time (default 1; each is one core). The seeds vary
+# is skipped. BRANCHES="reversal rotation135" makes only those branches (and their parents):
+# the held-out series need more seeds for a low noise floor than the fitted ones do. JOBS seed-states at a time (default 1; each is one core). The seeds vary
 # slowest, so an interrupted data set has every protocol and state at the first seeds.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -41,6 +42,7 @@ if [ "${1:-}" = "--one" ]; then
   run "$d/steady_$tag" -s "Shear/Protocol=steady" -s "Shear/End time=$switch" -s "Run/Checkpoint interval=$switch" \
     -s "Run/Average start=$(awk "BEGIN { print $switch / 2 }")" -s "Run/Average end=$switch"
   branch() {  # NAME PROTOCOL END ANGLE
+    case " ${BRANCHES:-$1} " in *" $1 "*) ;; *) return 0 ;; esac
     run "$d/${1}_$tag" -s "Shear/Protocol=$2" -s "Shear/Switch time=$switch" -s "Shear/End time=$3" \
       -s "Shear/Rotation angle=$4" --branch-from "$d/steady_$tag"
   }
@@ -53,7 +55,7 @@ if [ "${1:-}" = "--one" ]; then
   # show how destruction grows as the alignment falls, without a turn beyond 90 degrees.
   branch rotation45 rotation $((switch + 30)) 45
   branch rotation60 rotation $((switch + 30)) 60
-  if [ "$seed" -le 4 ]; then
+  if [ "$seed" -le 4 ] && [ -z "${BRANCHES:-}" ]; then
     run "$d/jammed_steady_$tag" -s "Preparation/Protocol=jammed" -s "Shear/Protocol=steady" -s "Shear/End time=40"
   fi
   exit 0

@@ -71,6 +71,10 @@ if [ "$nstates" -eq 1 ]; then free="$free, Z_ss"; fi
 # Several states: the destruction rate may depend on phi, k_d exp(-kappa (phi - 0.6)) (start
 # kappa = 0, the law without it); PHI_SLOPE=0 keeps kappa = 0 (the same k_d at every state).
 if [ "$nstates" -gt 1 ] && [ "${PHI_SLOPE:-1}" = 1 ]; then free="$free, network_break_phi_slope"; fi
+# FABRIC_SLOPE=1 (several states): the fabric amplitudes depend on phi too, a_s exp(-lambda
+# (phi - 0.6)) (fabric_amplitude_phi_slope, start 0: the law without it). The DEM's steady
+# |dev A| is 0.14 / 0.071 / 0.057 at phi 0.58 / 0.60 / 0.62; one amplitude fits 0.061.
+if [ "$nstates" -gt 1 ] && [ "${FABRIC_SLOPE:-0}" = 1 ]; then free="$free, fabric_amplitude_phi_slope"; fi
 # CONTACT_BREAK=1: the share w of the measured contact fabric in the alignment that destroys
 # contacts is free too (network_break_contact, docs/structure.md; start 0.5, the middle
 # of [0, 1], a priori); default: w = 0, the law without it.

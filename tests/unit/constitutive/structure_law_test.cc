@@ -355,6 +355,60 @@ TEST(StructuredZR, DestructionAcrossStatesSparesTheDenserNetwork) {
 }
 
 
+// fabric_amplitude_phi_slope lambda: every fabric target scales with f(phi) = exp(-lambda (phi
+// - phi_ref)). The fabric equations are linear in the fabric with those targets as sources and
+// the alignment is measured against the steady fabric at the same phi, so the fabrics scale by
+// f and nothing else changes: the network and the stress of a reversal are those of the law
+// without it (to the integrator's tolerance: with lambda != 0 its Jacobian is by differences).
+// Where f would take a target out of the fabric domain it is held at the bound.
+TEST(StructuredZR, FabricAmplitudeAcrossStatesScalesTheFabricAndNothingElse) {
+  const std::map<std::string, std::string> keys = {{"network_break", "30"}, {"fabric_renewal", "0.3"},
+                                                   {"network_fabric_rate", "3"}, {"network_creation_alignment", "1"}};
+  auto with = [&](const char* slope) {
+    auto k = keys;
+    k["fabric_amplitude_phi_slope"] = slope;
+    return structured(k);
+  };
+  auto plain = structured(keys), sloped = with("23");
+  const auto* law = dynamic_cast<const StructuredZR*>(sloped.get());
+  ASSERT_NE(law, nullptr);
+  EXPECT_EQ(law->fabric_scale(0.6), 1.0);
+  for (double phi : {0.58, 0.6, 0.62}) {
+    const double f = std::exp(-23 * (phi - 0.6));
+    EXPECT_NEAR(law->fabric_scale(phi), f, 1e-15 * f);
+    const Mat3 L = simple_shear(1.0);
+    const State y = sloped->steady_state(L, phi), y0 = plain->steady_state(L, phi);
+    const double ratio = y.segment<6>(StructuredZR::kFabric).norm() / y0.segment<6>(StructuredZR::kFabric).norm();
+    EXPECT_NEAR(ratio, f, 1e-12) << "phi " << phi;
+    EXPECT_NEAR(y.segment<6>(StructuredZR::kNetworkFabric).norm() / y0.segment<6>(StructuredZR::kNetworkFabric).norm(), f,
+                1e-12);
+    EXPECT_EQ(law->alignment(y, L), 1.0);
+    EXPECT_LT((sloped->stress(y, L) - plain->stress(y0, L)).norm(), 1e-12 * plain->stress(y0, L).norm());
+    // The reversal: the same collapse and rebuild (the fabric scaled by f).
+    const auto r0 = reversal_numbers(*plain, 1.0, 2.0, 2.6, phi), r = reversal_numbers(*sloped, 1.0, 2.0, 2.6, phi);
+    EXPECT_NEAR(r.zeta_min, r0.zeta_min, 1e-6) << "phi " << phi;
+    EXPECT_NEAR(r.p_min / r.p_ss, r0.p_min / r0.p_ss, 1e-6) << "phi " << phi;
+    EXPECT_NEAR(r.strain_fabric_flip, r0.strain_fabric_flip, 1e-9) << "phi " << phi;
+    // The measured fabric after the reversal, renewed by new contacts (fabric_renewal): f times.
+    ShearProtocol p{"reversal", 1.0, 2.0, 2.3};
+    const auto m = method("cvode", 1e-2, 1e-10);
+    const State e0 = run_point(*plain, *make_shear_path(p), InitialState::steady, phi, m, 0.01).samples.back().y;
+    const State e = run_point(*sloped, *make_shear_path(p), InitialState::steady, phi, m, 0.01).samples.back().y;
+    EXPECT_LT(e0[StructuredZR::kZeta], 0.9);  // contacts are being renewed
+    EXPECT_LT((e.segment<6>(StructuredZR::kFabric) - f * e0.segment<6>(StructuredZR::kFabric)).norm(),
+              1e-6 * f * e0.segment<6>(StructuredZR::kFabric).norm())
+        << "phi " << phi;
+  }
+  // A loose state where exp(-lambda (phi - phi_ref)) would leave the domain: held at the bound.
+  auto steep = with("100");
+  const auto* s = dynamic_cast<const StructuredZR*>(steep.get());
+  ASSERT_NE(s, nullptr);
+  EXPECT_NEAR(s->fabric_scale(0.3) * 0.3, 2 / std::sqrt(3.0), 1e-9);  // a_c = 0.3 > a_s = 0.1 sets the bound
+  const State y = steep->steady_state(simple_shear(1.0), 0.3);
+  EXPECT_NO_THROW(s->check_admissible(y, "at the loose steady state"));
+  EXPECT_LE(y.segment<6>(StructuredZR::kFabric).norm(), StructuredZR::kFabricBound);
+}
+
 // network_break_contact w: the contacts open by the alignment of the measured contact
 // fabric (turned within a strain ~ ln 2/beta after a reversal), creation still waits for the
 // slow load-bearing fabric (docs/structure.md). It must shorten the destruction and leave
