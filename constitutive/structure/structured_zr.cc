@@ -438,7 +438,8 @@ std::vector<ParameterSpec> structure_parameter_specs() {
       {"network_break_phi_reference", "0.6", K::Double, 0.01, 0.74, "",
        "structured_zr: phi_ref, the volume fraction at which k_d(phi) = network_break and the fabric amplitudes are "
        "fabric_amplitude and fabric_renewal [-]"},
-      {"fabric_amplitude_phi_slope", "0", K::Double, -1000, 1000, "",
+      // |lambda| <= 200: f stays a normal number over every phi and phi_ref (e^146 at most).
+      {"fabric_amplitude_phi_slope", "0", K::Double, -200, 200, "",
        "structured_zr: lambda, fabric amplitudes across states a_s(phi) = a_s f, a_c(phi) = a_c f, f = exp(-lambda (phi "
        "- phi_ref)), held where the larger reaches 2/sqrt 3 (> 0: a looser packing has a more anisotropic fabric; 0: "
        "the same amplitude at every phi) [-]"},
