@@ -221,6 +221,12 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
         (!run.fabric.empty() && run.fabric.size() != run.t.size()))
       throw InputError("structure fit: run '" + run.label + "' has series of different lengths");
 
+  // Scoring only: no key is free, whatever the list says.
+  if (settings.search == "none" && !settings.free.empty()) {
+    StructureFitSettings scored = settings;
+    scored.free.clear();
+    return fit_structure(runs, scored);
+  }
   ParameterValues base = settings.material;
   for (const auto& e : material_section().entries)
     if (!base.has(e.name)) base.set(e.name, e.default_value);
@@ -306,8 +312,14 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     out.search_method = g.method;
     out.global_evaluations = g.evaluations;
     out.local_rss = g.local_rss;
+  } else if (settings.search == "none") {
+    out.least_squares.p = Eigen::VectorXd(0);
+    out.least_squares.sigma = Eigen::VectorXd(0);
+    out.least_squares.converged = true;
+    out.least_squares.message = "no fit (search none): the given law scored";
+    out.search_method = "none";
   } else if (settings.search != "local") {
-    throw InputError("structure fit: search must be local or global, not '" + settings.search + "'");
+    throw InputError("structure fit: search must be local, global or none, not '" + settings.search + "'");
   }
   if (settings.search == "local" && (settings.starts < 1 || settings.starts > 3))
     throw InputError("structure fit: starts must be 1, 2 or 3");
@@ -326,6 +338,10 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
   if (!(out.network.Z_offset < out.network.Z_ss))
     throw InputError("structure fit: Z_offset must stay below Z_ss");
   const Eigen::VectorXd r = q.residuals(out.value);  // also fills the per-run RMS at the solution
+  if (settings.search == "none") {
+    out.least_squares.rss = r.squaredNorm();
+    out.least_squares.residual_count = int(r.size());
+  }
   out.stress_rms = srms, out.Z_rms = zrms, out.fabric_rms = frms;
   out.run_rows = rows;
   // Each run's residuals are samples of its streams (stress components, Z, fabric components,

@@ -134,6 +134,9 @@ struct StructureFitSettings {
   /// halved, then doubled (clamped to the bounds); the smallest residual sum wins.
   /// global: calibration/global_search over the bounds of every free key, then the LM
   /// polish (the objective of a few averaged series has several minima of similar depth).
+  /// none: no fit; the law of `material` is scored on the runs (the per-run RMS and the
+  /// residual sum of the same objective; no free key, no uncertainty): a law calibrated
+  /// before, judged on other data.
   std::string search = "local";
   int starts = 1;
   GlobalSearchOptions global;

@@ -235,9 +235,11 @@ SectionSpec structure_section() {
        "integrator of the law inside the fit: cvode (adaptive, tolerance 1e-9) or implicit (SDIRK2, fixed Time step)"},
       {"Time step", "0.05", K::Double, 1e-6, 1e300, "",
        "step of the implicit integrator inside the fit; the first step of cvode [time]"},
-      {"Search", "global", K::Selection, 0, 0, "global|local",
+      {"Search", "global", K::Selection, 0, 0, "global|local|none",
        "global: a search over the bounds of every free key (NLopt MLSL when built with NLopt, else quasi-random "
-       "Halton starts), then the least-squares polish; local: the least-squares search from the Starts only"},
+       "Halton starts), then the least-squares polish; local: the least-squares search from the Starts only; none: no "
+       "fit, the structured_zr keys of this section are the law (one calibrated before), scored on the fitted "
+       "protocols and compared with the held-out runs, without a parameter band"},
       {"Global method", "auto", K::Selection, 0, 0, "auto|nlopt|halton",
        "the global phase: nlopt (MLSL on a Sobol sequence with BOBYQA), halton (quasi-random starts), auto (nlopt if "
        "available)"},
@@ -280,7 +282,8 @@ StructureStudySettings structure_settings(const ParameterValues& v) {
       for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
       throw InputError("Structure/Free parameters: unknown parameter '" + f + "'; known: " + list);
     }
-  if (s.enabled && s.free.empty()) throw InputError("Structure/Free parameters: give at least one parameter");
+  if (s.enabled && s.free.empty() && v.text("Search") != "none")
+    throw InputError("Structure/Free parameters: give at least one parameter (or Structure/Search = none: no fit)");
   s.Z_offset = v.real("Z offset");
   s.time_step = v.real("Time step");
   s.method = v.text("Integrator");
@@ -566,16 +569,22 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.search = settings.search;
   fs.global = settings.global;
   fs.options.max_iterations = settings.iterations;
+  const bool scored_only = settings.search == "none";
+  if (scored_only) {
+    fs.free.clear();
+    study.notes.push_back("no fit (Structure/Search = none): the law is the structured_zr keys given, scored on the "
+                          "runs above and compared with the held-out ones; no parameter band, nothing fixed");
+  }
   study.fit = fit_structure(objective, fs);
   // Reweighting (scale_noise_by_misfit), then the polish again from the fit.
   const std::vector<NoiseLevels> dem_noise = noise_levels(objective, fs);
-  for (int round = 0; round < settings.reweightings; ++round) {
+  for (int round = 0; round < (scored_only ? 0 : settings.reweightings); ++round) {
     scale_noise_by_misfit(objective, dem_noise, fs, study.fit);
     const StructureFitSettings again = polish_from(fs, study.fit);
     study.fit = polished(study.fit, fit_structure(objective, again), round == 0 ? " (then reweighted)" : "");
     fs = again;
   }
-  if (settings.reweightings > 0) {
+  if (settings.reweightings > 0 && !scored_only) {
     std::string levels;
     for (const auto& r : objective)
       levels += (levels.empty() ? "" : "; ") + r.label + ": " + sig_text(r.stress_noise, 3) + ", " +
@@ -608,9 +617,12 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     id.correlation.push_back(id.correlation.back());
     return id;
   };
-  Identifiability id = table_of(study.fit);
-  study.identifiability = identifiability_table(id, settings.determined);
-  if (settings.fix_undetermined) {
+  Identifiability id;
+  if (!scored_only) {
+    id = table_of(study.fit);
+    study.identifiability = identifiability_table(id, settings.determined);
+  }
+  if (settings.fix_undetermined && !scored_only) {
     study.fixed = undetermined(id, int(id.subsets.size()) - 2, settings.determined);
     if (!study.fixed.empty() && study.fixed.size() < fs.free.size()) {
       const StructureFitSettings refit = polish_from(fs, study.fit, study.fixed);
@@ -672,7 +684,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     c.series.push_back(model_series("ZR", *zr, r, NetworkScale{state_of(cal, r).steady.Z, 0}, integ));
     c.series.push_back(model_series("structured_zr", *szr, r, network_scale_of(r, study.fit.network), integ));
     c.metric_strain = settings.metric_strain;
-    add_band(c, r, study.fit, integ);
+    if (!scored_only) add_band(c, r, study.fit, integ);
     compute_metrics(c, r.switch_index);
     study.comparisons.push_back(std::move(c));
   }
@@ -745,19 +757,24 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   make_directories(dir + "/plots");
   write_file_atomic(dir + "/structure.prm", s.material_prm);
   std::ostringstream md;
+  const bool scored_only = s.fit.search_method == "none";
   md << "# The structured_zr law against the ZR law on the held-out runs\n\n"
-        "Fitted (bounded least squares, stress xx yy zz xy, Z and fabric xx yy xy in one objective; xz yz too for "
-        "rotations) on: ";
+     << (scored_only ? "Not fitted (Search = none: the structured_zr keys given are the law); scored by the fit's "
+                       "objective (stress xx yy zz xy, Z and fabric xx yy xy; xz yz too for rotations) on: "
+                     : "Fitted (bounded least squares, stress xx yy zz xy, Z and fabric xx yy xy in one objective; xz "
+                       "yz too for rotations) on: ");
   for (std::size_t k = 0; k < s.objective.size(); ++k) md << (k ? ", " : "") << s.objective[k];
-  md << ". Held out of the fit, its start values and its fixed keys: "
+  md << (scored_only ? ". Held out of this objective (whether the law given saw them depends on the fit it came from): "
+                     : ". Held out of the fit, its start values and its fixed keys: ")
      << (s.in_sample ? "nothing (diagnostic)" : "every reversal and every rotation by more than 90 degrees")
      << ". Search: " << s.fit.search_method
      << (s.fit.global_evaluations ? " (" + std::to_string(s.fit.global_evaluations) + " evaluations in the global phase)"
                                   : std::string())
-     << ", then the least-squares polish";
+     << (scored_only ? "" : ", then the least-squares polish");
   // The depth of the minimum found and of the others the polished starts reached: whether the
   // search found one minimum from many starts, or several of similar depth.
-  md << ". Objective (sum of squared weighted residuals) at the fit: " << real_text(s.fit.least_squares.rss);
+  md << ". Objective (sum of squared weighted residuals) " << (scored_only ? "of the law given: " : "at the fit: ")
+     << real_text(s.fit.least_squares.rss);
   if (!s.fit.local_rss.empty()) {
     std::vector<double> m = s.fit.local_rss;
     std::sort(m.begin(), m.end());
@@ -787,8 +804,9 @@ void write_structure_study(const StructureStudy& s, const std::string& dir, bool
   }
   // +- counts every sample as independent; the DEM's samples and the law's misfit are
   // correlated in time, which widens it by sqrt(g) (calibration/residual_correlation.h).
-  md << "| parameter | value | +- | +- with the residuals' correlation (g = " << real_text(std::round(10 * s.fit.inefficiency) / 10)
-     << ") |\n|---|---|---|---|\n";
+  if (!s.fit.names.empty())
+    md << "| parameter | value | +- | +- with the residuals' correlation (g = "
+       << real_text(std::round(10 * s.fit.inefficiency) / 10) << ") |\n|---|---|---|---|\n";
   for (std::size_t j = 0; j < s.fit.names.size(); ++j)
     md << "| " << s.fit.names[j] << " | " << sig_text(s.fit.value[j], 4) << " | " << sig_text(s.fit.sigma[j], 2) << " | "
        << sig_text(s.fit.sigma[j] * std::sqrt(s.fit.inefficiency), 2) << " |\n";

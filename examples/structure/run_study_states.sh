@@ -16,7 +16,8 @@
 # digits (OUT_DIR/rounded/). The held-out numbers of such variants should agree within 1 point.
 #
 # Writes OUT_DIR/scene.prm and OUT_DIR/fit/ (structure.md: parameters, identifiability,
-# the held-out tables with the noise floor, excess and band coverage; plots/).
+# the held-out tables with the noise floor, excess and band coverage; plots/). LAW=FILE (below)
+# scores a law fitted before instead of fitting one.
 set -eu
 if [ $# -lt 3 ]; then
   echo "usage: $0 BUILD_DIR DATA_DIR OUT_DIR [SEED]" >&2
@@ -109,6 +110,14 @@ fi
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
 # from t = 0, as the studies before it.
 gap=${GAP:-0.03}
+# LAW=FILE: no fit (Search = none); the structured_zr keys of FILE (the structure.prm of an
+# earlier study) are the law, scored on the fitted protocols and compared with the held-out
+# runs of DATA_DIR: one law judged on other data (its fitted protocols' RMS, no band).
+search=global
+if [ -n "${LAW:-}" ]; then
+  [ -f "$LAW" ] || { echo "$0: LAW=$LAW: no such file" >&2; exit 2; }
+  search=none
+fi
 f=$out/scene.prm
 {
   echo "# structure study over $nstates state(s) (examples/structure/run_study_states.sh)"
@@ -127,7 +136,7 @@ f=$out/scene.prm
   echo "subsection Structure"
   echo "  set Fit = true"
   echo "  set Free parameters = $free"
-  echo "  set Search = global"
+  echo "  set Search = $search"
   echo "  set Seed = $seed"
   echo "  set Gap closing strain = $gap"
   # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
@@ -148,6 +157,10 @@ f=$out/scene.prm
   # FIT_REVERSAL=1: the reversals and 135-degree rotations IN the fit, an in-sample diagnostic
   # of what the law's form can reach (nothing is held out then).
   if [ "${FIT_REVERSAL:-0}" = 1 ]; then echo "  set Fit reversal = true"; fi
+  if [ -n "${LAW:-}" ]; then
+    # network_rest is the measured start of each run; phi_ref is not a key of the study (0.6).
+    sed -n '/subsection structured_zr/,/^ *end/p' "$LAW" | grep '^ *set ' | grep -v 'network_rest\|phi_reference'
+  else
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
   # 0.05 a priori (Couette flows through a reversal stay well posed).
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
@@ -164,6 +177,7 @@ f=$out/scene.prm
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
     echo "  set ${kv%%=*} = $(awk "BEGIN { print ${kv#*=} * ($scale) }")"
   done
+  fi
   echo "end"
 } >"$f.tmp"
 mv "$f.tmp" "$f"

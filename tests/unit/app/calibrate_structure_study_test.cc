@@ -122,6 +122,23 @@ TEST(StructureStudy, SettingsNameUnknownParameters) {
   }
 }
 
+// Search = none needs no free key (it fits nothing); a fit does, and says how to score instead.
+TEST(StructureStudy, ScoringWithoutAFitNeedsNoFreeKeyAFitDoes) {
+  ParameterValues v("Structure");
+  for (const auto& e : structure_section().entries) v.set(e.name, e.default_value);
+  v.set("Fit", "true");
+  v.set("Free parameters", "");
+  try {
+    structure_settings(v);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Structure/Free parameters"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("Search = none"), std::string::npos);
+  }
+  v.set("Search", "none");
+  EXPECT_EQ(structure_settings(v).search, "none");
+}
+
 // A turn by `angle` at t = 10 (gamma_dot 0.5, samples every 0.1): Z and p constant before,
 // then down linearly to z_min and p_min at t = 11 and back at t = 12. The centred 5-sample
 // running mean at the tip has (0.1 + 0.2) 2/5 = 0.12 of the dip filled in (the V's slope is

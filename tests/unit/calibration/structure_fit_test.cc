@@ -59,6 +59,52 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
   }
 }
 
+// Search = none scores a law without fitting it: given the keys a fit ended at, it must give
+// that fit's residual sum and per-run RMS (the same objective evaluated by another path: the
+// fit's own numbers come from its last residual evaluation), with no free key and no
+// uncertainty, whatever the free list says; and the true law on its own data scores at the
+// noise level.
+TEST(StructureFit, ScoringALawWithoutAFitGivesTheFitsObjectiveAtItsKeys) {
+  const ParameterValues truth = truth_material();
+  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
+  const auto model = structured_model(truth);
+  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 51),
+                                          synthetic(*model, "cessation", 4.0, 5.0, Z_ss, ns, nz, na, 52)};
+  StructureFitSettings settings;
+  settings.material = truth;
+  settings.material.set("fabric_rate", "12");
+  settings.material.set("network_build", "1.2");
+  settings.free = {"fabric_rate", "network_build"};
+  settings.network.Z_ss = Z_ss;
+  settings.stress_noise = ns, settings.Z_noise = nz, settings.fabric_noise = na;
+  const StructureFitResult fit = fit_structure(runs, settings);
+  ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
+  StructureFitSettings scoring = settings;
+  scoring.material = fit.material;
+  scoring.search = "none";
+  const StructureFitResult scored = fit_structure(runs, scoring);
+  EXPECT_TRUE(scored.names.empty());
+  EXPECT_EQ(scored.value.size(), 0);
+  EXPECT_EQ(scored.search_method, "none");
+  EXPECT_NEAR(scored.least_squares.rss, fit.least_squares.rss, 1e-9 * fit.least_squares.rss);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_NEAR(scored.stress_rms[k], fit.stress_rms[k], 1e-9) << runs[k].label;
+    EXPECT_NEAR(scored.Z_rms[k], fit.Z_rms[k], 1e-9) << runs[k].label;
+    EXPECT_NEAR(scored.fabric_rms[k], fit.fabric_rms[k], 1e-9) << runs[k].label;
+  }
+  for (const auto& k : {"fabric_rate", "network_build"}) EXPECT_EQ(scored.material.text(k), fit.material.text(k));
+  // The truth on its own data: weighted residuals unit Gaussian, RMS 1 +- 0.15 (as the round trip).
+  scoring.material = truth;
+  const StructureFitResult true_law = fit_structure(runs, scoring);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_NEAR(true_law.stress_rms[k], 1.0, 0.15) << runs[k].label;
+    EXPECT_NEAR(true_law.Z_rms[k], 1.0, 0.15) << runs[k].label;
+  }
+  // The start (20 % off the truth) scores far above the noise: the score is of the keys given.
+  scoring.material = settings.material;
+  EXPECT_GT(fit_structure(runs, scoring).least_squares.rss, 4 * fit.least_squares.rss);
+}
+
 // Reweighting (scale_noise_by_misfit): two runs of the law's own data, the cessation with ten
 // times the stress and Z noise of the start-up, both stated at the start-up's levels. After two
 // rounds of scaling and fitting again each run's levels are its own noise, so every weighted
