@@ -107,34 +107,40 @@ TEST(StructureStudy, ExcessOverTheNoiseFloorAndTheMetricWindow) {
   EXPECT_EQ(c.series[1].metrics.excess_p, 0.0);
 }
 
-TEST(StructureStudy, SettingsNameUnknownParameters) {
+// The Structure section at its defaults, with the study on.
+ParameterValues structure_fit_on() {
   ParameterValues v("Structure");
   for (const auto& e : structure_section().entries) v.set(e.name, e.default_value);
   v.set("Fit", "true");
-  EXPECT_NO_THROW(structure_settings(v));
-  v.set("Free parameters", "fabric_rate, network_brake");
+  return v;
+}
+
+// The InputError structure_settings(v) throws (empty if none).
+std::string settings_error(const ParameterValues& v) {
   try {
     structure_settings(v);
-    FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("network_brake"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("network_break"), std::string::npos);  // the list of known names
+    return e.what();
   }
+  return "";
+}
+
+TEST(StructureStudy, SettingsNameUnknownParameters) {
+  ParameterValues v = structure_fit_on();
+  EXPECT_NO_THROW(structure_settings(v));
+  v.set("Free parameters", "fabric_rate, network_brake");
+  const std::string e = settings_error(v);
+  EXPECT_NE(e.find("network_brake"), std::string::npos) << e;
+  EXPECT_NE(e.find("network_break"), std::string::npos) << e;  // the list of known names
 }
 
 // Search = none needs no free key (it fits nothing); a fit does, and says how to score instead.
 TEST(StructureStudy, ScoringWithoutAFitNeedsNoFreeKeyAFitDoes) {
-  ParameterValues v("Structure");
-  for (const auto& e : structure_section().entries) v.set(e.name, e.default_value);
-  v.set("Fit", "true");
+  ParameterValues v = structure_fit_on();
   v.set("Free parameters", "");
-  try {
-    structure_settings(v);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("Structure/Free parameters"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("Search = none"), std::string::npos);
-  }
+  const std::string e = settings_error(v);
+  EXPECT_NE(e.find("Structure/Free parameters"), std::string::npos) << e;
+  EXPECT_NE(e.find("Search = none"), std::string::npos) << e;
   v.set("Search", "none");
   EXPECT_EQ(structure_settings(v).search, "none");
 }

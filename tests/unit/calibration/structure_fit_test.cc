@@ -18,28 +18,40 @@
 namespace grainflow::calibration {
 namespace {
 
+// The noise levels of the synthetic series below (stress, Z, fabric) and their steady Z.
+constexpr double kZss = 5.5, kNs = 0.01, kNz = 0.05, kNa = 0.003;
+
+// A start-up to strain 6 (steady after ~3/k_b) and a cessation at strain 4 of `model`, with
+// the noise levels above (the cessation's stress and Z noise times `cessation_noise`).
+std::vector<StructureRun> startup_and_cessation(const constitutive::Model& model, unsigned seed,
+                                                double cessation_noise = 1) {
+  return {synthetic(model, "steady", INFINITY, 6.0, kZss, kNs, kNz, kNa, seed),
+          synthetic(model, "cessation", 4.0, 5.0, kZss, cessation_noise * kNs, cessation_noise * kNz, kNa, seed + 1)};
+}
+
+// Fit settings on `material` at the noise levels the series were made with.
+StructureFitSettings at_the_noise(const ParameterValues& material) {
+  StructureFitSettings settings;
+  settings.material = material;
+  settings.network.Z_ss = kZss;
+  settings.stress_noise = kNs, settings.Z_noise = kNz, settings.fabric_noise = kNa;
+  return settings;
+}
+
 TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
   const ParameterValues truth = truth_material();
-  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
-  const auto model = structured_model(truth);
-  // Start-up to strain 6 (steady after ~3/k_b) and a cessation at strain 4.
-  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 11),
-                                          synthetic(*model, "cessation", 4.0, 5.0, Z_ss, ns, nz, na, 12)};
-  StructureFitSettings settings;
-  settings.material = truth;
+  const std::vector<StructureRun> runs = startup_and_cessation(*structured_model(truth), 11);
+  StructureFitSettings settings = at_the_noise(truth);
   // Start 30-50 % away from the truth.
   settings.material.set("fabric_rate", "9");
   settings.material.set("fabric_amplitude", "0.3");
   settings.material.set("network_build", "1");
   settings.material.set("network_break", "6");
   settings.network.Z_ss = 6.5;
-  settings.stress_noise = ns;
-  settings.Z_noise = nz;
-  settings.fabric_noise = na;
   const StructureFitResult fit = fit_structure(runs, settings);
   ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
   const std::map<std::string, double> expected = {{"fabric_rate", 15},   {"fabric_amplitude", 0.2}, {"network_build", 1.5},
-                                                  {"network_break", 12}, {"Z_ss", Z_ss}};
+                                                  {"network_break", 12}, {"Z_ss", kZss}};
   for (std::size_t j = 0; j < fit.names.size(); ++j) {
     const double v = fit.value[j], s = fit.sigma[j], e = expected.at(fit.names[j]);
     std::printf("%-17s %.5g +- %.2g (true %.5g, %.1f sigma)\n", fit.names[j].c_str(), v, s, e, (v - e) / s);
@@ -66,17 +78,11 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
 // noise level.
 TEST(StructureFit, ScoringALawWithoutAFitGivesTheFitsObjectiveAtItsKeys) {
   const ParameterValues truth = truth_material();
-  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
-  const auto model = structured_model(truth);
-  const std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 51),
-                                          synthetic(*model, "cessation", 4.0, 5.0, Z_ss, ns, nz, na, 52)};
-  StructureFitSettings settings;
-  settings.material = truth;
+  const std::vector<StructureRun> runs = startup_and_cessation(*structured_model(truth), 51);
+  StructureFitSettings settings = at_the_noise(truth);
   settings.material.set("fabric_rate", "12");
   settings.material.set("network_build", "1.2");
   settings.free = {"fabric_rate", "network_build"};
-  settings.network.Z_ss = Z_ss;
-  settings.stress_noise = ns, settings.Z_noise = nz, settings.fabric_noise = na;
   const StructureFitResult fit = fit_structure(runs, settings);
   ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
   StructureFitSettings scoring = settings;
@@ -114,16 +120,10 @@ TEST(StructureFit, ScoringALawWithoutAFitGivesTheFitsObjectiveAtItsKeys) {
 // 3.5 of those. Without the scaling the cessation's stress RMS is near 10.
 TEST(StructureFit, ScalingTheNoiseByTheMisfitRecoversEachRunsOwnNoise) {
   const ParameterValues truth = truth_material();
-  const double Z_ss = 5.5, ns = 0.01, nz = 0.05, na = 0.003;
-  const auto model = structured_model(truth);
-  std::vector<StructureRun> runs = {synthetic(*model, "steady", INFINITY, 6.0, Z_ss, ns, nz, na, 41),
-                                    synthetic(*model, "cessation", 4.0, 5.0, Z_ss, 10 * ns, 10 * nz, na, 42)};
-  StructureFitSettings settings;
-  settings.material = truth;
+  std::vector<StructureRun> runs = startup_and_cessation(*structured_model(truth), 41, 10);
+  StructureFitSettings settings = at_the_noise(truth);
   settings.material.set("fabric_rate", "12");
   settings.material.set("network_build", "1.2");
-  settings.network.Z_ss = Z_ss;
-  settings.stress_noise = ns, settings.Z_noise = nz, settings.fabric_noise = na;
   StructureFitResult fit = fit_structure(runs, settings);
   ASSERT_TRUE(fit.least_squares.converged) << fit.least_squares.message;
   EXPECT_GT(fit.stress_rms[1], 5.0);  // the understated noise shows
@@ -140,13 +140,13 @@ TEST(StructureFit, ScalingTheNoiseByTheMisfitRecoversEachRunsOwnNoise) {
   }
   // The start-up's levels stay at the stated noise or just above it: the stated level is the
   // floor.
-  EXPECT_GE(runs[0].stress_noise / ns, 1.0);
-  EXPECT_GE(runs[0].Z_noise / nz, 1.0);
-  EXPECT_NEAR(runs[0].stress_noise / ns, 1.0, 0.12);
-  EXPECT_NEAR(runs[0].Z_noise / nz, 1.0, 0.25);
-  EXPECT_NEAR(runs[1].stress_noise / ns, 10.0, 1.2);
-  EXPECT_NEAR(runs[1].Z_noise / nz, 10.0, 2.5);
-  EXPECT_NEAR(runs[1].fabric_noise / na, 1.0, 0.15);
+  EXPECT_GE(runs[0].stress_noise / kNs, 1.0);
+  EXPECT_GE(runs[0].Z_noise / kNz, 1.0);
+  EXPECT_NEAR(runs[0].stress_noise / kNs, 1.0, 0.12);
+  EXPECT_NEAR(runs[0].Z_noise / kNz, 1.0, 0.25);
+  EXPECT_NEAR(runs[1].stress_noise / kNs, 10.0, 1.2);
+  EXPECT_NEAR(runs[1].Z_noise / kNz, 10.0, 2.5);
+  EXPECT_NEAR(runs[1].fabric_noise / kNa, 1.0, 0.15);
   // A fit of other runs is refused, not applied to the wrong ones.
   std::vector<StructureRun> one = {runs[0]};
   EXPECT_THROW(scale_noise_by_misfit(one, {stated[0]}, settings, fit), std::logic_error);
