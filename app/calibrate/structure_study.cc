@@ -573,7 +573,8 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   if (scored_only) {
     fs.free.clear();
     study.notes.push_back("no fit (Structure/Search = none): the law is the structured_zr keys given, scored on the "
-                          "runs above and compared with the held-out ones; no parameter band, nothing fixed");
+                          "runs above and compared with the held-out ones; no parameter band, nothing fixed" +
+                          std::string(settings.reweightings > 0 ? "; Reweightings ignored (they refit)" : ""));
   }
   study.fit = fit_structure(objective, fs);
   // Reweighting (scale_noise_by_misfit), then the polish again from the fit.
