@@ -266,8 +266,11 @@ SectionSpec structure_section() {
        "fit (never below the DEM's noise) and polish again, this many times: the maximum likelihood with a variance "
        "of its own per run and quantity, for where the misfit, not the DEM's noise, sets the residuals "
        "(docs/structure.md, Reweighting); 0: the DEM's noise levels"}};
+  // Non-negative, except where the fit's box allows negative values (the phi slopes); the law
+  // checks its own bounds when it is made.
   for (const auto& [k, v] : kStartKeys)
-    e.push_back({k, v, K::Double, 0, 1e300, "", "start value of the structured_zr key " + k});
+    e.push_back({k, v, K::Double, std::min(0.0, structure_fit_bounds(k).lower), 1e300, "",
+                 "start value of the structured_zr key " + k + " (Search = none: its value)"});
   return {"Structure", e};
 }
 

@@ -145,6 +145,18 @@ TEST(StructureStudy, ScoringWithoutAFitNeedsNoFreeKeyAFitDoes) {
   EXPECT_EQ(structure_settings(v).search, "none");
 }
 
+// The structured_zr keys of the section (start values, or the law with Search = none) take
+// negative values only where the fit's box does: the phi slopes.
+TEST(StructureStudy, OnlyThePhiSlopesMayBeNegative) {
+  for (const auto& e : structure_section().entries) {
+    if (e.name == "network_break_phi_slope" || e.name == "fabric_amplitude_phi_slope") {
+      EXPECT_LT(e.lower, 0) << e.name;
+    } else if (e.name == "fabric_rate" || e.name == "network_break" || e.name == "network_rigidity") {
+      EXPECT_EQ(e.lower, 0) << e.name;
+    }
+  }
+}
+
 // A turn by `angle` at t = 10 (gamma_dot 0.5, samples every 0.1): Z and p constant before,
 // then down linearly to z_min and p_min at t = 11 and back at t = 12. The centred 5-sample
 // running mean at the tip has (0.1 + 0.2) 2/5 = 0.12 of the dip filled in (the V's slope is
