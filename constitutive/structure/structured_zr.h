@@ -13,6 +13,7 @@
 //   contacts obeys the same equation with beta_n and drives s, e and the creation; the
 //   measured fabric a is then an observable only)
 //   misfit   e            = g (1 - s),  s = clamp(-a:D'/(m g), -1, 1),  m = a_s beta^2 / (2 (1 + beta^2))
+//   (fabric_amplitude_phi_slope lambda != 0: a_s, a_c and m times f(phi) = exp(-lambda (phi - phi_ref)))
 //            (with a_n and network_break_contact w > 0: s_d = (1 - w) s_n + w s_a in e only)
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
