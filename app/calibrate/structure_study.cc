@@ -568,13 +568,13 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.integration.time_step = settings.time_step;
   fs.integration.tolerance = 1e-9;
   fs.starts = settings.starts;
-  fs.free = settings.free;
+  // Search = none: nothing is free (fit_structure then only scores the law).
+  const bool scored_only = settings.search == "none";
+  if (!scored_only) fs.free = settings.free;
   fs.search = settings.search;
   fs.global = settings.global;
   fs.options.max_iterations = settings.iterations;
-  const bool scored_only = settings.search == "none";
   if (scored_only) {
-    fs.free.clear();
     study.notes.push_back("no fit (Structure/Search = none): the law is the structured_zr keys given, scored on the "
                           "runs above and compared with the held-out ones; no parameter band, nothing fixed" +
                           std::string(settings.reweightings > 0 ? "; Reweightings ignored (they refit)" : ""));
