@@ -221,12 +221,6 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
         (!run.fabric.empty() && run.fabric.size() != run.t.size()))
       throw InputError("structure fit: run '" + run.label + "' has series of different lengths");
 
-  // Scoring only: no key is free, whatever the list says.
-  if (settings.search == "none" && !settings.free.empty()) {
-    StructureFitSettings scored = settings;
-    scored.free.clear();
-    return fit_structure(runs, scored);
-  }
   ParameterValues base = settings.material;
   for (const auto& e : material_section().entries)
     if (!base.has(e.name)) base.set(e.name, e.default_value);
@@ -242,7 +236,13 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     p0[j] = settings.free[j] == "Z_ss"       ? settings.network.Z_ss
             : settings.free[j] == "Z_offset" ? settings.network.Z_offset
                                              : base.real(settings.free[j]);
+    const double given = p0[j];
     p0[j] = std::min(std::max(p0[j], b.lower), b.upper);
+    // Scoring a law: its keys are what is scored, never moved into the box.
+    if (settings.search == "none" && p0[j] != given)
+      throw InputError("structure fit (search none): " + settings.free[j] + " = " + real_text(given) +
+                       " lies outside the box of the fit [" + real_text(b.lower) + ", " + real_text(b.upper) +
+                       "]; leave it out of the free keys to score it");
   }
   auto apply = [&](const Eigen::VectorXd& p, ParameterValues& m, NetworkScale& z) {
     m = base;
@@ -313,10 +313,20 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
     out.global_evaluations = g.evaluations;
     out.local_rss = g.local_rss;
   } else if (settings.search == "none") {
-    out.least_squares.p = Eigen::VectorXd(0);
-    out.least_squares.sigma = Eigen::VectorXd(0);
+    // No step: the Jacobian and covariance at the keys given (with no free key, none). At the
+    // keys a fit ended at, on its runs, that is the fit's own covariance.
+    if (n > 0) {
+      LeastSquaresOptions at_the_law = settings.options;
+      at_the_law.max_iterations = 0;
+      at_the_law.restarts = 0;
+      out.least_squares = solve_least_squares(q, p0, at_the_law);
+    } else {
+      out.least_squares.p = Eigen::VectorXd(0);
+      out.least_squares.sigma = Eigen::VectorXd(0);
+    }
     out.least_squares.converged = true;
-    out.least_squares.message = "no fit (search none): the given law scored";
+    out.least_squares.message = n ? "no fit (search none): the given law scored, its covariance over the free keys there"
+                                  : "no fit (search none): the given law scored";
     out.search_method = "none";
   } else if (settings.search != "local") {
     throw InputError("structure fit: search must be local, global or none, not '" + settings.search + "'");

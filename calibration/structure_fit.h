@@ -135,8 +135,10 @@ struct StructureFitSettings {
   /// global: calibration/global_search over the bounds of every free key, then the LM
   /// polish (the objective of a few averaged series has several minima of similar depth).
   /// none: no fit; the law of `material` is scored on the runs (the per-run RMS and the
-  /// residual sum of the same objective; no free key, no uncertainty): a law calibrated
-  /// before, judged on other data.
+  /// residual sum of the same objective): a law calibrated before, judged on other data.
+  /// With free keys, their Jacobian and covariance at the keys given, with no step (the
+  /// fit's own, at the keys a fit ended at on its runs); a key outside the box is an error,
+  /// not moved into it.
   std::string search = "local";
   int starts = 1;
   GlobalSearchOptions global;

@@ -239,7 +239,8 @@ SectionSpec structure_section() {
        "global: a search over the bounds of every free key (NLopt MLSL when built with NLopt, else quasi-random "
        "Halton starts), then the least-squares polish; local: the least-squares search from the Starts only; none: no "
        "fit, the structured_zr keys of this section are the law (one calibrated before), scored on the fitted "
-       "protocols and compared with the held-out runs, without a parameter band"},
+       "protocols and compared with the held-out runs (with Free parameters: their covariance there gives the band; "
+       "without: no band)"},
       {"Global method", "auto", K::Selection, 0, 0, "auto|nlopt|halton",
        "the global phase: nlopt (MLSL on a Sobol sequence with BOBYQA), halton (quasi-random starts), auto (nlopt if "
        "available)"},
@@ -568,16 +569,22 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
   fs.integration.time_step = settings.time_step;
   fs.integration.tolerance = 1e-9;
   fs.starts = settings.starts;
-  // Search = none: nothing is free (fit_structure then only scores the law).
+  // Search = none: nothing is fitted; the free keys (if any) give the covariance, the band and
+  // the identifiability table at the law given.
   const bool scored_only = settings.search == "none";
-  if (!scored_only) fs.free = settings.free;
+  fs.free = settings.free;
   fs.search = settings.search;
   fs.global = settings.global;
   fs.options.max_iterations = settings.iterations;
   if (scored_only) {
-    study.notes.push_back("no fit (Structure/Search = none): the law is the structured_zr keys given, scored on the "
-                          "runs above and compared with the held-out ones; no parameter band, nothing fixed" +
-                          std::string(settings.reweightings > 0 ? "; Reweightings ignored (they refit)" : ""));
+    study.notes.push_back(
+        "no fit (Structure/Search = none): the law is the structured_zr keys given, scored on the runs above and "
+        "compared with the held-out ones; " +
+        std::string(fs.free.empty() ? "no free key, so no parameter band"
+                                    : "the band and the intervals are of the covariance of the free keys at the law "
+                                      "given, on the runs above (the fit's own when the law is a fit's end point on "
+                                      "these runs)") +
+        "; nothing fixed" + std::string(settings.reweightings > 0 ? "; Reweightings ignored (they refit)" : ""));
   }
   study.fit = fit_structure(objective, fs);
   // Reweighting (scale_noise_by_misfit), then the polish again from the fit.
@@ -622,7 +629,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     return id;
   };
   Identifiability id;
-  if (!scored_only) {
+  if (!study.fit.names.empty()) {
     id = table_of(study.fit);
     study.identifiability = identifiability_table(id, settings.determined);
   }
@@ -688,7 +695,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
     c.series.push_back(model_series("ZR", *zr, r, NetworkScale{state_of(cal, r).steady.Z, 0}, integ));
     c.series.push_back(model_series("structured_zr", *szr, r, network_scale_of(r, study.fit.network), integ));
     c.metric_strain = settings.metric_strain;
-    if (!scored_only) add_band(c, r, study.fit, integ);
+    if (!study.fit.names.empty()) add_band(c, r, study.fit, integ);
     compute_metrics(c, r.switch_index);
     study.comparisons.push_back(std::move(c));
   }

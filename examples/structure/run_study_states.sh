@@ -112,7 +112,9 @@ fi
 gap=${GAP:-0.03}
 # LAW=FILE: no fit (Search = none); the structured_zr keys of FILE (the structure.prm of an
 # earlier study) are the law, scored on the fitted protocols and compared with the held-out
-# runs of DATA_DIR: one law judged on other data (its fitted protocols' RMS, no band).
+# runs of DATA_DIR: one law judged on other data. The free keys the flags name (set them as
+# for the fit FILE came from) give the covariance at that law, and with it the band: on the
+# fitted runs of that fit, the fit's own.
 search=global
 if [ -n "${LAW:-}" ]; then
   [ -f "$LAW" ] || { echo "$0: LAW=$LAW: no such file" >&2; exit 2; }

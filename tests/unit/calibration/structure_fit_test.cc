@@ -73,8 +73,9 @@ TEST(StructureFit, RoundTripRecoversStructureParametersWithinUncertainty) {
 
 // Search = none scores a law without fitting it: given the keys a fit ended at, it must give
 // that fit's residual sum and per-run RMS (the same objective evaluated by another path: the
-// fit's own numbers come from its last residual evaluation), with no free key and no
-// uncertainty, whatever the free list says; and the true law on its own data scores at the
+// fit's own numbers come from its last residual evaluation); with the fit's free list, the
+// fit's values unmoved and its uncertainties (the covariance at its end point, computed here
+// without a step); with none, no uncertainty; and the true law on its own data scores at the
 // noise level.
 TEST(StructureFit, ScoringALawWithoutAFitGivesTheFitsObjectiveAtItsKeys) {
   const ParameterValues truth = truth_material();
@@ -88,6 +89,31 @@ TEST(StructureFit, ScoringALawWithoutAFitGivesTheFitsObjectiveAtItsKeys) {
   StructureFitSettings scoring = settings;
   scoring.material = fit.material;
   scoring.search = "none";
+  // With the fit's free keys: its values, not moved, and its covariance. The Jacobian is taken
+  // at the same point with the same step on the same residuals (same bytes on any thread
+  // count), so only the text round trip of the values (17 digits) separates them.
+  const StructureFitResult at_fit = fit_structure(runs, scoring);
+  ASSERT_EQ(at_fit.names, fit.names);
+  EXPECT_EQ(at_fit.search_method, "none");
+  for (long j = 0; j < fit.value.size(); ++j) {
+    EXPECT_EQ(at_fit.value[j], fit.value[j]) << fit.names[std::size_t(j)];
+    EXPECT_GT(fit.sigma[j], 0) << fit.names[std::size_t(j)];
+    EXPECT_NEAR(at_fit.sigma[j], fit.sigma[j], 1e-9 * fit.sigma[j]) << fit.names[std::size_t(j)];
+  }
+  EXPECT_NEAR(at_fit.least_squares.rss, fit.least_squares.rss, 1e-9 * fit.least_squares.rss);
+  EXPECT_NEAR(at_fit.inefficiency, fit.inefficiency, 1e-9 * fit.inefficiency);
+  // A key outside the fit's box is scored as given or refused, never moved into the box.
+  StructureFitSettings outside = scoring;
+  outside.material.set("fabric_rate", "600");
+  try {
+    fit_structure(runs, outside);
+    ADD_FAILURE() << "a free key outside the box was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fabric_rate = 600"), std::string::npos) << e.what();
+  }
+  outside.free = {"network_build"};
+  EXPECT_NO_THROW(fit_structure(runs, outside));
+  scoring.free.clear();
   const StructureFitResult scored = fit_structure(runs, scoring);
   EXPECT_TRUE(scored.names.empty());
   EXPECT_EQ(scored.value.size(), 0);
