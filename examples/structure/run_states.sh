@@ -16,9 +16,12 @@
 #   examples/structure/run_states.sh BUILD_DIR OUT_DIR NSEEDS "0.58 0.60 0.62" [JOBS] [N]
 #
 # Runs go to OUT_DIR/phi<PHI>/<protocol>_sNN (log beside it); a run whose summary.json exists
-# is skipped. BRANCHES="reversal rotation135" makes only those branches (and their parents):
-# the held-out series need more seeds for a low noise floor than the fitted ones do. JOBS seed-states at a time (default 1; each is one core). The seeds vary
-# slowest, so an interrupted data set has every protocol and state at the first seeds.
+# is skipped, one without it (killed) is made again from the start. Two invocations at once
+# must not share a state and seed: each would make the same run into the same folder.
+# BRANCHES="reversal rotation135" makes only those branches (and their parents): the held-out
+# series need more seeds for a low noise floor than the fitted ones do. JOBS seed-states at
+# a time (default 1; each is one core). The seeds vary slowest, so an interrupted data set has
+# every protocol and state at the first seeds.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 switch=${SWITCH:-100}
@@ -75,8 +78,11 @@ n=${6:-864}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 
-list=$out/runs.txt
-: >"$list"
+# The work list is this invocation's own: two invocations on one OUT_DIR (say, other states
+# or branches side by side) once shared a runs.txt, and the second's list rewrote the file
+# the first's xargs was reading (it went on with the second's seeds).
+list=$(mktemp "$out/runs.XXXXXX")
+trap 'rm -f "$list"' EXIT
 seed=1
 while [ "$seed" -le "$nseeds" ]; do
   for phi in $phis; do echo "$bin $out $phi $seed $n" >>"$list"; done
