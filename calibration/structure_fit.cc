@@ -320,13 +320,13 @@ StructureFitResult fit_structure(const std::vector<StructureRun>& runs, const St
       at_the_law.max_iterations = 0;
       at_the_law.restarts = 0;
       out.least_squares = solve_least_squares(q, p0, at_the_law);
+      out.least_squares.message = "no fit (search none): the given law scored, its covariance over the free keys there";
     } else {
       out.least_squares.p = Eigen::VectorXd(0);
       out.least_squares.sigma = Eigen::VectorXd(0);
+      out.least_squares.message = "no fit (search none): the given law scored";
     }
     out.least_squares.converged = true;
-    out.least_squares.message = n ? "no fit (search none): the given law scored, its covariance over the free keys there"
-                                  : "no fit (search none): the given law scored";
     out.search_method = "none";
   } else if (settings.search != "local") {
     throw InputError("structure fit: search must be local, global or none, not '" + settings.search + "'");
