@@ -4,6 +4,7 @@
 #include "fem/couette_planar.h"
 #include "fem/couette_solver.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fem/common/couette_settings.h"
@@ -48,9 +49,15 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   CouetteSettings loose = settings;
   loose.discretization.tolerance *= ratio;
   // Its steps follow its own tolerance alone: the largest step scales like the rest (steps ~
-  // Tolerance^-1/2) and output times are not breakpoints, so where the steps of this run are
-  // capped the companion's differ too; it is interpolated at this run's step ends.
-  loose.discretization.time_step *= std::sqrt(ratio);
+  // Tolerance^-1/2), so where the steps of this run are capped the companion's differ too; it
+  // is interpolated at this run's step ends. The output times cap this run's steps as well
+  // (steps end on them), and the companion has none: its largest step is sqrt(ratio) times
+  // the smaller of the two caps. Without it, on a scene whose steps the output interval caps,
+  // the companion's error is not ratio times this run's and the estimate is too large
+  // (the manufactured solution at 1e-3, Interval 0.05: 7.6 x the error; 2.3 with it).
+  double largest = loose.discretization.time_step;
+  if (settings.output.interval > 0) largest = std::min(largest, settings.output.interval);
+  loose.discretization.time_step = largest * std::sqrt(ratio);
   if (settings.discretization.cells_from_tolerance)
     use_mesh_for_tolerance(loose.discretization, loose.discretization.tolerance, settings.geometry.type);
   loose.output.directory.clear();

@@ -142,9 +142,9 @@ TEST(CouetteErrorControl, NegligibleDensityEstimateBoundsThePointDriverError) {
     report("negligible density reversal", tol, a);
     EXPECT_LE(a.error, 3 * tol) << tol;
     EXPECT_GE(a.error, tol / 30) << tol;
-    // Here the error falls faster than the tolerance (0.19 -> 0.39 x tol) and the companion at
-    // 4 x tol overestimates: measured 2.0 and 3.2 x the error (safe side; bound 3.5).
-    EXPECT_LE(a.estimate, 3.5 * a.error) << tol;
+    // Here the error is not proportional to the tolerance (0.19 -> 0.39 x tol) and the
+    // companion at 4 x tol overestimates: measured 2.05 and 2.68 x the error (safe side).
+    EXPECT_LE(a.estimate, 3 * a.error) << tol;
     EXPECT_GE(a.estimate, a.error / 3) << tol;
   }
 }

@@ -1,7 +1,9 @@
 // Manufactured solutions with measured convergence orders in space and time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 
 #include "fem_test_support.h"
@@ -39,6 +41,15 @@ struct MmsError {
   double u = 0, wall = 0;
 };
 
+ManufacturedTerms mms_terms(const JeffreysMms& m) {
+  ManufacturedTerms terms;
+  terms.body_force = [m](double y, double t) { return m.force(y, t); };
+  terms.initial_velocity = [m](double y) { return m.u0(y); };
+  terms.lower_wall = [](double) { return 0.0; };
+  terms.upper_wall = [m](double) { return m.u0(1.0); };
+  return terms;
+}
+
 MmsError run_mms(int cells, int degree, double dt) {
   const JeffreysMms m;
   Overrides o = jeffreys_material(m.eta_s, m.G, m.tau);
@@ -48,12 +59,7 @@ MmsError run_mms(int cells, int degree, double dt) {
   o["Discretization/Degree"] = std::to_string(degree);
   o["Discretization/Time step"] = std::to_string(dt);
   auto scene = make_scene(o);
-  ManufacturedTerms terms;
-  terms.body_force = [m](double y, double t) { return m.force(y, t); };
-  terms.initial_velocity = [m](double y) { return m.u0(y); };
-  terms.lower_wall = [](double) { return 0.0; };
-  terms.upper_wall = [m](double) { return m.u0(1.0); };
-  const auto r = run_couette(scene.settings, *scene.model, terms);
+  const auto r = run_couette(scene.settings, *scene.model, mms_terms(m));
   MmsError e;
   const auto& p = r.profiles.back();
   for (std::size_t i = 0; i < p.x.size(); ++i) e.u = std::max(e.u, std::abs(p.u[i] - m.u0(p.x[i])));
@@ -85,6 +91,52 @@ TEST(ManufacturedSolution, JeffreysTimeOrderIsTwo) {
               b.wall, c.wall, o1, o2, a.u, b.u, c.u);
   EXPECT_GT(o2, 1.8);
   EXPECT_GT(std::log2(b.u / c.u), 1.7);
+}
+
+// Error control on the manufactured solution (Discretization/Tolerance; the estimate is the
+// companion run's, fem/couette.cc): Q3 on 16 cells (32 cells give the same errors within 1 %
+// to 1e-4; at 1e-5 1.05 against 1.31 x tol, a fifth of that row is space error), the wall stresses at t = 0.1 ... 1 every 0.05
+// against the exact ones, relative to the largest exact wall stress (the tolerance's unit).
+// The achieved error within 3 of the tolerance and not 30 below it, and the estimate within 3
+// of the error either way, on a problem whose stress is never steady. Measured: error 0.11,
+// 0.32, 0.72, 1.31 x tol, estimate 1.14, 2.22, 1.62, 1.16 x the error. Before the companion's
+// largest step followed the output interval (fem/couette.cc) it was 7.6 x at 1e-3 (U = 1).
+TEST(ManufacturedSolution, ControlledStepsMeetTheToleranceAndTheEstimateBoundsTheError) {
+  JeffreysMms m;
+  m.U = 2;  // the stress turns twice as fast: from 1e-2 on the tolerance, not the output times, sets the steps
+  double unit = 0;
+  for (int k = 1; k <= 20; ++k)
+    unit = std::max({unit, std::abs(m.stress(0.0, 0.05 * k)), std::abs(m.stress(1.0, 0.05 * k))});
+  for (const double tol : {1e-2, 1e-3, 1e-4, 1e-5}) {
+    Overrides o = jeffreys_material(m.eta_s, m.G, m.tau);
+    o["Boundary/End time"] = "1";
+    o["Output/Interval"] = "0.05";
+    o["Discretization/Cells"] = "16";
+    o["Discretization/Degree"] = "3";
+    o["Discretization/Time step"] = "0.5";  // the largest step: the tolerance, not it, sets the steps
+    char t[16];
+    std::snprintf(t, sizeof t, "%.0e", tol);
+    o["Discretization/Tolerance"] = t;
+    auto scene = make_scene(o);
+    const auto r = run_couette(scene.settings, *scene.model, mms_terms(m));
+    double error = 0, estimate = 0;
+    int samples = 0;
+    for (const auto& w : r.wall)
+      if (w.t > 0.1 - 1e-9 && std::abs(w.t / 0.05 - std::round(w.t / 0.05)) < 1e-9) {
+        error = std::max({error, std::abs(w.s_upper - m.stress(1.0, w.t)), std::abs(w.s_lower - m.stress(0.0, w.t))});
+        estimate = std::max(estimate, w.error_estimate);
+        ++samples;
+      }
+    error /= unit;
+    estimate /= unit;
+    std::printf("MMS, Tolerance %.0e: error %.2e (%.2f x tol), estimate %.2f x error, %ld steps\n", tol, error,
+                error / tol, estimate / error, r.stats.steps);
+    EXPECT_EQ(samples, 19) << tol;
+    EXPECT_LE(error, 3 * tol) << tol;
+    EXPECT_GE(error, tol / 30) << tol;  // the steps follow the tolerance
+    EXPECT_LE(estimate, 3 * error) << tol;
+    EXPECT_GE(estimate, error / 3) << tol;
+  }
 }
 
 }  // namespace
