@@ -128,7 +128,7 @@ void CouetteSolver::setup_system() {
     lower_bandwidth_ = std::max(lower_bandwidth_, int(e->row()) - int(e->column()));
     upper_bandwidth_ = std::max(upper_bandwidth_, int(e->column()) - int(e->row()));
   }
-  for (auto* v : {&u_, &u_n_, &u_nm1_, &history_, &residual_, &du_}) v->reinit(n);
+  for (auto* v : {&u_, &u_n_, &u_nm1_, &u_nm2_, &history_, &residual_, &du_}) v->reinit(n);
 
   const dealii::QGauss<1> quadrature(fe_.degree + 1);
   dealii::FEValues<1> fe_values(fe_, quadrature,
@@ -319,6 +319,7 @@ bool CouetteSolver::adapt_mesh() {
     u_nm1_[i] = old_field(old_unm1, support[i][0]);
   }
   u_ = u_n_;
+  have_history2_ = false;  // u_nm2_ is not carried to the new mesh
   // Constitutive state: the Gauss-point polynomials.
   std::vector<double> new_cells;
   for (const auto& cell : dof_handler_.active_cell_iterators())
@@ -363,6 +364,7 @@ void CouetteSolver::set_initial_state() {
   u_n_ = u_;
   u_nm1_ = u_;
   have_history_ = false;
+  have_history2_ = false;
 }
 
 // A jump of the wall speed at t: for rho > 0 the interior velocity is continuous, only the wall
@@ -383,6 +385,7 @@ void CouetteSolver::apply_jump(double t) {
   u_n_ = u_;
   u_nm1_ = u_;
   have_history_ = false;
+  have_history2_ = false;
   tangent_in_hand_ = false;
 }
 
@@ -515,13 +518,26 @@ double CouetteSolver::newton_tolerance() const {
 bool CouetteSolver::step(double t, double h, bool bdf2) {
   const double t1 = t + h;
   const BdfCoefficients bdf = bdf2 ? BdfCoefficients::bdf2(h, h_prev_) : BdfCoefficients::euler(h);
-  // history = a1 u_n + a2 u_{n-1}; predictor: linear extrapolation of the last two steps.
+  // history = a1 u_n + a2 u_{n-1}; predictor: the quadratic through the last three step ends
+  // where they belong to this stretch between jumps and this mesh, else the line through the
+  // last two. The quadratic's error is third order, one more than the line's, so the first
+  // residual is smaller and Newton stops an iteration earlier on more steps (each iteration is
+  // a stress update at every quadrature point, most of a step's cost).
   history_.equ(bdf.a1, u_n_);
   u_ = u_n_;
   if (bdf2) {
     history_.add(bdf.a2, u_nm1_);
-    u_.add(h / h_prev_, u_n_);
-    u_.add(-h / h_prev_, u_nm1_);
+    if (have_history2_) {
+      // Lagrange weights at t_n + h of the nodes t_n, t_n - h1, t_n - h1 - h2.
+      const double h1 = h_prev_, h2 = h_prev2_;
+      const double l0 = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2)), l1 = -h * (h + h1 + h2) / (h1 * h2),
+                   l2 = h * (h + h1) / ((h1 + h2) * h2);
+      u_ *= l0;
+      u_.add(l1, u_nm1_, l2, u_nm2_);
+    } else {
+      u_.add(h / h_prev_, u_n_);
+      u_.add(-h / h_prev_, u_nm1_);
+    }
   }
   const auto [lo, up] = wall_speeds(t1, true);
   u_[lower_dof_] = lo;
@@ -659,7 +675,10 @@ void CouetteSolver::initial_reactions() {
 }
 
 void CouetteSolver::accept(double t1, double h) {
-  u_nm1_ = u_n_;
+  have_history2_ = have_history_;
+  h_prev2_ = h_prev_;
+  u_nm2_.swap(u_nm1_);
+  u_nm1_.swap(u_n_);
   u_n_ = u_;
   for (std::size_t p = 0; p < qp_.size(); ++p) {
     qp_.y[p] = qp_.y_trial[p];

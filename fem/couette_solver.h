@@ -120,13 +120,13 @@ class CouetteSolver {
   dealii::SparseMatrix<double> system_matrix_;
   BandedLU direct_;  // the Newton matrix's factorization
   int lower_bandwidth_ = 0, upper_bandwidth_ = 0;  // of sparsity_
-  dealii::Vector<double> u_, u_n_, u_nm1_, history_, residual_, du_;
+  dealii::Vector<double> u_, u_n_, u_nm1_, u_nm2_, history_, residual_, du_;
   unsigned int lower_dof_ = 0, upper_dof_ = 0;
   QuadratureHistory qp_;
   std::unique_ptr<constitutive::Integrator> integrator_;
   std::vector<double> dsdg_;  // d sigma_xy / d gamma_dot at the trial state (the Newton matrix)
   bool tangent_in_hand_ = false;  // dsdg_ is from this mesh and wall motion (step())
-  double h_prev_ = 0;
+  double h_prev_ = 0, h_prev2_ = 0;  // the last two steps (h_prev2_: the one before)
   StepHistory estimate_history_;      // controlled steps: wall stresses and sigma_xy at past ends
   std::vector<double> controlled_, local_error_;
   double stress_scale_ = 1;           // steady |sigma_xy| at the nominal shear rate (tolerance unit)
@@ -144,6 +144,7 @@ class CouetteSolver {
   std::vector<std::vector<ShearRateZero>> recent_zeros_;  // of the last steps, newest last
   double gamma_scale_ = 1e-300;  // typical shear rate (difference step of the tangent)
   bool have_history_ = false;
+  bool have_history2_ = false;  // u_nm2_ and h_prev2_ belong to this mesh and this stretch between jumps
   double wall_work_ = 0, stress_work_ = 0, impulse_ = 0;
   WallSample last_;
   double last_wall_power_ = 0, last_stress_power_ = 0, last_force_ = 0;
