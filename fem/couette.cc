@@ -21,9 +21,15 @@ std::unique_ptr<CouetteSolver> make_couette_solver(const CouetteSettings& settin
 // Error-controlled runs estimate their error by a companion run at kCompanionRatio times the
 // tolerance (no files): the achieved error is proportional to the tolerance
 // (fem/couette_solver.cc, controlled_step), so the two differ by (ratio - 1) times the error of
-// the run asked for. It costs about 1/sqrt(ratio) of the run (steps ~ Tolerance^-1/2).
+// the run asked for. It costs about 1/sqrt(ratio) of the run (steps ~ Tolerance^-1/2): at 9,
+// a third (measured on the dense cylindrical reversal at 1e-4: 14 % less in all than at 4, the
+// ratio used before; the estimate within 0.58 ... 1.32 x the error on every benchmark scene at
+// 1e-2 ... 1e-4, and within 3 x on the three verification problems of the tests).
 namespace {
-constexpr double kCompanionRatio = 4.0;
+constexpr double kCompanionRatio = 9.0;
+// The finer companion (below) at Tolerance / 4: it costs about twice the run (at 1 / 9, three
+// times), and it is used only at loose tolerances, where the proportionality is weakest.
+constexpr double kFinerCompanionRatio = 0.25;
 }
 
 CouetteResult run_couette(const CouetteSettings& settings, const constitutive::Model& model,
@@ -32,7 +38,7 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   if (!(settings.discretization.tolerance > 0)) return solver->run();
   // Cells from the tolerance: the companion is the run its own tolerance gives, so its space
   // error too is ratio times this run's (both ~ Tolerance) and the estimate covers both. Where
-  // the law needs the wall layer and neither this run's mesh nor that of 4 x Tolerance has one
+  // the law needs the wall layer and neither this run's mesh nor the looser companion's has one
   // (loose tolerances: the bulk's wall cell is small enough by the rule), the error the missing
   // layer leaves is the same in both and a looser companion would not see it (the dense-law
   // reversals at 1e-2: estimate 0.10 x the error). There the companion is the finer run at
@@ -43,8 +49,8 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
     const auto type = settings.geometry.type;
     if (uses_wall_layer(settings, model) && mesh_for_tolerance(tol, type).wall_cells == 0 &&
         mesh_for_tolerance(kCompanionRatio * tol, type).wall_cells == 0 &&
-        mesh_for_tolerance(tol / kCompanionRatio, type).wall_cells > 0)
-      ratio = 1 / kCompanionRatio;
+        mesh_for_tolerance(kFinerCompanionRatio * tol, type).wall_cells > 0)
+      ratio = kFinerCompanionRatio;
   }
   CouetteSettings loose = settings;
   loose.discretization.tolerance *= ratio;

@@ -98,7 +98,7 @@ std::vector<SectionSpec> couette_sections() {
         "0: fixed steps of Time step; > 0: error-controlled steps (BDF2 with Milne's estimate of the local error "
         "of the wall stresses, per unit step since the last jump, PI control, rejection; Time step the largest) "
         "for an error of the wall stresses of about Tolerance times max(steady wall stress at U, |stress|); "
-        "wall.csv then has the columns time_step and wall_stress_error_estimate (from a companion run at 4 x "
+        "wall.csv then has the columns time_step and wall_stress_error_estimate (from a companion run at 9 x "
         "Tolerance, or at Tolerance / 4 where the wall layer the law needs is missing from both meshes); 0 or "
         "1e-8 ... 0.1 [-]"},
        {"Transient refinement", "false", K::Bool, 0, 0, "",

@@ -142,8 +142,8 @@ TEST(CouetteErrorControl, NegligibleDensityEstimateBoundsThePointDriverError) {
     report("negligible density reversal", tol, a);
     EXPECT_LE(a.error, 3 * tol) << tol;
     EXPECT_GE(a.error, tol / 30) << tol;
-    // Here the error is not proportional to the tolerance (0.19 -> 0.39 x tol) and the
-    // companion at 4 x tol overestimates: measured 2.05 and 2.68 x the error (safe side).
+    // Here the error is not proportional to the tolerance (0.19 -> 0.40 x tol) and the
+    // companion at 9 x tol overestimates: measured 1.65 and 1.83 x the error (safe side).
     EXPECT_LE(a.estimate, 3 * a.error) << tol;
     EXPECT_GE(a.estimate, a.error / 3) << tol;
   }
@@ -327,7 +327,7 @@ Overrides dense_planar_reversal(double tol, double end) {
 }
 
 // At a loose tolerance the mesh from the tolerance has no wall layer (the bulk's wall cell is
-// within the rule), nor has that of 4 x Tolerance, so a looser companion shares the error the
+// within the rule), nor has that of 9 x Tolerance, so a looser companion shares the error the
 // missing layer leaves and does not see it: on the dense-law planar reversal at 1e-2 the
 // estimate was 0.10 x the error. The companion is then the finer run at Tolerance / 4 (with the
 // layer): the estimate must be within 3 x of the error against a run at 1e-5.
@@ -358,7 +358,7 @@ TEST(CouetteErrorControl, EstimateSeesTheMissingWallLayerAtLooseTolerances) {
 // solve's noise (Newton stops at 1e-3 Tolerance), which the per-unit-step criterion, allowed
 // error ~ Tolerance h / (t - t_jump), took for a step error: at Tolerance 1e-7 the steps stayed
 // at the first step's 3e-11 (minutes for 1e-6 of time). The error test now ignores errors
-// below 10 x the solve's accuracy. Measured: 8567 steps (1532 rejected) to t - t_jump = 1e-6,
+// below 10 x the solve's accuracy. Measured: 8205 steps (1404 rejected) to t - t_jump = 1e-6,
 // ~3500 per decade, which is the moving wall's own error control (the layer's stress ~
 // (t - t_jump)^(-1/2) allows h / (t - t_jump) ~ sqrt(3 Tolerance)); without the floor 33170.
 TEST(CouetteErrorControl, StepsAfterAJumpGrowPastTheSolvesNoise) {

@@ -95,12 +95,13 @@ TEST(ManufacturedSolution, JeffreysTimeOrderIsTwo) {
 
 // Error control on the manufactured solution (Discretization/Tolerance; the estimate is the
 // companion run's, fem/couette.cc): Q3 on 16 cells (32 cells give the same errors within 1 %
-// to 1e-4; at 1e-5 1.05 against 1.31 x tol, a fifth of that row is space error), the wall stresses at t = 0.1 ... 1 every 0.05
+// to 1e-4; at 1e-5 1.05 against 1.30 x tol, a fifth of that row is space error), the wall stresses at t = 0.1 ... 1 every 0.05
 // against the exact ones, relative to the largest exact wall stress (the tolerance's unit).
 // The achieved error within 3 of the tolerance and not 30 below it, and the estimate within 3
 // of the error either way, on a problem whose stress is never steady. Measured: error 0.11,
-// 0.32, 0.72, 1.31 x tol, estimate 1.14, 2.22, 1.62, 1.16 x the error. Before the companion's
-// largest step followed the output interval (fem/couette.cc) it was 7.6 x at 1e-3 (U = 1).
+// 0.32, 0.72, 1.30 x tol, estimate 0.84, 1.75, 1.28, 1.11 x the error. Before the companion's
+// largest step followed the output interval (fem/couette.cc) it was 7.6 x at 1e-3 (U = 1, the
+// companion then at 4 x Tolerance).
 TEST(ManufacturedSolution, ControlledStepsMeetTheToleranceAndTheEstimateBoundsTheError) {
   JeffreysMms m;
   m.U = 2;  // the stress turns twice as fast: from 1e-2 on the tolerance, not the output times, sets the steps

@@ -121,7 +121,7 @@ TEST(TransientRefinement, ZerosOfTheShearRateAndTheCellsAroundThem) {
 // The dense law stopped from its steady planar shear: after the cessation the elastic recoil
 // reverses the shear and zeros of gamma_dot run through the gap. With transient refinement the
 // mesh follows them (remeshes, more cells than the scene's) while the run stays on the
-// fixed-mesh solution to the tolerance's size (measured 1.2e-6 of the peak at Tolerance 1e-4;
+// fixed-mesh solution to the tolerance's size (measured 2.4e-6 of the peak at Tolerance 1e-4;
 // bound 3e-3) and the changes of the mesh add nothing to the momentum imbalance of the
 // bookkeeping (trapezoid over steps up to 0.125: 5.6e-5 with and without; bound 1e-5 of the
 // impulse for the difference).
