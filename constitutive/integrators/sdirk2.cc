@@ -23,10 +23,10 @@ void StageData::factor(double gh) {
     if (blocks_ == Blocks::in_plane_out_of_plane_phi) {
       Mat4 A = -gh * J.topLeftCorner<4, 4>();
       A.diagonal().array() += 1.0;
-      lu4_.compute(A);
+      inv4_ = A.inverse();
       Mat2 B = -gh * J.block<2, 2>(4, 4);
       B.diagonal().array() += 1.0;
-      lu2_.compute(B);
+      inv2_ = B.inverse();
     } else if (blocks_ == Blocks::stress_phi) {
       Mat6 M = -gh * J.topLeftCorner<6, 6>();
       M.diagonal().array() += 1.0;
@@ -51,8 +51,8 @@ void StageData::solve(const State& rhs, State& out) const {
   out.resize(7);
   switch (blocks_) {
     case Blocks::in_plane_out_of_plane_phi:
-      out.head<4>() = lu4_.solve(rhs.head<4>());
-      out.segment<2>(4) = lu2_.solve(rhs.segment<2>(4));
+      out.head<4>() = inv4_ * rhs.head<4>();
+      out.segment<2>(4) = inv2_ * rhs.segment<2>(4);
       out[6] = rhs[6] / last_;
       break;
     case Blocks::stress_phi:

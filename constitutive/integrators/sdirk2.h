@@ -39,8 +39,12 @@ struct StageData {
   enum class Blocks { in_plane_out_of_plane_phi, stress_phi, whole } blocks_ = Blocks::whole;
   Eigen::PartialPivLU<Mat7> lu7_;
   Eigen::PartialPivLU<Mat6> lu6_;
-  Eigen::PartialPivLU<Mat4> lu4_;
-  Eigen::PartialPivLU<Mat2> lu2_;
+  // The in-plane and out-of-plane blocks by their inverses: Eigen's closed forms of 4 x 4 and
+  // 2 x 2 cost a fraction of a pivoted LU and its solve (the LU of the 4 x 4 block was an eighth
+  // of a dense-law Couette run). I - gh J is an identity plus a small relaxation-rotation there,
+  // far from singular; a singular one gives non-finite entries, which the callers test.
+  Mat4 inv4_;
+  Mat2 inv2_;
   double last_ = 1;  // 1 - gh J(6, 6) (phi apart)
   Eigen::MatrixXd M_;  // I - gh J
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
