@@ -131,7 +131,8 @@ std::string structure_section_md(const std::string& dir, const DemoInputs& in, s
         "Protocols the law saw: the demo's start-up and cessation (fabric amplitude, network creation, Z_ss) "
         "and, for the keys fixed in the scene's Structure section, the start-ups (unjammed and jammed), "
         "cessations and turns of the shear direction by 45, 60 and 90 degrees of the structure study at phi = 0.58, "
-        "0.60 and 0.62 in examples/structure/README.md (\"Three states, robustly\"). No reversal and no turn by more "
+        "0.60 and 0.62 (192, 64 and 24 seeds) in examples/structure/README.md (\"The fitted protocols on 192 and 64 "
+        "seeds too\"). No reversal and no turn by more "
         "than 90 degrees entered any fit, start value or fixed key.\n\n";
   const std::string path = dir + "/calibration/structure.md";
   if (!fs::exists(path)) return md.str() + "(calibration/structure.md is missing)\n\n";
