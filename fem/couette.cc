@@ -60,7 +60,8 @@ CouetteResult run_couette(const CouetteSettings& settings, const constitutive::M
   // (steps end on them), and the companion has none: its largest step is sqrt(ratio) times
   // the smaller of the two caps. Without it, on a scene whose steps the output interval caps,
   // the companion's error is not ratio times this run's and the estimate is too large
-  // (the manufactured solution at 1e-3, Interval 0.05: 7.6 x the error; 2.3 with it).
+  // (the manufactured solution with U = 1 at 1e-3, Interval 0.05, the companion then at 4 x
+  // Tolerance: 7.6 x the error; 3.0 with it).
   double largest = loose.discretization.time_step;
   if (settings.output.interval > 0) largest = std::min(largest, settings.output.interval);
   loose.discretization.time_step = largest * std::sqrt(ratio);
