@@ -95,7 +95,8 @@ RunEstimate estimate_flow(const fem::CouetteSettings& s) {
   // control, per jump (the start from rest is one) about kControlledStepsPerJump / sqrt(Tolerance)
   // (docs/flow.md, Work-precision: 1035, 9884, 29182 steps at 1e-4, 1e-6, 1e-7 on the planar
   // reversal, 1874 and 18491 at 1e-4 and 1e-6 on the start-up + cessation), and the companion
-  // run of the estimate about half as many again.
+  // run of the estimate about half as many again (a third since it runs at 9 x Tolerance; the
+  // half is kept: an estimate for a budget errs on the long side).
   double steps = s.boundary.end_time / d.time_step + 2.0 * (d.switch_substeps + 1);
   if (d.tolerance > 0) {
     const double jumps = std::max<double>(1, double(fem::WallMotion(s.boundary).jumps().size()));
