@@ -85,7 +85,8 @@ subsection Structure
   # 24 seeds; one parameter set for the three states) that saw start-ups (unjammed, after
   # their gap closing; jammed), cessations and turns of the shear direction by 45, 60 and 90
   # degrees, every reversal and 135-degree turn held out (examples/structure/README.md,
-  # "The fitted protocols on 192 and 64 seeds too", seed 1): the fabric rate and renewal, the network break,
+  # "The fitted protocols on 192 and 64 seeds too": of its fits the one with the lowest
+  # objective, from start values x 1.5): the fabric rate and renewal, the network break,
   # its exponent and its dependence on phi, the load-bearing fabric rate, the alignment
   # gating of creation, production and the viscous part, the viscous network exponent and the
   # rigidity threshold. The fabric amplitude, the creation and Z_ss are fitted here on the
@@ -94,21 +95,21 @@ subsection Structure
   set Fit = true
   set Free parameters = fabric_amplitude, network_build, Z_ss
   set Gap closing strain = 0.03
-  set fabric_rate = 16.45
-  set network_build = 11.61
-  set network_break = 1.292
+  set fabric_rate = 16.60
+  set network_build = 5.597
+  set network_break = 1.426
   set network_break_exponent = 1
-  set network_break_phi_slope = 59.51
-  set network_fabric_rate = 8.599
-  set network_creation_alignment = 1.828
-  set network_viscous = 6.192
-  set network_alignment = 2.391
-  set network_load_alignment = 0.5789
-  set network_rigidity = 0.7810
+  set network_break_phi_slope = 62.63
+  set network_fabric_rate = 12.54
+  set network_creation_alignment = 0
+  set network_viscous = 8
+  set network_alignment = 5.443
+  set network_load_alignment = 0.7081
+  set network_rigidity = 0.8093
   # 5 % of the viscous part stays when the network is gone (a priori): keeps the Couette
   # flows well posed after the reversal
   set network_viscous_floor = 0.05
-  set fabric_renewal = 0.9198
+  set fabric_renewal = 1.15
 end
 )";
 }
