@@ -22,12 +22,6 @@ std::string num(double v) {
   return b;
 }
 
-struct Achieved {
-  double error = 0, estimate = 0;  // largest over the sample times, relative to the tolerance's unit
-  long steps = 0, rejected = 0;
-  double seconds = 0;
-};
-
 // The error constants: for equal steps Milne's factor of BDF2 is (2/9) / (2/9 + 1) = 2/11.
 TEST(StepControl, MilneFactorOfEqualStepsIsTwoElevenths) {
   EXPECT_NEAR(bdf2_milne_factor(0.1, 0.1, 0.1), 2.0 / 11, 1e-14);
@@ -44,25 +38,6 @@ TEST(StepControl, MilneFactorOfEqualStepsIsTwoElevenths) {
   std::vector<double> err;
   history.local_error(t, {y_bdf}, err);
   EXPECT_NEAR(err[0], y_bdf - y(t), 1e-12 * std::abs(y(t)));
-}
-
-// Largest error and estimate of both wall stresses at the sample times of a run against an
-// exact solution s(wall, t).
-template <typename Exact>
-Achieved achieved(const Overrides& o, double first_time, const Exact& exact) {
-  auto scene = make_scene(o);
-  const auto r = run_couette(scene.settings, *scene.model);
-  Achieved a;
-  const double every = scene.settings.output.interval;
-  for (const auto& w : r.wall)
-    if (w.t >= first_time - 1e-9 && std::abs(w.t / every - std::round(w.t / every)) < 1e-9) {
-      a.error = std::max({a.error, std::abs(w.s_upper - exact(true, w.t)), std::abs(w.s_lower - exact(false, w.t))});
-      a.estimate = std::max(a.estimate, w.error_estimate);
-    }
-  a.steps = r.stats.steps;
-  a.rejected = r.stats.rejected_steps;
-  a.seconds = r.stats.run_seconds;
-  return a;
 }
 
 void report(const char* what, double tol, const Achieved& a) {

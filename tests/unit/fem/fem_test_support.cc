@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -92,6 +93,24 @@ double JeffreysStartupSeries::velocity(double y, double t) const {
     u += E[0][0] * 2 * U * (n % 2 ? -1.0 : 1.0) / (n * M_PI) * std::sin(k * y);
   }
   return u;
+}
+
+Achieved achieved(const Overrides& o, double first_time, const std::function<double(bool, double)>& exact,
+                  const ManufacturedTerms& terms) {
+  auto scene = make_scene(o);
+  const auto r = run_couette(scene.settings, *scene.model, terms);
+  Achieved a;
+  const double every = scene.settings.output.interval;
+  for (const auto& w : r.wall)
+    if (w.t >= first_time - 1e-9 && std::abs(w.t / every - std::round(w.t / every)) < 1e-9) {
+      a.error = std::max({a.error, std::abs(w.s_upper - exact(true, w.t)), std::abs(w.s_lower - exact(false, w.t))});
+      a.estimate = std::max(a.estimate, w.error_estimate);
+      ++a.samples;
+    }
+  a.steps = r.stats.steps;
+  a.rejected = r.stats.rejected_steps;
+  a.seconds = r.stats.run_seconds;
+  return a;
 }
 
 }  // namespace grainflow::fem::testing

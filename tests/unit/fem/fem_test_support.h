@@ -3,6 +3,7 @@
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,5 +38,17 @@ struct JeffreysStartupSeries {
 
 /// c1..c4, tau for the `constant` law giving eta_s and G: c4 = 2 eta_s, c2 = 2 G + c4 / tau.
 Overrides jeffreys_material(double eta_s, double G, double tau);
+
+/// An error-controlled run (Discretization/Tolerance) against an exact solution: the largest
+/// error of both wall stresses against exact(upper wall?, t) and the largest wall.csv estimate,
+/// over the output samples (multiples of Output/Interval) from first_time on.
+struct Achieved {
+  double error = 0, estimate = 0;
+  int samples = 0;
+  long steps = 0, rejected = 0;
+  double seconds = 0;
+};
+Achieved achieved(const Overrides& o, double first_time, const std::function<double(bool, double)>& exact,
+                  const ManufacturedTerms& terms = {});
 
 }  // namespace grainflow::fem::testing

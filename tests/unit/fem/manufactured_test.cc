@@ -118,21 +118,12 @@ TEST(ManufacturedSolution, ControlledStepsMeetTheToleranceAndTheEstimateBoundsTh
     char t[16];
     std::snprintf(t, sizeof t, "%.0e", tol);
     o["Discretization/Tolerance"] = t;
-    auto scene = make_scene(o);
-    const auto r = run_couette(scene.settings, *scene.model, mms_terms(m));
-    double error = 0, estimate = 0;
-    int samples = 0;
-    for (const auto& w : r.wall)
-      if (w.t > 0.1 - 1e-9 && std::abs(w.t / 0.05 - std::round(w.t / 0.05)) < 1e-9) {
-        error = std::max({error, std::abs(w.s_upper - m.stress(1.0, w.t)), std::abs(w.s_lower - m.stress(0.0, w.t))});
-        estimate = std::max(estimate, w.error_estimate);
-        ++samples;
-      }
-    error /= unit;
-    estimate /= unit;
+    const Achieved a = achieved(o, 0.1, [&](bool upper, double time) { return m.stress(upper ? 1.0 : 0.0, time); },
+                                mms_terms(m));
+    const double error = a.error / unit, estimate = a.estimate / unit;
     std::printf("MMS, Tolerance %.0e: error %.2e (%.2f x tol), estimate %.2f x error, %ld steps\n", tol, error,
-                error / tol, estimate / error, r.stats.steps);
-    EXPECT_EQ(samples, 19) << tol;
+                error / tol, estimate / error, a.steps);
+    EXPECT_EQ(a.samples, 19) << tol;
     EXPECT_LE(error, 3 * tol) << tol;
     EXPECT_GE(error, tol / 30) << tol;  // the steps follow the tolerance
     EXPECT_LE(estimate, 3 * error) << tol;
