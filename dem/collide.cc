@@ -42,8 +42,7 @@ CollisionResult collide(const ParticlesConfig& pc, const ContactConfig& cc, cons
   contact::ForceContext ctx;
   ctx.particles = &p;
   ctx.box = &box;
-  ctx.pairs = &nl;
-  ctx.store = &store;
+  ctx.visit = contact::whole_list(nl, store);
   ctx.dt = dt;
   const bool rot = law->tangential();
   auto overlap = [&] { return 2 * a - (p.x[0] - p.x[1]).norm(); };

@@ -6,7 +6,9 @@
 
 namespace grainflow::dem {
 
-void ContactShell::refresh(const Particles& p, const LeesEdwardsBox& box, const NeighbourList& list, int threads) {
+void ContactShell::refresh(const Particles& p, const LeesEdwardsBox& box, const NeighbourList& list,
+                           ContactStore& store, int threads) {
+  write_back(store);
   const std::size_t npairs = list.size();
   const int T = std::max(1, threads);
   if (parts_.size() < std::size_t(T)) parts_.resize(std::size_t(T));
@@ -28,9 +30,34 @@ void ContactShell::refresh(const Particles& p, const LeesEdwardsBox& box, const 
   });
   pairs_.clear();
   for (int t = 0; t < used; ++t) pairs_.insert(pairs_.end(), parts_[std::size_t(t)].pairs.begin(), parts_[std::size_t(t)].pairs.end());
+  const std::size_t m = pairs_.size();
+  first_.resize(m), second_.resize(m), active_.resize(m), history_.resize(m);
+  threads_ = T;
+  for_parts(m, T, [&](std::size_t q0, std::size_t q1, int) {
+    for (std::size_t q = q0; q < q1; ++q) {
+      const std::uint32_t k = pairs_[q];
+      first_[q] = list.first[k], second_[q] = list.second[k];
+      active_[q] = store.active[k], history_[q] = store.history[k];
+    }
+  });
+  held_ = true;
   reference_ = p.peculiar_displacement;
   strain_since_refresh = 0.0;
   ++refreshes;
+}
+
+void ContactShell::write_back(ContactStore& store) const {
+  if (!held_) return;
+  for_parts(pairs_.size(), threads_, [&](std::size_t q0, std::size_t q1, int) {
+    for (std::size_t q = q0; q < q1; ++q) {
+      const std::uint32_t k = pairs_[q];
+      store.active[k] = active_[q], store.history[k] = history_[q];
+    }
+  });
+}
+
+PairSet ContactShell::pair_set() {
+  return {first_.data(), second_.data(), active_.data(), history_.data(), pairs_.data(), pairs_.size()};
 }
 
 }  // namespace grainflow::dem

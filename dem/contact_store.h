@@ -42,4 +42,17 @@ class ContactStore {
   std::vector<std::size_t> row_;  // work space of remap
 };
 
+/// The pairs a force evaluation visits and their contact slots, structure of arrays, in the
+/// order of the list: the whole list with its store, or the contact shell's compact copy of
+/// its part (contact_shell.h), which streams only the bytes of the pairs it visits.
+struct PairSet {
+  const std::uint32_t* first = nullptr;
+  const std::uint32_t* second = nullptr;
+  std::uint8_t* active = nullptr;
+  ContactHistory* history = nullptr;
+  /// Index in the list of each visited pair (null: the visited pairs are the list itself).
+  const std::uint32_t* list_index = nullptr;
+  std::size_t size = 0;
+};
+
 }  // namespace grainflow::dem

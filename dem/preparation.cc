@@ -44,7 +44,7 @@ void Simulation::preparation_forces(const contact::ContactLaw& law, bool measure
   ctx_.lifetimes = nullptr;
   ctx_.touching = nullptr;
   ctx_.sums.clear();
-  ctx_.shell = nullptr;  // the shell follows the shearing only
+  ctx_.visit = contact::whole_list(nl_, store_);  // the shell follows the shearing only
   law.compute(ctx_);
 }
 

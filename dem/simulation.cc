@@ -51,8 +51,6 @@ Simulation::Simulation(const SceneConfig& scene, std::unique_ptr<Protocol> proto
   columns_ = run_format::stress_columns(want_pressure_, want_fabric_, want_groups_, want_energy_);
   ctx_.particles = &p_;
   ctx_.box = &box_;
-  ctx_.pairs = &nl_;
-  ctx_.store = &store_;
   ctx_.dt = dt_;
   threads_ = r.threads > 0 ? r.threads : available_threads();
   ctx_.threads = threads_;
@@ -142,6 +140,9 @@ void Simulation::rebuild_neighbours() {
     for (std::size_t s = 0; s < n; ++s) new_slot_[order_[s]] = std::uint32_t(s);
     p_.permute(order_);
   }
+  // The shell's copy belongs to the old list: its slots go back to the store, which remap moves.
+  shell_.write_back(store_);
+  shell_.release();
   old_first_.swap(nl_.first);
   old_second_.swap(nl_.second);
   nl_.set_skin(skin);
@@ -149,7 +150,7 @@ void Simulation::rebuild_neighbours() {
   store_.remap(old_first_, old_second_, nl_.first, nl_.second, new_slot_, n);
   for (auto& d : p_.peculiar_displacement) d.setZero();
   strain_since_build_ = 0.0;
-  if (shell_.enabled()) shell_.refresh(p_, box_, nl_, threads_);
+  if (shell_.enabled()) shell_.refresh(p_, box_, nl_, store_, threads_);
 }
 
 void Simulation::note_uniform_spheres() {
@@ -165,13 +166,14 @@ void Simulation::note_uniform_spheres() {
 
 void Simulation::refresh_shell() {
   // Width in mean diameters, like the skin; the shell only saves work (contact_shell.h).
+  shell_.write_back(store_);
   shell_ = ContactShell(0.0);
   const double w = scene_.run.contact_shell;
   if (!(w > 0) || p_.size() == 0) return;
   double dsum = 0.0;
   for (double a : p_.radius) dsum += 2 * a;
   shell_ = ContactShell(std::min(w, scene_.run.skin) * dsum / double(p_.size()));
-  shell_.refresh(p_, box_, nl_, threads_);
+  shell_.refresh(p_, box_, nl_, store_, threads_);
 }
 
 void Simulation::evaluate_forces(bool measure, bool zeroed) {
@@ -191,7 +193,7 @@ void Simulation::evaluate_forces(bool measure, bool zeroed) {
   touching_.clear();
   ctx_.touching = measure && want_groups_ ? &touching_ : nullptr;
   ctx_.sums.clear();
-  ctx_.shell = shell_.enabled() ? &shell_.pairs() : nullptr;
+  ctx_.visit = shell_.enabled() ? shell_.pair_set() : contact::whole_list(nl_, store_);
   law_->compute(ctx_);
 }
 
@@ -287,7 +289,7 @@ void Simulation::step() {
   strain_ += g * dt;
   if (nl_.needs_rebuild(std::sqrt(max_d2.first), strain_since_build_)) rebuild_neighbours();
   else if (shell && shell_.needs_refresh(std::sqrt(max_d2.second), shell_.strain_since_refresh))
-    shell_.refresh(p_, box_, nl_, threads_);
+    shell_.refresh(p_, box_, nl_, store_, threads_);
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
   // The second half-kick runs inside the force loop's parallel region, on each thread's
@@ -466,6 +468,7 @@ void Simulation::save(std::ostream& out) const {
   write_pod(out, nl_.builds);
   write_pod(out, nl_.list_radius());
   write_pod(out, nl_.skin());
+  shell_.write_back(store_);
   store_.write(out);
   write_pod(out, strain_since_build_);
   write_pod(out, strain_);
@@ -590,6 +593,7 @@ void Simulation::read_state(std::istream& in) {
   read_pod(in, skin);
   nl_.set_list_radius(r_list);
   nl_.set_skin(skin);
+  shell_.release();  // its slots are those of the state being replaced
   store_.read(in);
   read_pod(in, strain_since_build_);
   read_pod(in, strain_);

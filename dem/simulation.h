@@ -62,7 +62,11 @@ class Simulation {
   const LeesEdwardsBox& box() const { return box_; }
   const contact::ContactLaw& law() const { return *law_; }
   const NeighbourList& neighbours() const { return nl_; }
-  const ContactStore& contacts() const { return store_; }
+  /// The contact slots of the list (the shell's copy written back first).
+  const ContactStore& contacts() const {
+    shell_.write_back(store_);
+    return store_;
+  }
   const ContactShell& shell() const { return shell_; }
   const Protocol& protocol() const { return *protocol_; }
   const SceneConfig& scene() const { return scene_; }
@@ -131,7 +135,9 @@ class Simulation {
   Particles p_;
   LeesEdwardsBox box_;
   NeighbourList nl_;
-  ContactStore store_;
+  // Mutable: the contact shell holds its pairs' slots while it is valid (contact_shell.h);
+  // reading the store from a const member writes them back first.
+  mutable ContactStore store_;
   ContactShell shell_;  // Run/Contact shell (off while preparing)
   void refresh_shell();
   bool sorting_ = false;  // re-sort the slots in space at rebuilds (Run/Sort, once shearing)

@@ -32,19 +32,19 @@ struct ContactBatch {
   alignas(64) double xix[kSize], xiy[kSize], xiz[kSize];
 };
 
-/// Pairs [k0, k1) of the visit order (the list itself, or the contact shell's pair indices
-/// c.shell): forces into f/tq, sums into s, age events and touching pairs into out (in pair
-/// order).
+/// Pairs [k0, k1) of c.visit (the list itself, or the contact shell's copy): forces into
+/// f/tq, sums into s, age events and touching pairs (their list indices) into out, in pair
+/// order.
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_range(const Normal& normal, const Tangential& tangential, ForceContext& c, std::size_t k0, std::size_t k1,
                 Vec3* __restrict f, Vec3* __restrict tq, PairSums& s, PairScratch& out) {
-  const std::uint32_t* __restrict shell = c.shell ? c.shell->data() : nullptr;
+  const std::uint32_t* __restrict list_index = c.visit.list_index;
   const Particles& p = *c.particles;
   const LeesEdwardsBox& box = *c.box;
-  const std::uint32_t* __restrict I = c.pairs->first.data();
-  const std::uint32_t* __restrict J = c.pairs->second.data();
-  std::uint8_t* __restrict active = c.store->active.data();
-  ContactHistory* __restrict hist = c.store->history.data();
+  const std::uint32_t* __restrict I = c.visit.first;
+  const std::uint32_t* __restrict J = c.visit.second;
+  std::uint8_t* __restrict active = c.visit.active;
+  ContactHistory* __restrict hist = c.visit.history;
   const Vec3* __restrict w = p.w.data();
   const double t = c.time, dt = c.dt;
   const Vec3* __restrict x = p.x.data();
@@ -62,7 +62,7 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
     // 1. The touching pairs of the next stretch, in pair order; pairs that part end here.
     int m = 0;
     for (; q < k1 && m < ContactBatch::kSize; ++q) {
-      const std::size_t k = shell ? shell[q] : q;
+      const std::size_t k = q;  // the slot in c.visit
       const std::uint32_t i = I[k], j = J[k];
       V3 d = load(x[i]) - load(x[j]);
       double dvz;
@@ -141,7 +141,7 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
         s.fabric[4] += n.x() * n.z();
         s.fabric[5] += n.y() * n.z();
         ++s.contacts;
-        if (touching) out.touching.push_back(std::uint32_t(k));
+        if (touching) out.touching.push_back(list_index ? list_index[k] : std::uint32_t(k));
         if (live_ages) out.live.emplace_back(t - h.t_created, fn);
       }
     }
@@ -160,7 +160,7 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
 template <class Normal, class Tangential, bool kMeasure, bool kEnergy>
 void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext& c) {
   Particles& p = *c.particles;
-  const std::size_t npairs = c.shell ? c.shell->size() : c.pairs->first.size(), n = p.size();
+  const std::size_t npairs = c.visit.size, n = p.size();
   const int T = std::max(1, c.threads);
   if (c.scratch.size() < std::size_t(T)) c.scratch.resize(std::size_t(T));
   int used = 1;

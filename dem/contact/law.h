@@ -59,12 +59,11 @@ struct PairScratch {
 struct ForceContext {
   Particles* particles = nullptr;
   const LeesEdwardsBox* box = nullptr;
-  const NeighbourList* pairs = nullptr;
-  /// Indices into `pairs` to visit, ascending, holding every pair in contact or active (the
-  /// contact shell, docs/dem.md); null: every pair of the list. The other pairs of the list
-  /// would be skipped by the loop anyway, so the forces are the same bit for bit.
-  const std::vector<std::uint32_t>* shell = nullptr;
-  ContactStore* store = nullptr;
+  /// The pairs to visit and their contact slots, in list order: the whole list and its
+  /// store (whole_list), or the contact shell's copy, which holds every pair in contact or
+  /// active (docs/dem.md). The other pairs of the list would be skipped by the loop anyway,
+  /// so the forces are the same bit for bit.
+  PairSet visit;
   double time = 0.0;  // time of the positions
   double dt = 0.0;
   double uniform_reduced_mass = 0.0;  // > 0: every pair has this reduced mass
@@ -85,6 +84,11 @@ struct ForceContext {
   PairSums sums;
   std::vector<PairScratch> scratch;  // one per thread, kept between evaluations
 };
+
+/// Every pair of `list` with its slots in `store` (which must have one per pair).
+inline PairSet whole_list(const NeighbourList& list, ContactStore& store) {
+  return {list.first.data(), list.second.data(), store.active.data(), store.history.data(), nullptr, list.size()};
+}
 
 /// Dimensions every law needs at set-up.
 struct LawSetup {

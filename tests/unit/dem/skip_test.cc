@@ -42,8 +42,7 @@ TEST(DemSkips, FrictionlessSkipsTangentialSpringAndRotationsExactly) {
       contact::ForceContext c;
       c.particles = &p;
       c.box = &sim.box();
-      c.pairs = &sim.neighbours();
-      c.store = &st;
+      c.visit = contact::whole_list(sim.neighbours(), st);
       c.dt = sim.dt();
       c.time = sim.time();
       c.uniform_reduced_mass = 0.5 * sc.particles.mass;
