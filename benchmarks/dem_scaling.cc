@@ -3,26 +3,30 @@
 // (864 ... 110592), a fixed simulated time each (the default 10 shears to strain 1), on
 // THREADS threads (default 1). Prints wall and CPU microseconds per particle-step and the
 // ratio to N = 864 (aim: within 1.3).
-// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...]
+// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...] [interleaved]
 //   the optional list replaces the sizes 4 m^3 (e.g. 110592, which the lattice start fills
 //   from 4 x 31^3 sites at random); the ratio is then to the first size of the list.
+//   `interleaved`: all sizes at once in one process, stepped in turns of about 0.2 s of CPU
+//   each until every one has reached END_TIME, so that a machine whose speed drifts (a
+//   virtual one) slows every size alike; the CPU time of each size's steps only.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <memory>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "dem/api.h"
+#include "dem/simulation.h"
 
 int main(int argc, char** argv) {
   using namespace grainflow::dem;
   const double end = argc > 1 ? std::atof(argv[1]) : 10.0;
   const int max_cells = argc > 2 ? std::atoi(argv[2]) : 48;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
-  std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/first");
   std::vector<long> sizes;
   if (argc > 4) {
     std::stringstream list(argv[4]);
@@ -30,14 +34,49 @@ int main(int argc, char** argv) {
   } else {
     for (int m = 6; m <= max_cells; m *= 2) sizes.push_back(4L * m * m * m);
   }
-  double ref = 0;
-  for (const long n : sizes) {
+  const bool interleaved = argc > 5 && std::string(argv[5]) == "interleaved";
+  auto scene_of = [&](long n) {
     SceneConfig s;
     s.particles.number = n;
     s.shear.end_time = end;
     s.run.statistics = {"stress"};
     s.run.sample_interval = 0.1;
     s.run.threads = threads;
+    return s;
+  };
+  if (interleaved) {
+    std::vector<std::unique_ptr<Simulation>> sims;
+    std::vector<double> cpu(sizes.size(), 0.0);
+    std::vector<long> steps(sizes.size(), 0);
+    for (const long n : sizes) {
+      sims.push_back(std::make_unique<Simulation>(scene_of(n)));
+      sims.back()->initialise();
+    }
+    for (bool left = true; left;) {
+      left = false;
+      for (std::size_t k = 0; k < sims.size(); ++k) {
+        Simulation& sim = *sims[k];
+        if (sim.step_count() >= sim.total_steps()) continue;
+        left = true;
+        const std::clock_t c0 = std::clock();
+        // About 0.2 s of stepping: 2e6 particle-steps at ~0.1 us each.
+        const long chunk = std::max(1L, long(2e6 / double(sim.particles().size())));
+        for (long s = 0; s < chunk && sim.step_count() < sim.total_steps(); ++s, ++steps[k]) sim.step();
+        cpu[k] += double(std::clock() - c0) / CLOCKS_PER_SEC;
+      }
+    }
+    std::printf("%8s %8s %14s %10s   (interleaved)\n", "N", "steps", "us/pstep cpu", "cpu/first");
+    for (std::size_t k = 0; k < sims.size(); ++k) {
+      const double c = 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size()));
+      const double c_first = 1e6 * cpu[0] / (double(steps[0]) * double(sims[0]->particles().size()));
+      std::printf("%8zu %8ld %14.4f %10.2f\n", sims[k]->particles().size(), steps[k], c, c / c_first);
+    }
+    return 0;
+  }
+  std::printf("%8s %8s %14s %14s %10s\n", "N", "steps", "us/pstep wall", "us/pstep cpu", "cpu/first");
+  double ref = 0;
+  for (const long n : sizes) {
+    const SceneConfig s = scene_of(n);
     RunOptions o;
     o.progress = false;
     const auto dir = (std::filesystem::temp_directory_path() / ("dem_scaling_" + std::to_string(n))).string();
