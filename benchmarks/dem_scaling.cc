@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <memory>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("%8s %8s %14s %10s   (interleaved)\n", "N", "steps", "us/pstep cpu", "cpu/first");
+    auto cost = [&](std::size_t k) { return 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
     for (std::size_t k = 0; k < sims.size(); ++k) {
-      const double c = 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size()));
-      const double c_first = 1e6 * cpu[0] / (double(steps[0]) * double(sims[0]->particles().size()));
+      const double c = cost(k), c_first = cost(0);
       std::printf("%8zu %8ld %14.4f %10.2f\n", sims[k]->particles().size(), steps[k], c, c / c_first);
     }
     return 0;

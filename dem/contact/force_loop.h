@@ -62,32 +62,31 @@ void pair_range(const Normal& normal, const Tangential& tangential, ForceContext
     // 1. The touching pairs of the next stretch, in pair order; pairs that part end here.
     int m = 0;
     for (; q < k1 && m < ContactBatch::kSize; ++q) {
-      const std::size_t k = q;  // the slot in c.visit
-      const std::uint32_t i = I[k], j = J[k];
+      const std::uint32_t i = I[q], j = J[q];
       V3 d = load(x[i]) - load(x[j]);
       double dvz;
       const double dvx = box.minimum_image(d, dvz);
       const double r2 = d.squaredNorm();
       const double sum_r = rad[i] + rad[j];
       if (r2 >= sum_r * sum_r) {
-        if (active[k]) {
-          active[k] = 0;
-          if (lifetimes) out.ended.push_back(t - hist[k].t_created);
+        if (active[q]) {
+          active[q] = 0;
+          if (lifetimes) out.ended.push_back(t - hist[q].t_created);
           if constexpr (kEnergy) {
-            e.dissipated += normal.end_energy(hist[k]);
-            if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[k]);
+            e.dissipated += normal.end_energy(hist[q]);
+            if constexpr (Tangential::kActive) e.dissipated += tangential.end_energy(hist[q]);
           }
         }
         continue;
       }
-      ContactHistory& h = hist[k];
-      const bool fresh = !active[k];
+      ContactHistory& h = hist[q];
+      const bool fresh = !active[q];
       if (fresh) {
-        active[k] = 1;
+        active[q] = 1;
         h = ContactHistory{};
         h.t_created = t;
       }
-      b.k[m] = std::uint32_t(k), b.i[m] = i, b.j[m] = j, b.fresh[m] = fresh;
+      b.k[m] = std::uint32_t(q), b.i[m] = i, b.j[m] = j, b.fresh[m] = fresh;
       b.dx[m] = d.a, b.dy[m] = d.b, b.dz[m] = d.c, b.r2[m] = r2, b.sum_r[m] = sum_r, b.dvx[m] = dvx, b.dvz[m] = dvz;
       if constexpr (Tangential::kActive) b.xix[m] = h.xi[0], b.xiy[m] = h.xi[1], b.xiz[m] = h.xi[2];
       ++m;
