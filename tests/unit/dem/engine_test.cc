@@ -265,3 +265,56 @@ TEST(DemErrors, NonFiniteStateNamesStepAndParticle) {
     EXPECT_NE(m.find(name), std::string::npos) << m;
   }
 }
+
+// Simulation::advance defers each step's second half-kick into the next step's first pass
+// (docs/dem.md, "The deferred half-kick"): the same operations in the same order, so the run
+// is the run of single steps bit for bit, with and without rotations, with 1 and 2 threads,
+// across a reversal (which completes a deferred kick before it moves the velocities). Chunks
+// of 37 steps end between samples; the count of deferred kicks shows the path ran.
+TEST(DemDeferredKick, AdvanceEqualsSingleStepsBitForBit) {
+  for (double mu : {0.5, 0.0})
+    for (int threads : {1, 2}) {
+      auto sc = small_scene(256, 0.62, 1.0, 0.5);
+      sc.contact.friction = mu;
+      sc.shear.protocol = "reversal";
+      sc.shear.switch_time = 0.25;
+      sc.run.threads = threads;
+      sc.run.statistics = {"stress", "pressure", "fabric", "groups", "ages"};  // not energy: it reads v every step
+      Simulation single(sc), chunked(sc);
+      single.initialise();
+      chunked.initialise();
+      while (single.step_count() < single.total_steps()) single.step();
+      while (chunked.step_count() < chunked.total_steps())
+        chunked.advance(std::min(37L, chunked.total_steps() - chunked.step_count()));
+      const std::string what = "mu " + std::to_string(mu) + ", threads " + std::to_string(threads);
+      EXPECT_EQ(single.deferred_kicks(), 0) << what;
+      EXPECT_GT(chunked.deferred_kicks(), chunked.total_steps() * 3 / 4) << what;
+      EXPECT_EQ(single.rows(), chunked.rows()) << what;
+      EXPECT_EQ(single.particles().x, chunked.particles().x) << what;
+      EXPECT_EQ(single.particles().v, chunked.particles().v) << what;
+      EXPECT_EQ(single.particles().w, chunked.particles().w) << what;
+      EXPECT_EQ(single.contacts().active, chunked.contacts().active) << what;
+      EXPECT_GT(single.contacts().live(), 50u) << what;
+    }
+}
+
+// A NaN that a deferred half-kick carries is reported at the step that made it, naming the
+// particle, as the kick in the force loop reports it.
+TEST(DemDeferredKick, NonFiniteStateNamesStepAndParticle) {
+  auto sc = small_scene(108, 0.6, 0.5, 1.0);
+  sc.run.statistics = {"stress"};
+  Simulation sim(sc);
+  sim.initialise();
+  sim.step();
+  sim.particles().v[17].y() = NAN;
+  const std::string name = "particle " + std::to_string(sim.particles().id[17]);
+  try {
+    sim.advance(5);
+    FAIL() << "expected SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("time step 2"), std::string::npos) << m;
+    EXPECT_NE(m.find(name), std::string::npos) << m;
+  }
+  EXPECT_EQ(sim.deferred_kicks(), 1);  // the error came from the deferred kick's check
+}
