@@ -3,16 +3,12 @@
 // (864 ... 110592), a fixed simulated time each (the default 10 shears to strain 1), on
 // THREADS threads (default 1). Prints wall and CPU microseconds per particle-step and the
 // ratio to N = 864 (aim: within 1.3).
-// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...] [interleaved|kicks]
+// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...] [interleaved]
 //   the optional list replaces the sizes 4 m^3 (e.g. 110592, which the lattice start fills
 //   from 4 x 31^3 sites at random); the ratio is then to the first size of the list.
 //   `interleaved`: all sizes at once in one process, stepped in turns of about 0.2 s of CPU
 //   each until every one has reached END_TIME, so that a machine whose speed drifts (a
 //   virtual one) slows every size alike; the CPU time of each size's steps only.
-//   `kicks`: interleaved, each size twice: one step per call (the second half-kick in the
-//   force loop's epilogue) against chunks (deferred into the next step's first pass,
-//   Simulation::advance); prints both costs and the speed-up.
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,10 +34,7 @@ int main(int argc, char** argv) {
   } else {
     for (int m = 6; m <= max_cells; m *= 2) sizes.push_back(4L * m * m * m);
   }
-  const std::string mode = argc > 5 ? argv[5] : "";
-  // kicks: every size twice, stepped one step per call (the second half-kick in the force
-  // loop's epilogue) and in chunks (deferred into the next step's first pass).
-  const bool kicks = mode == "kicks", interleaved = mode == "interleaved" || kicks;
+  const bool interleaved = argc > 5 && std::string(argv[5]) == "interleaved";
   auto scene_of = [&](long n) {
     SceneConfig s;
     s.particles.number = n;
@@ -55,13 +48,10 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<Simulation>> sims;
     std::vector<double> cpu(sizes.size(), 0.0);
     std::vector<long> steps(sizes.size(), 0);
-    for (int copy = 0; copy < (kicks ? 2 : 1); ++copy)
-      for (const long n : sizes) {
-        sims.push_back(std::make_unique<Simulation>(scene_of(n)));
-        sims.back()->initialise();
-      }
-    cpu.resize(sims.size(), 0.0);
-    steps.resize(sims.size(), 0);
+    for (const long n : sizes) {
+      sims.push_back(std::make_unique<Simulation>(scene_of(n)));
+      sims.back()->initialise();
+    }
     for (bool left = true; left;) {
       left = false;
       for (std::size_t k = 0; k < sims.size(); ++k) {
@@ -71,26 +61,12 @@ int main(int argc, char** argv) {
         const std::clock_t c0 = std::clock();
         // About 0.2 s of stepping: 2e6 particle-steps at ~0.1 us each.
         const long chunk = std::max(1L, long(2e6 / double(sim.particles().size())));
-        const long m = std::min(chunk, sim.total_steps() - sim.step_count());
-        if (kicks && k < sizes.size())
-          for (long s = 0; s < m; ++s) sim.step();
-        else
-          sim.advance(m);
-        steps[k] += m;
+        for (long s = 0; s < chunk && sim.step_count() < sim.total_steps(); ++s, ++steps[k]) sim.step();
         cpu[k] += double(std::clock() - c0) / CLOCKS_PER_SEC;
       }
     }
-    auto cost = [&](std::size_t k) { return 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
-    if (kicks) {
-      std::printf("%8s %8s %16s %16s %10s %10s   (interleaved)\n", "N", "steps", "us single steps", "us deferred kick",
-                  "speed-up", "cpu/first");
-      const std::size_t m = sizes.size();
-      for (std::size_t k = 0; k < m; ++k)
-        std::printf("%8zu %8ld %16.4f %16.4f %10.3f %10.2f\n", sims[k]->particles().size(), steps[k], cost(k), cost(m + k),
-                    cost(k) / cost(m + k), cost(m + k) / cost(m));
-      return 0;
-    }
     std::printf("%8s %8s %14s %10s   (interleaved)\n", "N", "steps", "us/pstep cpu", "cpu/first");
+    auto cost = [&](std::size_t k) { return 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
     for (std::size_t k = 0; k < sims.size(); ++k) {
       const double c = cost(k), c_first = cost(0);
       std::printf("%8zu %8ld %14.4f %10.2f\n", sims[k]->particles().size(), steps[k], c, c / c_first);

@@ -1,7 +1,6 @@
 // dem::run: drives a Simulation to the end time, writes checkpoints (DIR/checkpoint.bin)
 // and the outputs (DIR/stress.csv, DIR/ages.csv, DIR/summary.json; docs/dem.md), all
 // through temporary files and renames.
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -218,13 +217,8 @@ RunResult run(const SceneConfig& scene, const std::string& out_dir, const RunOpt
   long done = 0;
   try {
     while (sim.step_count() < n_total) {
-      // Up to the next thing that looks at the state (progress, checkpoint, a stop), in one
-      // call: the steps in between defer their second half-kick (Simulation::advance).
-      long k = std::min(n_total - sim.step_count(), 256 - (done & 255));
-      if (ck_every > 0) k = std::min(k, ck_every - sim.step_count() % ck_every);
-      if (options.stop_after_steps >= 0) k = std::min(k, std::max(1L, options.stop_after_steps - done));
-      sim.advance(k);
-      done += k;
+      sim.step();
+      ++done;
       if (options.stop_after_steps >= 0 && done >= options.stop_after_steps) {
         res.steps = done;
         res.wall_seconds = wall_seconds() - w0;

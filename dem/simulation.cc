@@ -233,39 +233,10 @@ void Simulation::check_finite() const {
   throw SimulationError("non-finite state at time step " + std::to_string(step_));
 }
 
-void Simulation::complete_kick() {
-  if (!kick_deferred_) return;
-  kick_deferred_ = false;
-  const double c = reduce_parts(
-      p_.size(), threads_, 0.0, [&](std::size_t b, std::size_t e) { return second_kick(b, e); },
-      [](double a, double b) { return a + b; });
-  if (!std::isfinite(c)) check_finite();
-}
-
-void Simulation::advance(long steps) {
-  for (long k = 0; k < steps; ++k) advance_one(k + 1 < steps);
-}
-
-// Scalars of the first pass: the largest squared displacements since the list build and
-// since the shell refresh, and the sum of the deferred kick's new components (non-finite if
-// any is).
-namespace {
-struct FirstPass {
-  double list_d2 = 0.0, shell_d2 = 0.0, kicked = 0.0;
-};
-}  // namespace
-
-void Simulation::advance_one(bool defer) {
+void Simulation::step() {
   const double g = protocol_->shear_rate(time());
   const double angle = protocol_->shear_angle(time());
-  if (g != box_.gamma_dot || angle != box_.angle) {
-    complete_kick();
-    set_shear(g, angle);
-  }
-  // The previous step's second half-kick, if it was deferred, runs here first: v and f of
-  // each particle are read once for both half-kicks.
-  const bool kick2 = kick_deferred_;
-  kick_deferred_ = false;
+  if (g != box_.gamma_dot || angle != box_.angle) set_shear(g, angle);
   const double gx = g * box_.cos_a, gz = g * box_.sin_a;
   const std::size_t n = p_.size();
   const double h = 0.5 * dt_, dt = dt_;
@@ -275,10 +246,10 @@ void Simulation::advance_one(bool defer) {
   const bool shell = shell_.enabled();
   // Equal spheres: one inverse mass and inertia instead of two arrays streamed every step.
   const double inv_m = uniform_inv_mass_, inv_i = uniform_inv_inertia_;
-  const FirstPass first = reduce_parts(
-      n, threads_, FirstPass{},
+  const auto max_d2 = reduce_parts(
+      n, threads_, std::pair<double, double>{0.0, 0.0},
       [&](std::size_t b, std::size_t e) {
-        double m2 = 0.0, s2 = 0.0, c = 0.0;
+        double m2 = 0.0, s2 = 0.0;
         // Plain doubles rather than Eigen packets: writing one component of a packet and
         // reading it back stalls (dem/contact/v3.h); the arithmetic is the same.
         for (std::size_t i = b; i < e; ++i) {
@@ -287,10 +258,6 @@ void Simulation::advance_one(bool defer) {
           double* d = p_.peculiar_displacement[i].data();
           double* f = p_.f[i].data();
           const double s = h * (inv_m > 0 ? inv_m : p_.inv_mass[i]);
-          if (kick2) {
-            v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
-            c += v[0] + v[1] + v[2];
-          }
           v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
           // The force loop adds into f: zeroed here, while it is in cache (evaluate_forces).
           f[0] = f[1] = f[2] = 0.0;
@@ -298,10 +265,6 @@ void Simulation::advance_one(bool defer) {
             double* w = p_.w[i].data();
             double* tq = p_.torque[i].data();
             const double sw = h * (inv_i > 0 ? inv_i : p_.inv_inertia[i]);
-            if (kick2) {
-              w[0] += sw * tq[0], w[1] += sw * tq[1], w[2] += sw * tq[2];
-              c += w[0] + w[1] + w[2];
-            }
             w[0] += sw * tq[0], w[1] += sw * tq[1], w[2] += sw * tq[2];
             tq[0] = tq[1] = tq[2] = 0.0;
           }
@@ -316,34 +279,26 @@ void Simulation::advance_one(bool defer) {
           x[0] += dt * v[0], x[1] += dt * v[1], x[2] += dt * v[2];
           box_.wrap(p_.x[i], p_.v[i]);
         }
-        return FirstPass{m2, s2, c};
+        return std::pair<double, double>{m2, s2};
       },
-      [](const FirstPass& a, const FirstPass& b) {
-        return FirstPass{std::max(a.list_d2, b.list_d2), std::max(a.shell_d2, b.shell_d2), a.kicked + b.kicked};
+      [](const std::pair<double, double>& a, const std::pair<double, double>& b) {
+        return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
       });
-  // Before anything uses the drifted state: a NaN from the deferred kick is reported at the
-  // step that made it, as the kick in the force loop's epilogue would have.
-  if (kick2 && !std::isfinite(first.kicked)) check_finite();
   strain_since_build_ += std::abs(g) * dt;
   shell_.strain_since_refresh += std::abs(g) * dt;
   strain_ += g * dt;
-  if (nl_.needs_rebuild(std::sqrt(first.list_d2), strain_since_build_)) rebuild_neighbours();
-  else if (shell && shell_.needs_refresh(std::sqrt(first.shell_d2), shell_.strain_since_refresh))
+  if (nl_.needs_rebuild(std::sqrt(max_d2.first), strain_since_build_)) rebuild_neighbours();
+  else if (shell && shell_.needs_refresh(std::sqrt(max_d2.second), shell_.strain_since_refresh))
     shell_.refresh(p_, box_, nl_, store_, threads_);
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
-  defer = defer && !sample && !want_energy_;
-  // Not deferred, the second half-kick runs inside the force loop's parallel region, on each
-  // thread's particles once their forces are summed.
-  if (!defer) {
-    ctx_.epilogue = [](void* self, std::size_t b, std::size_t e) { return static_cast<Simulation*>(self)->second_kick(b, e); };
-    ctx_.epilogue_data = this;
-  }
+  // The second half-kick runs inside the force loop's parallel region, on each thread's
+  // particles once their forces are summed.
+  ctx_.epilogue = [](void* self, std::size_t b, std::size_t e) { return static_cast<Simulation*>(self)->second_kick(b, e); };
+  ctx_.epilogue_data = this;
   evaluate_forces(sample, true);
   ctx_.epilogue = nullptr;
-  kick_deferred_ = defer;
-  deferred_kicks_ += defer;
-  if (!defer && !std::isfinite(ctx_.epilogue_sum)) check_finite();
+  if (!std::isfinite(ctx_.epilogue_sum)) check_finite();
   if (want_energy_) {
     const double power = shear_power();
     work_ += 0.5 * (power_prev_ + power) * dt;

@@ -48,12 +48,7 @@ class Simulation {
   /// forces and records the row at t = 0.
   void initialise();
   /// One time step. Records a row when the step ends on a sample time.
-  void step() { advance(1); }
-  /// `steps` time steps, nothing observing the state between them: the second half-kick of
-  /// one step then runs in the first pass of the next (the same operations in the same order,
-  /// so the same bytes as `steps` calls of step(); docs/dem.md, "The deferred half-kick").
-  /// The state is complete when it returns.
-  void advance(long steps);
+  void step();
 
   long step_count() const { return step_; }
   long total_steps() const { return total_steps_; }
@@ -61,8 +56,6 @@ class Simulation {
   double dt() const { return dt_; }
   double contact_time() const { return t_c_; }
   int threads() const { return threads_; }
-  /// Steps whose second half-kick ran in the next step's first pass (advance()).
-  long deferred_kicks() const { return deferred_kicks_; }
 
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
@@ -127,14 +120,6 @@ class Simulation {
   /// v += dt/2 F/m (and the spins) on slots [b, e); returns the sum of the new components
   /// (non-finite if any is).
   double second_kick(std::size_t b, std::size_t e);
-  /// One step; defer: leave its second half-kick to the next step's first pass, where it runs
-  /// while the particle's v and f are in cache anyway (not on a sample step, nor with the
-  /// energy statistic, which read the velocities at the step's end).
-  void advance_one(bool defer);
-  /// Applies a deferred second half-kick now (before a change of shear moves the velocities).
-  void complete_kick();
-  bool kick_deferred_ = false;
-  long deferred_kicks_ = 0;
   bool in_window(double t) const { return t >= avg_start_ - 1e-12 && t <= avg_end_ + 1e-12; }
 
   SceneConfig scene_;
