@@ -3,12 +3,15 @@
 // (864 ... 110592), a fixed simulated time each (the default 10 shears to strain 1), on
 // THREADS threads (default 1). Prints wall and CPU microseconds per particle-step and the
 // ratio to N = 864 (aim: within 1.3).
-// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...] [interleaved]
+// usage: dem_scaling [END_TIME=10] [MAX_CELLS=48] [THREADS=1] [N,N,...] [interleaved|threads]
 //   the optional list replaces the sizes 4 m^3 (e.g. 110592, which the lattice start fills
 //   from 4 x 31^3 sites at random); the ratio is then to the first size of the list.
 //   `interleaved`: all sizes at once in one process, stepped in turns of about 0.2 s of CPU
 //   each until every one has reached END_TIME, so that a machine whose speed drifts (a
 //   virtual one) slows every size alike; the CPU time of each size's steps only.
+//   `threads` (THREADS a list, e.g. 1,2): interleaved, each size at every thread count; the
+//   wall time of each one's turns and the speed-up over the first thread count.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +29,13 @@ int main(int argc, char** argv) {
   using namespace grainflow::dem;
   const double end = argc > 1 ? std::atof(argv[1]) : 10.0;
   const int max_cells = argc > 2 ? std::atoi(argv[2]) : 48;
-  const int threads = argc > 3 ? std::atoi(argv[3]) : 1;
+  std::vector<int> thread_counts;
+  if (argc > 3) {
+    std::stringstream list(argv[3]);
+    for (std::string item; std::getline(list, item, ',');) thread_counts.push_back(std::atoi(item.c_str()));
+  }
+  if (thread_counts.empty()) thread_counts.push_back(1);
+  int threads = thread_counts[0];
   std::vector<long> sizes;
   if (argc > 4) {
     std::stringstream list(argv[4]);
@@ -34,7 +43,9 @@ int main(int argc, char** argv) {
   } else {
     for (int m = 6; m <= max_cells; m *= 2) sizes.push_back(4L * m * m * m);
   }
-  const bool interleaved = argc > 5 && std::string(argv[5]) == "interleaved";
+  const std::string mode = argc > 5 ? argv[5] : "";
+  const bool by_threads = mode == "threads", interleaved = mode == "interleaved" || by_threads;
+  if (!by_threads) thread_counts.resize(1);
   auto scene_of = [&](long n) {
     SceneConfig s;
     s.particles.number = n;
@@ -45,13 +56,16 @@ int main(int argc, char** argv) {
     return s;
   };
   if (interleaved) {
+    // Simulation k: size k % sizes, thread count k / sizes.
     std::vector<std::unique_ptr<Simulation>> sims;
-    std::vector<double> cpu(sizes.size(), 0.0);
-    std::vector<long> steps(sizes.size(), 0);
-    for (const long n : sizes) {
-      sims.push_back(std::make_unique<Simulation>(scene_of(n)));
-      sims.back()->initialise();
-    }
+    for (const int t : thread_counts)
+      for (const long n : sizes) {
+        threads = t;
+        sims.push_back(std::make_unique<Simulation>(scene_of(n)));
+        sims.back()->initialise();
+      }
+    std::vector<double> cpu(sims.size(), 0.0), wall(sims.size(), 0.0);
+    std::vector<long> steps(sims.size(), 0);
     for (bool left = true; left;) {
       left = false;
       for (std::size_t k = 0; k < sims.size(); ++k) {
@@ -59,11 +73,22 @@ int main(int argc, char** argv) {
         if (sim.step_count() >= sim.total_steps()) continue;
         left = true;
         const std::clock_t c0 = std::clock();
+        const auto w0 = std::chrono::steady_clock::now();
         // About 0.2 s of stepping: 2e6 particle-steps at ~0.1 us each.
         const long chunk = std::max(1L, long(2e6 / double(sim.particles().size())));
         for (long s = 0; s < chunk && sim.step_count() < sim.total_steps(); ++s, ++steps[k]) sim.step();
         cpu[k] += double(std::clock() - c0) / CLOCKS_PER_SEC;
+        wall[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       }
+    }
+    if (by_threads) {
+      auto wall_us = [&](std::size_t k) { return 1e6 * wall[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
+      std::printf("%8s %8s %8s %14s %10s   (interleaved)\n", "N", "threads", "steps", "us/pstep wall", "speed-up");
+      const std::size_t m = sizes.size();
+      for (std::size_t k = 0; k < sims.size(); ++k)
+        std::printf("%8zu %8d %8ld %14.4f %10.2f\n", sims[k]->particles().size(), sims[k]->threads(), steps[k], wall_us(k),
+                    wall_us(k % m) / wall_us(k));
+      return 0;
     }
     std::printf("%8s %8s %14s %10s   (interleaved)\n", "N", "steps", "us/pstep cpu", "cpu/first");
     auto cost = [&](std::size_t k) { return 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
