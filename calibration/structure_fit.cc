@@ -39,7 +39,7 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break_phi_slope", "fabric_amplitude_phi_slope",
                                                  "network_break_contact",
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
-                                                 "Z_ss", "Z_offset"};
+                                                 "network_collapse", "Z_ss", "Z_offset"};
   return names;
 }
 
@@ -157,6 +157,9 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "network_load_alignment") return {0, 16, 1};
   if (name == "network_unloading") return {0, 64, 1};
   if (name == "network_rigidity") return {0, 0.99, 0.5};
+  // k_f g: up to 200 per unit strain, a floppy network gone within a strain of 0.01 (the DEM's
+  // unjammed phi 0.58 loses half its contacts within 0.02-0.07 after any turn).
+  if (name == "network_collapse") return {0, 200, 10};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

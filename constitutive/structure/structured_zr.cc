@@ -57,6 +57,10 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
     throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
+  if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
+  if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
+    throw InputError("Material/structured_zr/network_collapse > 0 needs Material/structured_zr/network_rigidity > 0: "
+                     "the network collapses below the rigidity threshold");
   const double bn = p_.beta_network;
   m_network_ = p_.a_s * bn * bn / (2.0 * (1.0 + bn * bn));
   fabric_scale_max_ = (a_max - 1e-12) / std::max(p_.a_s, p_.a_renewal);
@@ -161,6 +165,16 @@ double StructuredZR::production_factor(const State& y, const Mat3& L) const {
   return z * positive_power(0.5 * (1 + alignment(y, L)), p_.q_production);
 }
 
+double StructuredZR::collapse_rate(double zeta, double g) const {
+  if (p_.k_collapse == 0 || !(zeta < p_.zeta_rigid)) return 0.0;
+  return p_.k_collapse * g * std::max(zeta, 0.0) * (1.0 - zeta / p_.zeta_rigid);
+}
+
+double StructuredZR::collapse_rate_derivative(double zeta, double g) const {
+  if (p_.k_collapse == 0 || !(zeta < p_.zeta_rigid) || !(zeta > 0)) return 0.0;
+  return p_.k_collapse * g * (1.0 - 2.0 * zeta / p_.zeta_rigid);
+}
+
 double StructuredZR::rigidity(double zeta) const {
   if (p_.zeta_rigid == 0) return 1.0;
   return std::max(0.0, zeta - p_.zeta_rigid) / (1.0 - p_.zeta_rigid);
@@ -190,7 +204,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
-                k_d * zeta * e;
+                k_d * zeta * e - collapse_rate(zeta, g);
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
@@ -286,7 +300,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   }
   J.block<6, 1>(0, kPhi) = -u * dk_d_dphi * e * S;
   J(kPhi, kPhi) = -k.D.trace();
-  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e;
+  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e - collapse_rate_derivative(zeta, g);
   J(kZeta, kPhi) = -dk_d_dphi * zeta * e;
   if (wc == 0) {
     J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - k_d * zeta * de_ds) * ds_db;
@@ -344,6 +358,17 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
       } else {
         zeta = A / (A + break_rate(phi) * e);
       }
+      if (p_.k_collapse > 0 && zeta < p_.zeta_rigid) {
+        // Below rigidity the collapse joins the destruction: the largest root of
+        // F(z) = A (1 - z)(1 - c + c z) - k_d e z - k_f g z (1 - z/zeta_c) below zeta_c (F(zeta_c) < 0
+        // because the root without the collapse lies below it; F(0) = A (1 - c) >= 0).
+        const auto F = [&](double z) { return A * (1 - z) * (1 - cc + cc * z) - break_rate(phi) * e * z - collapse_rate(z, g); };
+        double hi = p_.zeta_rigid, lo = hi;
+        constexpr int kScan = 1000;
+        for (int i = 1; i <= kScan && F(lo) < 0; ++i) lo = p_.zeta_rigid * (1.0 - double(i) / kScan);
+        for (int i = 0; i < 100 && hi - lo > 1e-15; ++i) (F(0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
+        zeta = lo;
+      }
       if (p_.a_renewal == 0 || (it > 0 && std::abs(zeta - previous) < 1e-15)) break;
       const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
       const double rho = C / std::max(zeta, kRenewalFloor);
@@ -392,6 +417,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.q_production = v.real("network_load_alignment");
   p.unloading = v.real("network_unloading");
   p.zeta_rigid = v.real("network_rigidity");
+  p.k_collapse = v.real("network_collapse");
   return p;
 }
 
@@ -451,6 +477,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: zeta_c > 0, the structural stress is carried by the network above this density only, sigma = "
        "max(0, zeta - zeta_c)/(1 - zeta_c) sp + v c4 D (a packing below rigidity carries no load; 0: sigma = sp + v c4 "
        "D) [-]"},
+      {"network_collapse", "0", K::Double, 0, 1e4, "",
+       "structured_zr: k_f, below the rigidity threshold zeta_c the network collapses, its contacts opening at k_f g "
+       "zeta (1 - zeta/zeta_c) on top of the misfit's destruction (a floppy packing cannot hold its contacts under "
+       "shear; needs network_rigidity > 0; 0: no collapse) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

@@ -85,6 +85,12 @@ struct StructureParameters {
   // DEM's pressure follows max(0, Z/Z_ss - 0.83)/0.17 at the minima of every protocol and
   // state); 0: h = 1, the law without it.
   double zeta_rigid = 0.0;  // [-]
+  // Collapse of a floppy network k_f: below the rigidity threshold the packing cannot hold
+  // its contacts under shear; they open at k_f g zeta (1 - zeta/zeta_c) on top of the
+  // misfit's destruction, whatever the alignment (the DEM's unjammed phi = 0.58 loses half its
+  // contacts within a strain of 0.05 after any turn; docs/structure.md "Collapse below
+  // rigidity"). Needs zeta_c > 0; 0: the law without it.
+  double k_collapse = 0.0;  // [-]
 };
 
 class StructuredZR final : public Model {
@@ -156,6 +162,10 @@ class StructuredZR final : public Model {
   static constexpr double kRigidityFloor = 0.05;
   /// zeta^n ((1 + s)/2)^q_p: the share of the ZR production the network makes (zeta^n when q_p = 0).
   double production_factor(const State& y, const Mat3& L) const;
+  /// k_f g zeta (1 - zeta/zeta_c) below zeta_c, else 0: the rate at which a floppy network
+  /// loses contacts under the shear rate g (network_collapse), and its derivative in zeta.
+  double collapse_rate(double zeta, double g) const;
+  double collapse_rate_derivative(double zeta, double g) const;
   /// The steady fabric under L at phi (zero at rest).
   Mat3 steady_fabric(const Mat3& L, double phi) const;
 

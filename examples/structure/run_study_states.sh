@@ -105,6 +105,11 @@ if [ -n "${RIGIDITY_FIXED:-}" ] && [ "${RIGIDITY:-0}" = 1 ]; then
   echo "$0: RIGIDITY=1 fits network_rigidity, RIGIDITY_FIXED fixes it: set one of them" >&2
   exit 2
 fi
+# COLLAPSE=1: network_collapse k_f free (needs RIGIDITY=1 or RIGIDITY_FIXED; start 10 a
+# priori, the middle of its box geometrically): below the rigidity threshold the network
+# collapses, k_f g zeta (1 - zeta/zeta_c) on top of the misfit's destruction
+# (docs/structure.md, "Collapse below rigidity").
+if [ "${COLLAPSE:-0}" = 1 ]; then free="$free, network_collapse"; fi
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
 # after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
@@ -174,6 +179,7 @@ f=$out/scene.prm
   fi
   if [ "${RIGIDITY:-0}" = 1 ]; then echo "  set network_rigidity = $(awk "BEGIN { print ${RIGIDITY_START:-0.5} * ($scale) }")"; fi
   if [ -n "${RIGIDITY_FIXED:-}" ]; then echo "  set network_rigidity = $RIGIDITY_FIXED"; fi
+  if [ "${COLLAPSE:-0}" = 1 ]; then echo "  set network_collapse = $(awk "BEGIN { print 10 * ($scale) }")"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do

@@ -250,7 +250,8 @@ TEST(StructuredZR, AnalyticJacobianMatchesFiniteDifferences) {
                                 {"network_break_phi_reference", "0.58"}, {"network_break_contact", w},
                                 {"network_load_alignment", std::string(w) == "0.6" ? "1.7" : "0"},
                                 {"network_unloading", std::string(w) == "0.6" ? "3.5" : "2.5"},
-                                {"network_rigidity", std::string(w) == "0.6" ? "0.2" : "0.3"}})
+                                {"network_rigidity", std::string(w) == "0.6" ? "0.2" : "0.55"},
+                                {"network_collapse", std::string(w) == "0.6" ? "0" : "12"}})
                   : structured({{"network_exponent", "1.5"}, {"network_cooperative", "0.6"}});
     Mat3 L = simple_shear(0.8);
     L(1, 0) = -0.3;
@@ -538,6 +539,66 @@ TEST(StructuredZR, ANetworkBelowRigidityCarriesNoStress) {
   EXPECT_GT(a.p_min, 0.3 * a.p_ss);
   EXPECT_EQ(b.p_min, 0.0);
   EXPECT_TRUE(std::isfinite(b.strain_p90));  // the pressure returns once the network is rigid again
+}
+
+// network_collapse k_f: below the rigidity threshold zeta_c the network loses contacts at
+// k_f g zeta (1 - zeta/zeta_c) on top of the misfit's destruction. Checked against that
+// formula through rate() at a state below zeta_c (an independent path), and in runs: a
+// reversal that takes the network below zeta_c collapses it further, a run that stays above
+// it is the same bytes as the law without the key, steady simple shear is the ZR one, and
+// the steady state of a flow whose fixed point lies below zeta_c is a fixed point of the rate.
+TEST(StructuredZR, AFloppyNetworkCollapsesBelowRigidityAndNowhereElse) {
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}, {"network_rigidity", "0.7"}};
+  auto without = structured(keys);
+  // k_f = 10 < the k_b (1 - z)/(z (1 - z/zeta_c)) of every z below zeta_c: creation outruns
+  // the collapse and the network is rebuilt (with k_f = 30 it stays floppy at zeta ~ 0.14).
+  keys["network_collapse"] = "10";
+  auto with = structured(keys);
+  expect_steady_simple_shear_is_zr(*with);
+  // The rate: the same state below zeta_c, the difference is the collapse alone.
+  const Mat3 L = simple_shear(0.4);
+  State y = with->steady_state(simple_shear(1.0), 0.6);
+  y[StructuredZR::kZeta] = 0.5;
+  y.segment<6>(StructuredZR::kFabric) *= -0.5;
+  State fa, fb;
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_NEAR(fb[StructuredZR::kZeta] - fa[StructuredZR::kZeta], -10 * 0.4 * 0.5 * (1 - 0.5 / 0.7), 1e-13);
+  fb[StructuredZR::kZeta] = fa[StructuredZR::kZeta];
+  EXPECT_EQ((fb - fa).norm(), 0.0);  // nothing but zeta's rate moves
+  y[StructuredZR::kZeta] = 0.7;      // at the threshold and above: no collapse
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_EQ((fb - fa).norm(), 0.0);
+  // A reversal below the threshold: deeper.
+  const auto a = reversal_numbers(*without, 0.1, 100.0, 140.0), b = reversal_numbers(*with, 0.1, 100.0, 140.0);
+  std::printf("network_collapse = 10: zeta_min %.4g -> %.4g\n", a.zeta_min, b.zeta_min);
+  ASSERT_LT(a.zeta_min, 0.7);
+  EXPECT_LT(b.zeta_min, a.zeta_min - 0.03);  // 0.605 -> 0.556
+  EXPECT_TRUE(std::isfinite(b.strain_p90));  // and it is rebuilt
+  // A reversal that stays above the threshold (zeta_c = 0.1, weak destruction): the same bytes.
+  keys = {{"network_break", "1"}, {"network_build", "4"}, {"network_rigidity", "0.1"}};
+  const auto c = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  keys["network_collapse"] = "30";
+  const auto d = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  ASSERT_GT(c.zeta_min, 0.1);
+  EXPECT_EQ(c.zeta_min, d.zeta_min);
+  EXPECT_EQ(c.p_min, d.p_min);
+  // The steady state of shear with extra vorticity (s < 1, e > 0) whose fixed point without
+  // the collapse lies below zeta_c = 0.99: the largest root with it, a fixed point of the rate.
+  Mat3 rotational = simple_shear(0.7);
+  rotational(1, 0) = -0.3;
+  keys = {{"network_break", "200"}, {"network_rigidity", "0.99"}};
+  auto plain = structured(keys);
+  keys["network_collapse"] = "50";
+  auto collapsing = structured(keys);
+  const State y0 = plain->steady_state(rotational, 0.6), y1 = collapsing->steady_state(rotational, 0.6);
+  ASSERT_LT(y0[StructuredZR::kZeta], 0.99);
+  EXPECT_LT(y1[StructuredZR::kZeta], y0[StructuredZR::kZeta]);
+  State f;
+  collapsing->rate(y1, rotational, Mat3::Zero(), f);
+  EXPECT_LT(f.norm(), 1e-12 * y1.norm());
+  EXPECT_THROW(structured({{"network_collapse", "1"}}), InputError);  // needs network_rigidity
 }
 
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
