@@ -158,7 +158,8 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "network_unloading") return {0, 64, 1};
   if (name == "network_rigidity") return {0, 0.99, 0.5};
   // k_f g: up to 200 per unit strain, a floppy network gone within a strain of 0.01 (the DEM's
-  // unjammed phi 0.58 loses half its contacts within 0.02-0.07 after any turn).
+  // unjammed phi 0.58 loses 30-64 % of its contacts within a strain of 0.02 after turns by
+  // 45-90 degrees).
   if (name == "network_collapse") return {0, 200, 10};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};

@@ -16,6 +16,7 @@
 //   (fabric_amplitude_phi_slope lambda != 0: a_s, a_c and m times f(phi) = exp(-lambda (phi - phi_ref)))
 //            (with a_n and network_break_contact w > 0: s_d = (1 - w) s_n + w s_a in e only)
 //   network  dzeta/dt     = k_b g (1 - zeta) (1 - c + c zeta) ((1 + s)/2)^q_c - k_d zeta e   (c = q_c = 0 by default)
+//            (network_collapse k_f > 0: also - k_f g zeta (1 - zeta/zeta_c) below zeta_c = network_rigidity)
 //   stress   D_J sp/Dt    = -(r + k_d e) sp + zeta^n [c1 I + (c2 - c4 r) D + c3 D.D] - v (dc4/dt) D
 //            (network_load_alignment q_p > 0: zeta^n ((1 + s)/2)^q_p in place of zeta^n)
 //            sigma        = sp + v c4 D,   v = zeta^m ((1 + s)/2)^q, dphi/dt = -phi tr D
@@ -87,9 +88,10 @@ struct StructureParameters {
   double zeta_rigid = 0.0;  // [-]
   // Collapse of a floppy network k_f: below the rigidity threshold the packing cannot hold
   // its contacts under shear; they open at k_f g zeta (1 - zeta/zeta_c) on top of the
-  // misfit's destruction, whatever the alignment (the DEM's unjammed phi = 0.58 loses half its
-  // contacts within a strain of 0.05 after any turn; docs/structure.md "Collapse below
-  // rigidity"). Needs zeta_c > 0; 0: the law without it.
+  // misfit's destruction, whatever the alignment (the DEM's unjammed phi = 0.58 loses 30-64 %
+  // of its contacts within a strain of 0.02 after turns by 45-90 degrees; docs/structure.md,
+  // "Why k_f"). Needs zeta_c > 0; 0: the law without it. Fitted on the allowed protocols it is
+  // undetermined (the fitted law's network stays above zeta_c): opt-in.
   double k_collapse = 0.0;  // [-]
 };
 
