@@ -81,8 +81,12 @@ int main(int argc, char** argv) {
         wall[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       }
     }
+    // Microseconds per particle-step of simulation k from its seconds t[k].
+    auto per_particle_step = [&](const std::vector<double>& t, std::size_t k) {
+      return 1e6 * t[k] / (double(steps[k]) * double(sims[k]->particles().size()));
+    };
     if (by_threads) {
-      auto wall_us = [&](std::size_t k) { return 1e6 * wall[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
+      auto wall_us = [&](std::size_t k) { return per_particle_step(wall, k); };
       std::printf("%8s %8s %8s %14s %10s   (interleaved)\n", "N", "threads", "steps", "us/pstep wall", "speed-up");
       const std::size_t m = sizes.size();
       for (std::size_t k = 0; k < sims.size(); ++k)
@@ -91,7 +95,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::printf("%8s %8s %14s %10s   (interleaved)\n", "N", "steps", "us/pstep cpu", "cpu/first");
-    auto cost = [&](std::size_t k) { return 1e6 * cpu[k] / (double(steps[k]) * double(sims[k]->particles().size())); };
+    auto cost = [&](std::size_t k) { return per_particle_step(cpu, k); };
     for (std::size_t k = 0; k < sims.size(); ++k) {
       const double c = cost(k), c_first = cost(0);
       std::printf("%8zu %8ld %14.4f %10.2f\n", sims[k]->particles().size(), steps[k], c, c / c_first);
