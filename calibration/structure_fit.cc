@@ -39,7 +39,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break_phi_slope", "fabric_amplitude_phi_slope",
                                                  "network_break_contact",
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
-                                                 "network_collapse", "Z_ss", "Z_offset"};
+                                                 "network_collapse", "network_break_pressure_exponent", "Z_ss",
+                                                 "Z_offset"};
   return names;
 }
 
@@ -161,6 +162,8 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   // unjammed phi 0.58 loses 30-64 % of its contacts within a strain of 0.02 after turns by
   // 45-90 degrees).
   if (name == "network_collapse") return {0, 200, 10};
+  // (p_ref/p_n)^nu: nu = 4 makes a network at half its steady pressure lose contacts 16 x faster.
+  if (name == "network_break_pressure_exponent") return {0, 4, 1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

@@ -57,6 +57,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
     throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
+  if (!(p_.nu_pressure >= 0)) throw InputError("Material/structured_zr/network_break_pressure_exponent must be non-negative");
   if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
   if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
     throw InputError("Material/structured_zr/network_collapse > 0 needs Material/structured_zr/network_rigidity > 0: "
@@ -142,6 +143,23 @@ double StructuredZR::break_rate(double phi) const {
   return p_.kappa_break == 0 ? p_.k_break : p_.k_break * std::exp(-p_.kappa_break * (phi - p_.phi_break));
 }
 
+double StructuredZR::pressure_break_factor(const State& y, const Mat3& L) const {
+  if (p_.nu_pressure == 0) return 1.0;
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 1.0;
+  return pressure_break_factor(y, k, law_->evaluate(y[kPhi], k.gamma_eq));
+}
+
+double StructuredZR::pressure_break_factor(const State& y, const Kinematics& k, const Coefficients& c) const {
+  if (p_.nu_pressure == 0 || !(k.gamma_eq > 0)) return 1.0;
+  // The trace of the spin terms vanishes: the ZR steady structural pressure is tau tr(P)/3
+  // exactly, in every flow (sign: compression has a negative trace).
+  const double p_ref = -production(y[kPhi], k, c).trace() / (3.0 * c.inv_tau());
+  if (!(p_ref > 0)) return 1.0;
+  const double p_n = -rigidity(y[kZeta]) * (y[0] + y[1] + y[2]) / 3.0;
+  return std::pow(p_ref / std::max(p_n, kPressureFloor * p_ref), p_.nu_pressure);
+}
+
 Mat3 StructuredZR::production(double, const Kinematics& k, const Coefficients& c) const {
   return zr_production(k, c);
 }
@@ -200,7 +218,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const Mat3 Dd = deviator(k.D);
   const double e = misfit(y, L);
   const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
-  const double k_d = break_rate(phi);
+  const double k_d = break_rate(phi) * pressure_break_factor(y, k, c);
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
@@ -232,7 +250,8 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
   // Central differences where phi enters beyond k_d(phi): the coefficient law or the fabric
   // amplitude (below, f = 1).
-  if (law_->depends_on_phi() || p_.kappa_fabric != 0) {
+  // Central differences too with the pressure's destruction factor (network_break_pressure_exponent).
+  if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -336,53 +355,66 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
   const Kinematics k(L);
   const Coefficients c = law_->evaluate(phi, k.gamma_eq);
   State y = rest_state(phi);
-  double zeta = p_.zeta_rest, e = 0;
-  if (k.gamma_eq > 0) {
-    const double g = k.gamma_eq;
-    const Mat3 Dd = deviator(k.D);
-    y.segment<6>(kFabric) = to_voigt(steady_fabric(L, phi));
-    if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric_of_rate(L, phi, p_.beta_network));
-    // With fabric renewal the measured fabric depends on the creation rate, hence on zeta:
-    // a fixed point (in simple shear zeta = 1, nothing is created and one pass is exact).
-    for (int it = 0; it < (p_.a_renewal > 0 ? 200 : 1); ++it) {
-      e = misfit(y, L);
-      const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
-      // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
-      const double A = p_.k_build * g * creation, cc = p_.cooperative, b = break_rate(phi) * e - A * (2 * cc - 1);
-      const double previous = zeta;
-      if (cc > 0) {
-        const double disc = b * b + 4 * A * cc * A * (1 - cc);
-        // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
-        // equation is A z^2 + b z = 0.
-        zeta = cc < 1 ? 2 * A * (1 - cc) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * cc));
-      } else {
-        zeta = A / (A + break_rate(phi) * e);
+  // With network_break_pressure_exponent the destruction rate depends on the structural
+  // pressure the network carries: a fixed point of (zeta, sp) in that factor (one pass otherwise; in
+  // steady simple shear e = 0 and it does not enter).
+  double pf = 1;
+  for (int outer = 0;; ++outer) {
+    const double k_d = break_rate(phi) * pf;
+    double zeta = p_.zeta_rest, e = 0;
+    if (k.gamma_eq > 0) {
+      const double g = k.gamma_eq;
+      const Mat3 Dd = deviator(k.D);
+      y.segment<6>(kFabric) = to_voigt(steady_fabric(L, phi));
+      if (p_.beta_network > 0) y.segment<6>(kNetworkFabric) = to_voigt(steady_fabric_of_rate(L, phi, p_.beta_network));
+      // With fabric renewal the measured fabric depends on the creation rate, hence on zeta:
+      // a fixed point (in simple shear zeta = 1, nothing is created and one pass is exact).
+      for (int it = 0; it < (p_.a_renewal > 0 ? 200 : 1); ++it) {
+        e = misfit(y, L);
+        const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
+        // k_b g h (1 - z)(1 - c + c z) = k_d e z: A c z^2 + (k_d e - A (2c - 1)) z - A (1 - c) = 0.
+        const double A = p_.k_build * g * creation, cc = p_.cooperative, b = k_d * e - A * (2 * cc - 1);
+        const double previous = zeta;
+        if (cc > 0) {
+          const double disc = b * b + 4 * A * cc * A * (1 - cc);
+          // The positive root (1 at e = 0), in the cancellation-free form for c < 1; at c = 1 the
+          // equation is A z^2 + b z = 0.
+          zeta = cc < 1 ? 2 * A * (1 - cc) / (b + std::sqrt(disc)) : std::max(0.0, -b / (A * cc));
+        } else {
+          zeta = A / (A + k_d * e);
+        }
+        if (p_.k_collapse > 0 && zeta < p_.zeta_rigid) {
+          // Below rigidity the collapse joins the destruction: the largest root of
+          // F(z) = A (1 - z)(1 - c + c z) - k_d e z - k_f g z (1 - z/zeta_c) below zeta_c (F(zeta_c) < 0
+          // because the root without the collapse lies below it; F(0) = A (1 - c) >= 0).
+          const auto F = [&](double z) { return A * (1 - z) * (1 - cc + cc * z) - k_d * e * z - collapse_rate(z, g); };
+          double hi = p_.zeta_rigid, lo = hi;
+          constexpr int kScan = 1000;
+          for (int i = 1; i <= kScan && F(lo) < 0; ++i) lo = p_.zeta_rigid * (1.0 - double(i) / kScan);
+          for (int i = 0; i < 100 && hi - lo > 1e-15; ++i) (F(0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
+          zeta = lo;
+        }
+        if (p_.a_renewal == 0 || (it > 0 && std::abs(zeta - previous) < 1e-15)) break;
+        const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
+        const double rho = C / std::max(zeta, kRenewalFloor);
+        const Eigen::Matrix<double, 6, 6> M = corotational_relaxation_operator(k.W, p_.beta * g + rho);
+        y.segment<6>(kFabric) =
+            M.fullPivLu().solve(to_voigt(fabric_scale(phi) * (p_.beta * p_.a_s + rho * p_.a_renewal / g) * Dd));
       }
-      if (p_.k_collapse > 0 && zeta < p_.zeta_rigid) {
-        // Below rigidity the collapse joins the destruction: the largest root of
-        // F(z) = A (1 - z)(1 - c + c z) - k_d e z - k_f g z (1 - z/zeta_c) below zeta_c (F(zeta_c) < 0
-        // because the root without the collapse lies below it; F(0) = A (1 - c) >= 0).
-        const auto F = [&](double z) { return A * (1 - z) * (1 - cc + cc * z) - break_rate(phi) * e * z - collapse_rate(z, g); };
-        double hi = p_.zeta_rigid, lo = hi;
-        constexpr int kScan = 1000;
-        for (int i = 1; i <= kScan && F(lo) < 0; ++i) lo = p_.zeta_rigid * (1.0 - double(i) / kScan);
-        for (int i = 0; i < 100 && hi - lo > 1e-15; ++i) (F(0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
-        zeta = lo;
-      }
-      if (p_.a_renewal == 0 || (it > 0 && std::abs(zeta - previous) < 1e-15)) break;
-      const double C = std::max(0.0, A * (1 - zeta) * (1 - cc + cc * zeta));
-      const double rho = C / std::max(zeta, kRenewalFloor);
-      const Eigen::Matrix<double, 6, 6> M = corotational_relaxation_operator(k.W, p_.beta * g + rho);
-      y.segment<6>(kFabric) =
-          M.fullPivLu().solve(to_voigt(fabric_scale(phi) * (p_.beta * p_.a_s + rho * p_.a_renewal / g) * Dd));
     }
+    y[kZeta] = zeta;
+    const double r = c.inv_tau() + p_.unloading * k_d * e;
+    if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
+    const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
+    y.head<6>() = A6.fullPivLu().solve(-to_voigt(production_factor(y, L) * production(phi, k, c)));
+    if (p_.nu_pressure == 0) return y;
+    const double F_next = pressure_break_factor(y, L);
+    if (std::abs(F_next - pf) <= 1e-13 * pf) return y;
+    if (outer == 500)
+      throw NumericalError("structured_zr: no steady state with network_break_pressure_exponent: the destruction "
+                           "factor of the pressure does not settle (last " + std::to_string(pf) + " -> " + std::to_string(F_next) + ")");
+    pf = F_next;
   }
-  y[kZeta] = zeta;
-  const double r = c.inv_tau() + p_.unloading * break_rate(phi) * e;
-  if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
-  const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
-  y.head<6>() = A6.fullPivLu().solve(-to_voigt(production_factor(y, L) * production(phi, k, c)));
-  return y;
 }
 
 void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) const {
@@ -418,6 +450,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.unloading = v.real("network_unloading");
   p.zeta_rigid = v.real("network_rigidity");
   p.k_collapse = v.real("network_collapse");
+  p.nu_pressure = v.real("network_break_pressure_exponent");
   return p;
 }
 
@@ -481,6 +514,11 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: k_f, below the rigidity threshold zeta_c the network collapses, its contacts opening at k_f g "
        "zeta (1 - zeta/zeta_c) on top of the misfit's destruction (a floppy packing cannot hold its contacts under "
        "shear; needs network_rigidity > 0; 0: no collapse) [-]"},
+      {"network_break_pressure_exponent", "0", K::Double, 0, 8, "",
+       "structured_zr: nu > 0, contacts and their stress are destroyed at k_d (p_ref/p_n)^nu: p_n the pressure the "
+       "network carries, p_ref the ZR law's steady structural pressure at the same phi and rate (a contact opens "
+       "after an extension of the order of its overlap, which scales with its load; 1 in steady simple shear; p_n "
+       "floored at 0.01 p_ref; 0: the law without it) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

@@ -93,6 +93,14 @@ struct StructureParameters {
   // "Why k_f"). Needs zeta_c > 0; 0: the law without it. Fitted on the allowed protocols it is
   // undetermined (the fitted law's network stays above zeta_c): opt-in.
   double k_collapse = 0.0;  // [-]
+  // Destruction by the load the network carries, k_d (p_ref/p_n)^nu: a contact opens after
+  // an extension of the order of its overlap, and the overlap scales with the force it carries.
+  // p_n = -h(zeta) tr(sp)/3 is the network's pressure, p_ref = -tr(sp_ZR)/3 = -tau tr(P)/3 the
+  // ZR law's steady structural pressure at the same phi and rate (so the factor is 1 in steady
+  // simple shear); p_n is floored at kPressureFloor p_ref. As a turn unloads the network its
+  // contacts open faster: the unloading feeds itself (docs/structure.md, "Why nu"). 0: the law
+  // without it.
+  double nu_pressure = 0.0;  // [-]
 };
 
 class StructuredZR final : public Model {
@@ -117,6 +125,12 @@ class StructuredZR final : public Model {
   const CoefficientLaw& law() const { return *law_; }
   /// k_d at the volume fraction phi (network_break, network_break_phi_slope).
   double break_rate(double phi) const;
+  /// (p_ref/max(p_n, kPressureFloor p_ref))^nu (network_break_pressure_exponent): how much faster
+  /// the network loses contacts and their stress when it carries less than the ZR law's steady
+  /// structural pressure at this phi and rate; 1 when nu = 0, at rest, or where the ZR
+  /// production is not compressive (p_ref <= 0).
+  double pressure_break_factor(const State& y, const Mat3& L) const;
+  static constexpr double kPressureFloor = 0.01;
   const StructureParameters& parameters() const { return p_; }
   /// f(phi) = exp(-lambda (phi - phi_ref)) (fabric_amplitude_phi_slope), at most the factor
   /// that takes the larger of a_s, a_c to 2/sqrt 3; 1 when lambda = 0.
@@ -175,6 +189,8 @@ class StructuredZR final : public Model {
   /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
   Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
+  /// pressure_break_factor with the kinematics and coefficients of the caller.
+  double pressure_break_factor(const State& y, const Kinematics& k, const Coefficients& c) const;
   /// The steady fabric of rate beta under L at phi.
   Mat3 steady_fabric_of_rate(const Mat3& L, double phi, double beta) const;
   int network_fabric_index() const { return p_.beta_network > 0 ? kNetworkFabric : kFabric; }

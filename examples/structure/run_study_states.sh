@@ -110,6 +110,10 @@ fi
 # collapses, k_f g zeta (1 - zeta/zeta_c) on top of the misfit's destruction
 # (docs/structure.md, "Collapse below rigidity").
 if [ "${COLLAPSE:-0}" = 1 ]; then free="$free, network_collapse"; fi
+# PRESSURE_BREAK=1: network_break_pressure_exponent nu free (start 1 a priori: the extension
+# that opens a contact is its overlap, proportional to its force): contacts and their stress
+# are destroyed at k_d (p_ref/p_n)^nu, faster as the network unloads (docs/structure.md, "Why nu").
+if [ "${PRESSURE_BREAK:-0}" = 1 ]; then free="$free, network_break_pressure_exponent"; fi
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
 # after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
@@ -180,6 +184,7 @@ f=$out/scene.prm
   if [ "${RIGIDITY:-0}" = 1 ]; then echo "  set network_rigidity = $(awk "BEGIN { print ${RIGIDITY_START:-0.5} * ($scale) }")"; fi
   if [ -n "${RIGIDITY_FIXED:-}" ]; then echo "  set network_rigidity = $RIGIDITY_FIXED"; fi
   if [ "${COLLAPSE:-0}" = 1 ]; then echo "  set network_collapse = $(awk "BEGIN { print 10 * ($scale) }")"; fi
+  if [ "${PRESSURE_BREAK:-0}" = 1 ]; then echo "  set network_break_pressure_exponent = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do

@@ -601,6 +601,74 @@ TEST(StructuredZR, AFloppyNetworkCollapsesBelowRigidityAndNowhereElse) {
   EXPECT_THROW(structured({{"network_collapse", "1"}}), InputError);  // needs network_rigidity
 }
 
+// The lowest zeta after the shear direction turns by `angle` degrees in the flow-vorticity
+// plane (180: the reversal) at gamma_dot = 0.1, from steady shear, over a strain of 4.
+double zeta_min_after_turn(const Model& m, double angle) {
+  ShearProtocol p{"rotation", 0.1, 100.0, 140.0};
+  p.rotation_angle = angle;
+  const auto run = run_point(m, *make_shear_path(p), InitialState::steady, 0.6, method("cvode", 1e-2, 1e-10), 0.01);
+  double z = 1;
+  for (const auto& s : run.samples) z = std::min(z, s.y[StructuredZR::kZeta]);
+  return z;
+}
+
+// network_break_pressure_exponent nu: contacts and their stress are destroyed at k_d
+// (p_ref/p_n)^nu, p_n the pressure the network carries, p_ref the ZR law's steady structural
+// pressure at the same phi and rate. Checked through rate() against that formula (p_n = p_ref/4
+// gives 4 x the destruction of the law without the key, a network carrying nothing the floor's
+// 100 x), in steady simple shear (the ZR stress: e = 0), at the steady state of a flow with
+// e > 0 (a fixed point of the rate), and in runs: a turn unloads the network, its contacts
+// open faster, and the loss after a reversal grows against that after a 90-degree turn.
+TEST(StructuredZR, ContactsOpenFasterAsTheNetworkUnloads) {
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
+  auto without = structured(keys);
+  keys["network_break_pressure_exponent"] = "1";
+  auto with = structured(keys);
+  const auto& law = dynamic_cast<const StructuredZR&>(*with);
+  expect_steady_simple_shear_is_zr(*with);
+  const Mat3 L = simple_shear(0.4);
+  State y = with->steady_state(L, 0.6);
+  EXPECT_NEAR(law.pressure_break_factor(y, L), 1.0, 1e-12);  // the steady pressure is p_ref
+  // A network at a quarter of its steady pressure, its fabric turned half away (e > 0).
+  y.head<6>() *= 0.25;
+  y.segment<6>(StructuredZR::kFabric) *= -0.5;
+  const double e = law.misfit(y, L);
+  ASSERT_GT(e, 0.1 * 0.4);
+  EXPECT_NEAR(law.pressure_break_factor(y, L), 4.0, 1e-12);
+  State fa, fb;
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  // The extra destruction (4 - 1) k_d e of zeta and of sp, to rounding of rates of order 1.
+  EXPECT_NEAR(fb[StructuredZR::kZeta] - fa[StructuredZR::kZeta], -3 * 8 * e * y[StructuredZR::kZeta], 1e-12);
+  EXPECT_LT((fb.head<6>() - fa.head<6>() + 3 * 8 * e * y.head<6>()).norm(), 1e-12 * y.head<6>().norm());
+  fb.head<8>() = fa.head<8>();
+  EXPECT_EQ((fb - fa).norm(), 0.0);  // nothing else moves
+  y.head<6>() *= 0.0;  // a network that carries nothing: the floor 0.01 p_ref
+  EXPECT_NEAR(law.pressure_break_factor(y, L), 100.0, 1e-10);
+  EXPECT_EQ(law.pressure_break_factor(y, Mat3::Zero()), 1.0);  // at rest nothing breaks anyway
+  // The steady state of shear with extra vorticity (s < 1, e > 0): the pressure of the network
+  // is below p_ref there, a fixed point of (zeta, sp) in the factor, and a fixed point of the rate.
+  Mat3 rotational = simple_shear(0.7);
+  rotational(1, 0) = -0.3;
+  const State y0 = without->steady_state(rotational, 0.6), y1 = with->steady_state(rotational, 0.6);
+  ASSERT_LT(y0[StructuredZR::kZeta], 1.0);
+  EXPECT_GT(law.pressure_break_factor(y1, rotational), 1.0);
+  EXPECT_LT(y1[StructuredZR::kZeta], y0[StructuredZR::kZeta]);
+  State f;
+  with->rate(y1, rotational, Mat3::Zero(), f);
+  EXPECT_LT(f.norm(), 1e-12 * y1.norm());
+  // Turns: the network loses more with the key, and the reversal's loss grows against the
+  // 90-degree turn's (the unloading feeds itself where the turn unloads most).
+  const double a90 = 1 - zeta_min_after_turn(*without, 90), a180 = 1 - zeta_min_after_turn(*without, 180);
+  const double b90 = 1 - zeta_min_after_turn(*with, 90), b180 = 1 - zeta_min_after_turn(*with, 180);
+  std::printf("network_break_pressure_exponent = 1: loss after 90 / 180 degrees %.4g / %.4g -> %.4g / %.4g\n", a90, a180,
+              b90, b180);
+  EXPECT_GT(b90, a90);
+  EXPECT_GT(b180, a180);
+  EXPECT_GT(b180 / b90, 1.15 * (a180 / a90));  // 0.396/0.228 -> 0.578/0.274: 1.22 x
+  EXPECT_THROW(structured({{"network_break_pressure_exponent", "-1"}}), InputError);
+}
+
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
   auto s = structured();
   auto z = zr_dense();
