@@ -39,7 +39,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break_phi_slope", "fabric_amplitude_phi_slope",
                                                  "network_break_contact",
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
-                                                 "network_collapse", "network_break_pressure_exponent", "Z_ss",
+                                                 "network_collapse", "network_break_pressure_exponent",
+                                                 "network_rigidity_jamming", "network_rigidity_jamming_width", "Z_ss",
                                                  "Z_offset"};
   return names;
 }
@@ -92,7 +93,7 @@ StructureSeries structure_series(const Model& model, const StructureRun& run, co
     }
     y.head<6>() = structural;
     // sigma = h(zeta) sp + ...: the measured stress is what the network carries.
-    if (law && structured && !run.Z.empty()) y.head<6>() /= law->carried_share(y[StructuredZR::kZeta]);
+    if (law && structured && !run.Z.empty()) y.head<6>() /= law->carried_share(y[StructuredZR::kZeta], y[StructuredZR::kPhi]);
   }
   if (law && run.measured_start && !steady_start && !run.t.empty()) {
     try {
@@ -164,6 +165,10 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "network_collapse") return {0, 200, 10};
   // (p_ref/p_n)^nu: nu = 4 makes a network at half its steady pressure lose contacts 16 x faster.
   if (name == "network_break_pressure_exponent") return {0, 4, 1};
+  // Frictional spheres jam between random loose (~0.55) and random close packing (~0.64).
+  if (name == "network_rigidity_jamming") return {0.55, 0.64, 0.6};
+  // From a step (0.001: the threshold rises within 0.005 in phi) to a slope across all states.
+  if (name == "network_rigidity_jamming_width") return {0.001, 0.05, 0.005};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

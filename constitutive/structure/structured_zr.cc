@@ -57,6 +57,12 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.q_production >= 0)) throw InputError("Material/structured_zr/network_load_alignment must be non-negative");
   if (!(p_.w_break_contact >= 0 && p_.w_break_contact <= 1))
     throw InputError("Material/structured_zr/network_break_contact must be in [0, 1]");
+  if (!(p_.phi_jamming >= 0 && p_.phi_jamming < 0.74))
+    throw InputError("Material/structured_zr/network_rigidity_jamming must be in [0, 0.74)");
+  if (!(p_.jamming_width > 0)) throw InputError("Material/structured_zr/network_rigidity_jamming_width must be positive");
+  if (p_.phi_jamming > 0 && p_.zeta_rigid == 0)
+    throw InputError("Material/structured_zr/network_rigidity_jamming > 0 needs Material/structured_zr/network_rigidity > 0: "
+                     "it moves the rigidity threshold across states");
   if (!(p_.nu_pressure >= 0)) throw InputError("Material/structured_zr/network_break_pressure_exponent must be non-negative");
   if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
   if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
@@ -156,7 +162,7 @@ double StructuredZR::pressure_break_factor(const State& y, const Kinematics& k, 
   // exactly, in every flow (sign: compression has a negative trace).
   const double p_ref = -production(y[kPhi], k, c).trace() / (3.0 * c.inv_tau());
   if (!(p_ref > 0)) return 1.0;
-  const double p_n = -rigidity(y[kZeta]) * (y[0] + y[1] + y[2]) / 3.0;
+  const double p_n = -rigidity(y[kZeta], y[kPhi]) * (y[0] + y[1] + y[2]) / 3.0;
   return std::pow(p_ref / std::max(p_n, kPressureFloor * p_ref), p_.nu_pressure);
 }
 
@@ -183,30 +189,42 @@ double StructuredZR::production_factor(const State& y, const Mat3& L) const {
   return z * positive_power(0.5 * (1 + alignment(y, L)), p_.q_production);
 }
 
-double StructuredZR::collapse_rate(double zeta, double g) const {
-  if (p_.k_collapse == 0 || !(zeta < p_.zeta_rigid)) return 0.0;
-  return p_.k_collapse * g * std::max(zeta, 0.0) * (1.0 - zeta / p_.zeta_rigid);
+double StructuredZR::rigidity_threshold(double phi) const {
+  if (p_.phi_jamming == 0) return p_.zeta_rigid;
+  return p_.zeta_rigid / (1.0 + std::exp(-(phi - p_.phi_jamming) / p_.jamming_width));
 }
 
-double StructuredZR::collapse_rate_derivative(double zeta, double g) const {
-  if (p_.k_collapse == 0 || !(zeta < p_.zeta_rigid) || !(zeta > 0)) return 0.0;
-  return p_.k_collapse * g * (1.0 - 2.0 * zeta / p_.zeta_rigid);
+double StructuredZR::collapse_rate(double zeta, double g, double phi) const {
+  const double zc = rigidity_threshold(phi);
+  if (p_.k_collapse == 0 || !(zeta < zc)) return 0.0;
+  return p_.k_collapse * g * std::max(zeta, 0.0) * (1.0 - zeta / zc);
 }
 
-double StructuredZR::rigidity(double zeta) const {
+double StructuredZR::collapse_rate_derivative(double zeta, double g, double phi) const {
+  const double zc = rigidity_threshold(phi);
+  if (p_.k_collapse == 0 || !(zeta < zc) || !(zeta > 0)) return 0.0;
+  return p_.k_collapse * g * (1.0 - 2.0 * zeta / zc);
+}
+
+double StructuredZR::rigidity(double zeta, double phi) const {
   if (p_.zeta_rigid == 0) return 1.0;
-  return std::max(0.0, zeta - p_.zeta_rigid) / (1.0 - p_.zeta_rigid);
+  const double zc = rigidity_threshold(phi);
+  return std::max(0.0, zeta - zc) / (1.0 - zc);
 }
 
-double StructuredZR::rigidity_derivative(double zeta) const {
-  return p_.zeta_rigid != 0 && zeta > p_.zeta_rigid ? 1.0 / (1.0 - p_.zeta_rigid) : 0.0;
+double StructuredZR::rigidity_derivative(double zeta, double phi) const {
+  if (p_.zeta_rigid == 0) return 0.0;
+  const double zc = rigidity_threshold(phi);
+  return zeta > zc ? 1.0 / (1.0 - zc) : 0.0;
 }
 
-double StructuredZR::carried_share(double zeta) const { return std::max(rigidity(zeta), kRigidityFloor); }
+double StructuredZR::carried_share(double zeta, double phi) const {
+  return std::max(rigidity(zeta, phi), kRigidityFloor);
+}
 
 Mat3 StructuredZR::stress(const State& y, const Mat3& L) const {
   const Kinematics k(L);
-  return rigidity(y[kZeta]) * from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
+  return rigidity(y[kZeta], y[kPhi]) * from_voigt(y.head<6>()) + viscous_factor(y, L) * law_->evaluate(y[kPhi], k.gamma_eq).c4 * k.D;
 }
 
 void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& ydot) const {
@@ -222,14 +240,14 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
-                k_d * zeta * e - collapse_rate(zeta, g);
+                k_d * zeta * e - collapse_rate(zeta, g, phi);
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
   if (p_.n_viscous != 0 || p_.q_alignment != 0) viscous_rate *= viscous_factor(y, L);
   // sigma = h sp + v c4 D: the rate term keeps sigma continuous through h sp, hence / h (with
   // a floor: a network below the rigidity threshold carries none of it).
-  if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta);
+  if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta, phi);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
                             production_factor(y, L) * production(phi, k, c) + viscous_rate);
   const double f = fabric_scale(phi);  // the fabric amplitudes at this phi: a_s f, a_c f
@@ -250,8 +268,9 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
 void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot, Eigen::MatrixXd& J) const {
   // Central differences where phi enters beyond k_d(phi): the coefficient law or the fabric
   // amplitude (below, f = 1).
-  // Central differences too with the pressure's destruction factor (network_break_pressure_exponent).
-  if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0) {
+  // Central differences too with the pressure's destruction factor (network_break_pressure_exponent)
+  // and with a rigidity threshold that depends on phi (network_rigidity_jamming).
+  if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0 || p_.phi_jamming != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -286,7 +305,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   // v = zeta^m ((1 + s)/2)^q multiplies the -(dc4/dt) D term T.
   const bool variable_viscous = p_.n_viscous != 0 || p_.q_alignment != 0;
   // With a rigidity threshold the c4 term enters sp divided by the carried share h_c(zeta).
-  const double hc = carried_share(zeta);  // 1 without network_rigidity
+  const double hc = carried_share(zeta, phi);  // 1 without network_rigidity
   const Vec6 T = to_voigt(c4_rate_term(phi, k, Ldot)) / hc;
   const double h_v = p_.q_alignment != 0 ? positive_power(hp, p_.q_alignment) : 1.0;
   const double w = 1 - p_.v_floor;  // v = v0 + w zeta^m h_v
@@ -304,10 +323,10 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   const double h_p = p_.q_production != 0 ? positive_power(hp, p_.q_production) : 1.0;
   const Vec6 P = to_voigt(production(phi, k, c));
   J.block<6, 1>(0, kZeta) = positive_power_derivative(zeta, p_.n_zeta) * h_p * P + dv_dzeta * T;
-  if (p_.zeta_rigid != 0 && rigidity(zeta) > kRigidityFloor) {
+  if (p_.zeta_rigid != 0 && rigidity(zeta, phi) > kRigidityFloor) {
     // d/dzeta of v T0 / h_c is -(h'/h_c) v (T0 / h_c) = -(h'/h_c) v T (above the floor).
     const double v = variable_viscous ? viscous_factor(y, L) : 1.0;
-    J.block<6, 1>(0, kZeta) += -(rigidity_derivative(zeta) / hc) * v * T;
+    J.block<6, 1>(0, kZeta) += -(rigidity_derivative(zeta, phi) / hc) * v * T;
   }
   if (p_.q_production != 0)
     J.block<6, 6>(0, bi) += positive_power(zeta, p_.n_zeta) * 0.5 * positive_power_derivative(hp, p_.q_production) * P * ds_db;
@@ -319,7 +338,7 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   }
   J.block<6, 1>(0, kPhi) = -u * dk_d_dphi * e * S;
   J(kPhi, kPhi) = -k.D.trace();
-  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e - collapse_rate_derivative(zeta, g);
+  J(kZeta, kZeta) = p_.k_build * g * h_c * dG - k_d * e - collapse_rate_derivative(zeta, g, phi);
   J(kZeta, kPhi) = -dk_d_dphi * zeta * e;
   if (wc == 0) {
     J.block<1, 6>(kZeta, bi) += (p_.k_build * g * G * dh_c - k_d * zeta * de_ds) * ds_db;
@@ -383,14 +402,15 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
         } else {
           zeta = A / (A + k_d * e);
         }
-        if (p_.k_collapse > 0 && zeta < p_.zeta_rigid) {
+        const double zc = rigidity_threshold(phi);
+        if (p_.k_collapse > 0 && zeta < zc) {
           // Below rigidity the collapse joins the destruction: the largest root of
           // F(z) = A (1 - z)(1 - c + c z) - k_d e z - k_f g z (1 - z/zeta_c) below zeta_c (F(zeta_c) < 0
           // because the root without the collapse lies below it; F(0) = A (1 - c) >= 0).
-          const auto F = [&](double z) { return A * (1 - z) * (1 - cc + cc * z) - k_d * e * z - collapse_rate(z, g); };
-          double hi = p_.zeta_rigid, lo = hi;
+          const auto F = [&](double z) { return A * (1 - z) * (1 - cc + cc * z) - k_d * e * z - collapse_rate(z, g, phi); };
+          double hi = zc, lo = hi;
           constexpr int kScan = 1000;
-          for (int i = 1; i <= kScan && F(lo) < 0; ++i) lo = p_.zeta_rigid * (1.0 - double(i) / kScan);
+          for (int i = 1; i <= kScan && F(lo) < 0; ++i) lo = zc * (1.0 - double(i) / kScan);
           for (int i = 0; i < 100 && hi - lo > 1e-15; ++i) (F(0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
           zeta = lo;
         }
@@ -423,7 +443,7 @@ void StructuredZR::jump(State& y, const Mat3& L_before, const Mat3& L_after) con
   const Kinematics kb(L_before), ka(L_after);
   const double c4b = law_->evaluate(y[kPhi], kb.gamma_eq).c4;
   const double c4a = law_->evaluate(y[kPhi], ka.gamma_eq).c4;
-  if (c4b != c4a) y.head<6>() += viscous_factor(y, L_after) * (c4b - c4a) * to_voigt(ka.D) / carried_share(y[kZeta]);
+  if (c4b != c4a) y.head<6>() += viscous_factor(y, L_after) * (c4b - c4a) * to_voigt(ka.D) / carried_share(y[kZeta], y[kPhi]);
 }
 
 StructureParameters structure_parameters(const ParameterValues& v) {
@@ -451,6 +471,8 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.zeta_rigid = v.real("network_rigidity");
   p.k_collapse = v.real("network_collapse");
   p.nu_pressure = v.real("network_break_pressure_exponent");
+  p.phi_jamming = v.real("network_rigidity_jamming");
+  p.jamming_width = v.real("network_rigidity_jamming_width");
   return p;
 }
 
@@ -510,6 +532,12 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: zeta_c > 0, the structural stress is carried by the network above this density only, sigma = "
        "max(0, zeta - zeta_c)/(1 - zeta_c) sp + v c4 D (a packing below rigidity carries no load; 0: sigma = sp + v c4 "
        "D) [-]"},
+      {"network_rigidity_jamming", "0", K::Double, 0, 0.74, "",
+       "structured_zr: phi_J > 0, the rigidity threshold across states zeta_c(phi) = zeta_c / (1 + exp(-(phi - "
+       "phi_J)/w)): below jamming the stress of a sheared packing is carried by transient contacts in proportion to "
+       "their number, above it by a network above zeta_c (needs network_rigidity > 0; 0: zeta_c at every phi) [-]"},
+      {"network_rigidity_jamming_width", "0.005", K::Double, 1e-6, 1, "",
+       "structured_zr: w, the width in phi of the rigidity threshold's rise about network_rigidity_jamming [-]"},
       {"network_collapse", "0", K::Double, 0, 1e4, "",
        "structured_zr: k_f, below the rigidity threshold zeta_c the network collapses, its contacts opening at k_f g "
        "zeta (1 - zeta/zeta_c) on top of the misfit's destruction (a floppy packing cannot hold its contacts under "

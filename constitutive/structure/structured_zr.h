@@ -101,6 +101,13 @@ struct StructureParameters {
   // contacts open faster: the unloading feeds itself (docs/structure.md, "Why nu"). 0: the law
   // without it.
   double nu_pressure = 0.0;  // [-]
+  // Rigidity across states: zeta_c(phi) = zeta_c / (1 + exp(-(phi - phi_J)/w)). Below jamming
+  // phi_J a sheared packing has no rigid network, its stress is carried by transient contacts in
+  // proportion to their number (the DEM at phi 0.58: p/p_ss follows Z/Z_ss down to 0.36 after
+  // turns, zeta_c ~ 0.1); above it the network carries load only above zeta_c (0.84-0.91 at
+  // 0.60 and 0.62; docs/structure.md, "Why phi_J"). phi_J = 0: zeta_c at every phi.
+  double phi_jamming = 0.0;    // [-]
+  double jamming_width = 0.005;  // w [-]
 };
 
 class StructuredZR final : public Model {
@@ -168,20 +175,23 @@ class StructuredZR final : public Model {
   /// steady simple shear and whenever m = q = 0). v0 > 0 keeps the flow problem well posed
   /// when the network is gone (without it the shear stress stops depending on the rate).
   double viscous_factor(const State& y, const Mat3& L) const;
-  /// h(zeta) = max(0, zeta - zeta_c)/(1 - zeta_c), the share of sp the network carries (1
+  /// h(zeta) = max(0, zeta - zeta_c(phi))/(1 - zeta_c(phi)), the share of sp the network carries (1
   /// without network_rigidity); its derivative; and max(h, kRigidityFloor), the share the c4
   /// split divides by (below the floor sigma is not kept continuous through c4 changes: the
   /// network carries almost nothing then).
-  double rigidity(double zeta) const;
-  double rigidity_derivative(double zeta) const;
-  double carried_share(double zeta) const;
+  double rigidity(double zeta, double phi) const;
+  double rigidity_derivative(double zeta, double phi) const;
+  double carried_share(double zeta, double phi) const;
+  /// zeta_c(phi): network_rigidity, scaled by the logistic of network_rigidity_jamming (phi_J,
+  /// width network_rigidity_jamming_width) when phi_J > 0.
+  double rigidity_threshold(double phi) const;
   static constexpr double kRigidityFloor = 0.05;
   /// zeta^n ((1 + s)/2)^q_p: the share of the ZR production the network makes (zeta^n when q_p = 0).
   double production_factor(const State& y, const Mat3& L) const;
   /// k_f g zeta (1 - zeta/zeta_c) below zeta_c, else 0: the rate at which a floppy network
   /// loses contacts under the shear rate g (network_collapse), and its derivative in zeta.
-  double collapse_rate(double zeta, double g) const;
-  double collapse_rate_derivative(double zeta, double g) const;
+  double collapse_rate(double zeta, double g, double phi) const;
+  double collapse_rate_derivative(double zeta, double g, double phi) const;
   /// The steady fabric under L at phi (zero at rest).
   Mat3 steady_fabric(const Mat3& L, double phi) const;
 

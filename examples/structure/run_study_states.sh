@@ -114,6 +114,15 @@ if [ "${COLLAPSE:-0}" = 1 ]; then free="$free, network_collapse"; fi
 # that opens a contact is its overlap, proportional to its force): contacts and their stress
 # are destroyed at k_d (p_ref/p_n)^nu, faster as the network unloads (docs/structure.md, "Why nu").
 if [ "${PRESSURE_BREAK:-0}" = 1 ]; then free="$free, network_break_pressure_exponent"; fi
+# RIGIDITY_JAMMING=1 (with RIGIDITY=1): the rigidity threshold depends on phi, zeta_c(phi) =
+# zeta_c / (1 + exp(-(phi - phi_J)/w)) (network_rigidity_jamming phi_J, start 0.595 a priori:
+# the middle of random loose and random close packing, 0.55-0.64; width w, start 0.005 a
+# priori: a quarter of the states' spacing). Below jamming the stress follows the number of
+# contacts, above it a network above zeta_c carries it (docs/structure.md, "Why phi_J").
+if [ "${RIGIDITY_JAMMING:-0}" = 1 ]; then
+  [ "${RIGIDITY:-0}" = 1 ] || { echo "$0: RIGIDITY_JAMMING=1 needs RIGIDITY=1" >&2; exit 2; }
+  free="$free, network_rigidity_jamming, network_rigidity_jamming_width"
+fi
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
 # after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
@@ -185,6 +194,11 @@ f=$out/scene.prm
   if [ -n "${RIGIDITY_FIXED:-}" ]; then echo "  set network_rigidity = $RIGIDITY_FIXED"; fi
   if [ "${COLLAPSE:-0}" = 1 ]; then echo "  set network_collapse = $(awk "BEGIN { print 10 * ($scale) }")"; fi
   if [ "${PRESSURE_BREAK:-0}" = 1 ]; then echo "  set network_break_pressure_exponent = $(awk "BEGIN { print 1 * ($scale) }")"; fi
+  if [ "${RIGIDITY_JAMMING:-0}" = 1 ]; then
+    # phi_J is a position, not a size: START_SCALE moves it by (scale - 1) x 0.02 (one state's spacing).
+    echo "  set network_rigidity_jamming = $(awk "BEGIN { print 0.595 + (($scale) - 1) * 0.02 }")"
+    echo "  set network_rigidity_jamming_width = $(awk "BEGIN { print 0.005 * ($scale) }")"
+  fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do

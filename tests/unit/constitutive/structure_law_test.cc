@@ -665,8 +665,50 @@ TEST(StructuredZR, ContactsOpenFasterAsTheNetworkUnloads) {
               b90, b180);
   EXPECT_GT(b90, a90);
   EXPECT_GT(b180, a180);
-  EXPECT_GT(b180 / b90, 1.15 * (a180 / a90));  // 0.396/0.228 -> 0.578/0.274: 1.22 x
+  EXPECT_GT(b180 / b90, 1.15 * (a180 / a90));  // 0.395/0.228 -> 0.578/0.274: 1.22 x
   EXPECT_THROW(structured({{"network_break_pressure_exponent", "-1"}}), InputError);
+}
+
+// network_rigidity_jamming phi_J: zeta_c(phi) = zeta_c / (1 + exp(-(phi - phi_J)/w)). The
+// threshold against its formula; a reversal well below phi_J keeps a pressure while its network
+// is below zeta_c (the constant threshold gives exactly 0 there), well above it the pressure
+// is 0 as with the constant threshold; phi_J = 0 is the law without the key, bit for bit.
+TEST(StructuredZR, BelowJammingTheStressFollowsTheContacts) {
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}, {"network_rigidity", "0.7"}};
+  auto constant = structured(keys);
+  keys["network_rigidity_jamming"] = "0.6";
+  keys["network_rigidity_jamming_width"] = "0.005";
+  auto jamming = structured(keys);
+  const auto& law = dynamic_cast<const StructuredZR&>(*jamming);
+  EXPECT_NEAR(law.rigidity_threshold(0.6), 0.35, 1e-15);
+  EXPECT_NEAR(law.rigidity_threshold(0.58), 0.7 / (1 + std::exp(4.0)), 1e-15);
+  EXPECT_NEAR(law.rigidity_threshold(0.62), 0.7 / (1 + std::exp(-4.0)), 1e-15);
+  EXPECT_EQ(dynamic_cast<const StructuredZR&>(*constant).rigidity_threshold(0.58), 0.7);
+  expect_steady_simple_shear_is_zr(*jamming);
+  const auto below_c = reversal_numbers(*constant, 0.1, 100.0, 140.0, 0.58);
+  const auto below_j = reversal_numbers(*jamming, 0.1, 100.0, 140.0, 0.58);
+  const auto above_c = reversal_numbers(*constant, 0.1, 100.0, 140.0, 0.62);
+  const auto above_j = reversal_numbers(*jamming, 0.1, 100.0, 140.0, 0.62);
+  std::printf("phi 0.58: zeta_min %.4g, p_min/p_ss %.4g (constant zeta_c) -> %.4g; phi 0.62: zeta_min %.4g, %.4g -> %.4g\n",
+              below_c.zeta_min, below_c.p_min / below_c.p_ss, below_j.p_min / below_j.p_ss, above_c.zeta_min,
+              above_c.p_min / above_c.p_ss, above_j.p_min / above_j.p_ss);
+  // zeta's history does not depend on the threshold (nothing else keys on it here): equal to
+  // the integrator's tolerance (its steps follow the stress too).
+  EXPECT_NEAR(below_j.zeta_min, below_c.zeta_min, 1e-6);
+  ASSERT_LT(below_c.zeta_min, 0.7);
+  EXPECT_EQ(below_c.p_min, 0.0);
+  EXPECT_GT(below_j.p_min, 0.1 * below_j.p_ss);
+  ASSERT_LT(above_c.zeta_min, law.rigidity_threshold(0.62));
+  EXPECT_EQ(above_j.p_min, 0.0);
+  keys["network_rigidity_jamming"] = "0";
+  const auto off = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0, 0.58);
+  EXPECT_EQ(off.p_min, below_c.p_min);
+  EXPECT_EQ(off.zeta_min, below_c.zeta_min);
+  EXPECT_EQ(off.strain_p90, below_c.strain_p90);
+  EXPECT_THROW(structured({{"network_rigidity_jamming", "0.6"}}), InputError);  // needs network_rigidity
+  EXPECT_THROW(structured({{"network_rigidity", "0.7"}, {"network_rigidity_jamming", "0.6"},
+                           {"network_rigidity_jamming_width", "0"}}),
+               InputError);
 }
 
 TEST(StructuredZR, ReversalCollapsesNetworkAndPressureThenRebuildsOverStrainOfOrderOne) {
