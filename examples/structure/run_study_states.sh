@@ -133,7 +133,17 @@ gap=${GAP:-0.03}
 # runs of DATA_DIR: one law judged on other data. The free keys the flags name (set them as
 # for the fit FILE came from) give the covariance at that law, and with it the band: on the
 # fitted runs of that fit, the fit's own.
-search=global
+# SEARCH=local: no global phase, one least-squares search from the start values (Starts = 1).
+# START_LAW=FILE: the start values are the structured_zr keys of FILE (the structure.prm of an
+# earlier fit, which must have seen no held-out run), the keys the flags add but FILE lacks start
+# from their a-priori values below: a form that contains FILE's law searched from that law's
+# minimum, which a global phase over a larger box need not find.
+search=${SEARCH:-global}
+case $search in global | local) ;; *) echo "$0: SEARCH=$search: global or local" >&2; exit 2 ;; esac
+if [ -n "${START_LAW:-}" ]; then
+  [ -f "$START_LAW" ] || { echo "$0: START_LAW=$START_LAW: no such file" >&2; exit 2; }
+  [ -z "${LAW:-}" ] || { echo "$0: LAW scores a law, START_LAW starts a fit from one: set one of them" >&2; exit 2; }
+fi
 if [ -n "${LAW:-}" ]; then
   [ -f "$LAW" ] || { echo "$0: LAW=$LAW: no such file" >&2; exit 2; }
   search=none
@@ -157,6 +167,7 @@ f=$out/scene.prm
   echo "  set Fit = true"
   echo "  set Free parameters = $free"
   echo "  set Search = $search"
+  if [ "$search" = local ]; then echo "  set Starts = 1"; fi
   echo "  set Seed = $seed"
   echo "  set Gap closing strain = $gap"
   # GLOBAL_EVALS: the global phase's budget (default 600: about three local searches of 11 keys).
@@ -181,6 +192,7 @@ f=$out/scene.prm
     # network_rest is the measured start of each run; phi_ref is not a key of the study (0.6).
     sed -n '/subsection structured_zr/,/^ *end/p' "$LAW" | grep '^ *set ' | grep -v 'network_rest\|phi_reference'
   else
+  {
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
   # 0.05 a priori (Couette flows through a reversal stay well posed).
   # fabric_rate and fabric_amplitude start from the law's defaults (20, 0.1).
@@ -196,7 +208,9 @@ f=$out/scene.prm
   if [ "${PRESSURE_BREAK:-0}" = 1 ]; then echo "  set network_break_pressure_exponent = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   if [ "${RIGIDITY_JAMMING:-0}" = 1 ]; then
     # phi_J is a position, not a size: START_SCALE moves it by (scale - 1) x 0.02 (one state's spacing).
-    echo "  set network_rigidity_jamming = $(awk "BEGIN { print 0.595 + (($scale) - 1) * 0.02 }")"
+    # RIGIDITY_JAMMING_START: another start; e.g. 0.56 with START_LAW (zeta_c(phi) within 2 %
+    # of the constant zeta_c at every state: the search starts at that law).
+    echo "  set network_rigidity_jamming = $(awk "BEGIN { print ${RIGIDITY_JAMMING_START:-0.595} + (($scale) - 1) * 0.02 }")"
     echo "  set network_rigidity_jamming_width = $(awk "BEGIN { print 0.005 * ($scale) }")"
   fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
@@ -204,6 +218,21 @@ f=$out/scene.prm
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
     echo "  set ${kv%%=*} = $(awk "BEGIN { print ${kv#*=} * ($scale) }")"
   done
+  } >"$f.apriori"
+  if [ -n "${START_LAW:-}" ]; then
+    sed -n '/subsection structured_zr/,/^ *end/p' "$START_LAW" | grep '^ *set ' |
+      grep -v 'network_rest\|phi_reference' | sed 's/^ */  /' >"$f.start"
+    # A key of FILE wins over its a-priori start; the a-priori starts of keys FILE lacks stay.
+    cat "$f.start"
+    while IFS= read -r line; do
+      key=$(echo "$line" | sed 's/^ *set \(.*[^ ]\) *=.*/\1/')
+      grep -q "^ *set $key *=" "$f.start" || echo "$line"
+    done <"$f.apriori"
+    rm -f "$f.start"
+  else
+    cat "$f.apriori"
+  fi
+  rm -f "$f.apriori"
   fi
   echo "end"
 } >"$f.tmp"
