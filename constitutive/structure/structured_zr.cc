@@ -153,14 +153,15 @@ double StructuredZR::pressure_break_factor(const State& y, const Mat3& L) const 
   if (p_.nu_pressure == 0) return 1.0;
   const Kinematics k(L);
   if (!(k.gamma_eq > 0)) return 1.0;
-  return pressure_break_factor(y, k, law_->evaluate(y[kPhi], k.gamma_eq));
+  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
+  return pressure_break_factor(y, production(y[kPhi], k, c), c);
 }
 
-double StructuredZR::pressure_break_factor(const State& y, const Kinematics& k, const Coefficients& c) const {
-  if (p_.nu_pressure == 0 || !(k.gamma_eq > 0)) return 1.0;
+double StructuredZR::pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const {
+  if (p_.nu_pressure == 0) return 1.0;
   // The trace of the spin terms vanishes: the ZR steady structural pressure is tau tr(P)/3
   // exactly, in every flow (sign: compression has a negative trace).
-  const double p_ref = -production(y[kPhi], k, c).trace() / (3.0 * c.inv_tau());
+  const double p_ref = -P.trace() / (3.0 * c.inv_tau());
   if (!(p_ref > 0)) return 1.0;
   const double p_n = -rigidity(y[kZeta], y[kPhi]) * (y[0] + y[1] + y[2]) / 3.0;
   return std::pow(p_ref / std::max(p_n, kPressureFloor * p_ref), p_.nu_pressure);
@@ -236,7 +237,8 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const Mat3 Dd = deviator(k.D);
   const double e = misfit(y, L);
   const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
-  const double k_d = break_rate(phi) * pressure_break_factor(y, k, c);
+  const Mat3 P = production(phi, k, c);  // the ZR production, once: p_ref and the sp rate
+  const double k_d = break_rate(phi) * (g > 0 ? pressure_break_factor(y, P, c) : 1.0);
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
@@ -249,7 +251,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   // a floor: a network below the rigidity threshold carries none of it).
   if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta, phi);
   ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
-                            production_factor(y, L) * production(phi, k, c) + viscous_rate);
+                            production_factor(y, L) * P + viscous_rate);
   const double f = fabric_scale(phi);  // the fabric amplitudes at this phi: a_s f, a_c f
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + f * p_.a_s * Dd));
   if (p_.a_renewal > 0 && g > 0) {

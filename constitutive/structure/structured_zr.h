@@ -199,8 +199,8 @@ class StructuredZR final : public Model {
   /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
   Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
-  /// pressure_break_factor with the kinematics and coefficients of the caller.
-  double pressure_break_factor(const State& y, const Kinematics& k, const Coefficients& c) const;
+  /// pressure_break_factor from the caller's ZR production P and coefficients (at g > 0).
+  double pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const;
   /// The steady fabric of rate beta under L at phi.
   Mat3 steady_fabric_of_rate(const Mat3& L, double phi, double beta) const;
   int network_fabric_index() const { return p_.beta_network > 0 ? kNetworkFabric : kFabric; }
