@@ -40,7 +40,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_break_contact",
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
                                                  "network_collapse", "network_break_pressure_exponent",
-                                                 "network_rigidity_jamming", "network_rigidity_jamming_width", "Z_ss",
+                                                 "network_rigidity_jamming", "network_rigidity_jamming_width",
+                                                 "network_extension_stiffness", "Z_ss",
                                                  "Z_offset"};
   return names;
 }
@@ -169,6 +170,9 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   if (name == "network_rigidity_jamming") return {0.55, 0.64, 0.6};
   // From a step (0.001: the threshold rises within 0.005 in phi) to a slope across all states.
   if (name == "network_rigidity_jamming_width") return {0.001, 0.05, 0.005};
+  // K_e [stress]: the DEM's steady shear gives ~940 at phi 0.60 and 0.62 (docs/structure.md,
+  // "Why K_e"); no fitted protocol turns past 90 degrees, so it is set, not fitted.
+  if (name == "network_extension_stiffness") return {0, 1e5, 1000};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

@@ -63,6 +63,7 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (p_.phi_jamming > 0 && p_.zeta_rigid == 0)
     throw InputError("Material/structured_zr/network_rigidity_jamming > 0 needs Material/structured_zr/network_rigidity > 0: "
                      "it moves the rigidity threshold across states");
+  if (!(p_.k_extension >= 0)) throw InputError("Material/structured_zr/network_extension_stiffness must be non-negative");
   if (!(p_.nu_pressure >= 0)) throw InputError("Material/structured_zr/network_break_pressure_exponent must be non-negative");
   if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
   if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
@@ -159,12 +160,36 @@ double StructuredZR::pressure_break_factor(const State& y, const Mat3& L) const 
 
 double StructuredZR::pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const {
   if (p_.nu_pressure == 0) return 1.0;
+  const double p_ref = reference_pressure(P, c);
+  if (!(p_ref > 0)) return 1.0;
+  return std::pow(p_ref / std::max(network_pressure(y), kPressureFloor * p_ref), p_.nu_pressure);
+}
+
+double StructuredZR::reference_pressure(const Mat3& P, const Coefficients& c) const {
   // The trace of the spin terms vanishes: the ZR steady structural pressure is tau tr(P)/3
   // exactly, in every flow (sign: compression has a negative trace).
-  const double p_ref = -P.trace() / (3.0 * c.inv_tau());
-  if (!(p_ref > 0)) return 1.0;
-  const double p_n = -rigidity(y[kZeta], y[kPhi]) * (y[0] + y[1] + y[2]) / 3.0;
-  return std::pow(p_ref / std::max(p_n, kPressureFloor * p_ref), p_.nu_pressure);
+  return -P.trace() / (3.0 * c.inv_tau());
+}
+
+double StructuredZR::network_pressure(const State& y) const {
+  return -rigidity(y[kZeta], y[kPhi]) * (y[0] + y[1] + y[2]) / 3.0;
+}
+
+double StructuredZR::extension_rate(const State& y, const Mat3& L) const {
+  if (p_.k_extension == 0) return 0.0;
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 0.0;
+  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
+  return extension_rate(y, alignment(y, L), k.gamma_eq, production(y[kPhi], k, c), c);
+}
+
+double StructuredZR::extension_rate(const State& y, double s, double g, const Mat3& P, const Coefficients& c) const {
+  if (p_.k_extension == 0 || !(s < 0) || !(g > 0)) return 0.0;
+  const double p_ref = reference_pressure(P, c);
+  if (!(p_ref > 0)) return 0.0;
+  // The pressure falls at K_e g (-s) whatever it is (a linear, elastic unloading): relative to
+  // the pressure the network carries, floored so that an unloaded network stays finite.
+  return p_.k_extension * g * (-s) / std::max(network_pressure(y), kPressureFloor * p_ref);
 }
 
 Mat3 StructuredZR::production(double, const Kinematics& k, const Coefficients& c) const {
@@ -239,6 +264,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   const double creation = p_.q_creation != 0 ? positive_power(0.5 * (1 + alignment(y, L)), p_.q_creation) : 1.0;
   const Mat3 P = production(phi, k, c);  // the ZR production, once: p_ref and the sp rate
   const double k_d = break_rate(phi) * (g > 0 ? pressure_break_factor(y, P, c) : 1.0);
+  const double x = p_.k_extension != 0 ? extension_rate(y, alignment(y, L), g, P, c) : 0.0;
   ydot.resize(state_size());
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
@@ -250,7 +276,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   // sigma = h sp + v c4 D: the rate term keeps sigma continuous through h sp, hence / h (with
   // a floor: a network below the rigidity threshold carries none of it).
   if (p_.zeta_rigid != 0) viscous_rate /= carried_share(zeta, phi);
-  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e) * S +
+  ydot.head<6>() = to_voigt(spin_terms(S, k.W) - (c.inv_tau() + p_.unloading * k_d * e + x) * S +
                             production_factor(y, L) * P + viscous_rate);
   const double f = fabric_scale(phi);  // the fabric amplitudes at this phi: a_s f, a_c f
   ydot.segment<6>(kFabric) = to_voigt(spin_terms(a, k.W) - p_.beta * (g * a + f * p_.a_s * Dd));
@@ -272,7 +298,9 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   // amplitude (below, f = 1).
   // Central differences too with the pressure's destruction factor (network_break_pressure_exponent)
   // and with a rigidity threshold that depends on phi (network_rigidity_jamming).
-  if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0 || p_.phi_jamming != 0) {
+  // And with the extension's unloading (network_extension_stiffness).
+  if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0 || p_.phi_jamming != 0 ||
+      p_.k_extension != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -429,6 +457,11 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
     if (!(r > 0)) throw NumericalError("no steady state: no relaxation of the structural stress");
     const Eigen::Matrix<double, 6, 6> A6 = corotational_relaxation_operator(k.W, r);
     y.head<6>() = A6.fullPivLu().solve(-to_voigt(production_factor(y, L) * production(phi, k, c)));
+    // The steady fabric of a flow is aligned with it (s > 0): the extension's unloading does not
+    // enter; a flow whose steady fabric were anti-aligned has no steady state computed here.
+    if (extension_rate(y, L) != 0)
+      throw NumericalError("structured_zr: no steady state with network_extension_stiffness in a flow whose steady "
+                           "fabric points along its extension (alignment < 0)");
     if (p_.nu_pressure == 0) return y;
     const double F_next = pressure_break_factor(y, L);
     if (std::abs(F_next - pf) <= 1e-13 * pf) return y;
@@ -475,6 +508,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.nu_pressure = v.real("network_break_pressure_exponent");
   p.phi_jamming = v.real("network_rigidity_jamming");
   p.jamming_width = v.real("network_rigidity_jamming_width");
+  p.k_extension = v.real("network_extension_stiffness");
   return p;
 }
 
@@ -549,6 +583,12 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "network carries, p_ref the ZR law's steady structural pressure at the same phi and rate (a contact opens "
        "after an extension of the order of its overlap, which scales with its load; 1 in steady simple shear; p_n "
        "floored at 0.01 p_ref; 0: the law without it) [-]"},
+      {"network_extension_stiffness", "0", K::Double, 0, 1e300, "",
+       "structured_zr: K_e > 0 [stress], where the fabric that carries the load points along the extension (alignment "
+       "s < 0, a turn past 90 degrees) the network's pressure falls at K_e g (-s), its structural stress at the "
+       "relative rate K_e g (-s)/p_n (elastic unloading of stretched contacts; by the stress-force-fabric relation K_e "
+       "= Z phi k_n m/(pi d), m = -a:D'/g of the steady fabric: a constant of the DEM's steady shear; 0: the law "
+       "without it)"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

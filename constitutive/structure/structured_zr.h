@@ -108,6 +108,20 @@ struct StructureParameters {
   // 0.60 and 0.62; docs/structure.md, "Why phi_J"). phi_J = 0: zeta_c at every phi.
   double phi_jamming = 0.0;    // [-]
   double jamming_width = 0.005;  // w [-]
+  // Elastic unloading of a network stretched along its own fabric (network_extension_stiffness
+  // K_e, a stress): where the fabric that carries the load points along the extension of the
+  // current flow (s < 0: a turn past 90 degrees), its contacts are stretched and their forces
+  // fall at the contact stiffness, which nothing balances. By the stress-force-fabric relation
+  // the affine rate of the network's pressure is dp/dt = (Z phi k_n / (pi d)) (-a:D') = K_e g s,
+  // K_e = Z phi k_n m_DEM / (pi d) (m_DEM = -a:D'/g of the DEM's steady fabric), a constant of
+  // the contacts that the DEM's steady shear gives without any turn. The structural stress then
+  // loses the relative rate K_e g (-s) / p_n (p_n floored as for nu), a linear unloading of the
+  // pressure. The number of contacts is not tied to it (the pressure's fall is the net of the
+  // stretched contacts unloading and the compressed ones loading; the DEM at phi 0.60 keeps 92 %
+  // of its contacts and 50 % of its pressure after a 90-degree turn): with nu > 0 the network
+  // opens as it unloads. For s >= 0 it is zero, so no fitted protocol sees it (docs/structure.md,
+  // "Why K_e"). 0: the law without it.
+  double k_extension = 0.0;  // [stress]
 };
 
 class StructuredZR final : public Model {
@@ -138,6 +152,10 @@ class StructuredZR final : public Model {
   /// production is not compressive (p_ref <= 0).
   double pressure_break_factor(const State& y, const Mat3& L) const;
   static constexpr double kPressureFloor = 0.01;
+  /// K_e g max(0, -s) / max(p_n, kPressureFloor p_ref) (network_extension_stiffness): the
+  /// relative rate at which a network stretched along its fabric loses its structural stress;
+  /// 0 when K_e = 0, s >= 0, at rest, or where the ZR production is not compressive.
+  double extension_rate(const State& y, const Mat3& L) const;
   const StructureParameters& parameters() const { return p_; }
   /// f(phi) = exp(-lambda (phi - phi_ref)) (fabric_amplitude_phi_slope), at most the factor
   /// that takes the larger of a_s, a_c to 2/sqrt 3; 1 when lambda = 0.
@@ -201,6 +219,11 @@ class StructuredZR final : public Model {
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
   /// pressure_break_factor from the caller's ZR production P and coefficients (at g > 0).
   double pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const;
+  /// extension_rate from the caller's alignment s, shear rate g, ZR production P and coefficients.
+  double extension_rate(const State& y, double s, double g, const Mat3& P, const Coefficients& c) const;
+  /// p_ref = -tr(P)/(3 r_ZR), the ZR law's steady structural pressure, and p_n = -h(zeta) tr(sp)/3.
+  double reference_pressure(const Mat3& P, const Coefficients& c) const;
+  double network_pressure(const State& y) const;
   /// The steady fabric of rate beta under L at phi.
   Mat3 steady_fabric_of_rate(const Mat3& L, double phi, double beta) const;
   int network_fabric_index() const { return p_.beta_network > 0 ? kNetworkFabric : kFabric; }

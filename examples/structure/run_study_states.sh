@@ -123,6 +123,16 @@ if [ "${RIGIDITY_JAMMING:-0}" = 1 ]; then
   [ "${RIGIDITY:-0}" = 1 ] || { echo "$0: RIGIDITY_JAMMING=1 needs RIGIDITY=1" >&2; exit 2; }
   free="$free, network_rigidity_jamming, network_rigidity_jamming_width"
 fi
+# EXTENSION=1: network_extension_stiffness K_e SET (not fitted: it acts only where the fabric
+# points along the extension, past a 90-degree turn, which no fitted protocol shows) from the
+# DEM's steady shear by the stress-force-fabric relation, K_e = Z phi k_n m/(pi d), at the state
+# nearest phi_ref = 0.6 (extension_stiffness.py; docs/structure.md, "Why K_e"); EXTENSION=K sets K.
+extension=""
+case ${EXTENSION:-0} in
+  0) ;;
+  1) extension=$(python3 "$(dirname "$0")/extension_stiffness.py" "$data") ;;
+  *) extension=$EXTENSION ;;
+esac
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
 # after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
@@ -213,6 +223,7 @@ f=$out/scene.prm
     echo "  set network_rigidity_jamming = $(awk "BEGIN { print ${RIGIDITY_JAMMING_START:-0.595} + (($scale) - 1) * 0.02 }")"
     echo "  set network_rigidity_jamming_width = $(awk "BEGIN { print 0.005 * ($scale) }")"
   fi
+  if [ -n "$extension" ]; then echo "  set network_extension_stiffness = $extension"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
@@ -222,6 +233,8 @@ f=$out/scene.prm
   if [ -n "${START_LAW:-}" ]; then
     sed -n '/subsection structured_zr/,/^ *end/p' "$START_LAW" | grep '^ *set ' |
       grep -v 'network_rest\|phi_reference' | sed 's/^ */  /' >"$f.start"
+    # A key set by a flag (not a start value) is the flag's, not FILE's.
+    if [ -n "$extension" ]; then grep -v 'network_extension_stiffness' "$f.start" >"$f.start2" && mv "$f.start2" "$f.start"; fi
     # A key of FILE wins over its a-priori start; the a-priori starts of keys FILE lacks stay.
     cat "$f.start"
     while IFS= read -r line; do

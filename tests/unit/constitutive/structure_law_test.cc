@@ -669,6 +669,63 @@ TEST(StructuredZR, ContactsOpenFasterAsTheNetworkUnloads) {
   EXPECT_THROW(structured({{"network_break_pressure_exponent", "-1"}}), InputError);
 }
 
+// network_extension_stiffness K_e: where the fabric that carries the load points along the
+// extension (s < 0) the network's pressure falls at K_e g (-s), its structural stress at the
+// relative rate K_e g (-s)/p_n. Checked through rate() against that formula (a fabric turned
+// half away, s = -0.5; an unloaded network at the floor 0.01 p_ref), nothing where s >= 0
+// (steady simple shear and the turn by 90 degrees, whose fabric never points along the
+// extension), and in runs: a reversal loses more of its pressure, and with nu = 1 (contacts
+// opening as the network unloads) more of its network.
+TEST(StructuredZR, AStretchedNetworkUnloadsAtTheContactStiffness) {
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
+  auto without = structured(keys);
+  keys["network_extension_stiffness"] = "500";
+  auto with = structured(keys);
+  const auto& law = dynamic_cast<const StructuredZR&>(*with);
+  expect_steady_simple_shear_is_zr(*with);
+  const double g = 0.4;
+  const Mat3 L = simple_shear(g);
+  State y = with->steady_state(L, 0.6);
+  EXPECT_EQ(law.extension_rate(y, L), 0.0);
+  State fa, fb;
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_EQ((fb - fa).norm(), 0.0);  // s = 1: the law without the key, bit for bit
+  const double p_n = -(y[0] + y[1] + y[2]) / 3.0;  // h = 1: the steady p_ref
+  ASSERT_GT(p_n, 0.0);
+  y.segment<6>(StructuredZR::kFabric) *= -0.5;  // s = -0.5 (the alignment is linear in the fabric)
+  ASSERT_NEAR(law.alignment(y, L), -0.5, 1e-12);
+  const double x = law.extension_rate(y, L);
+  EXPECT_NEAR(x, 500 * g * 0.5 / p_n, 1e-12 * x);
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_LT((fb.head<6>() - fa.head<6>() + x * y.head<6>()).norm(), 1e-12 * fa.head<6>().norm());
+  // The pressure the network carries falls at K_e g (-s) = 100, whatever it is: linear unloading.
+  EXPECT_NEAR(-(fb[0] + fb[1] + fb[2] - fa[0] - fa[1] - fa[2]) / 3.0, -500 * g * 0.5, 1e-9);
+  fb.head<6>() = fa.head<6>();
+  EXPECT_EQ((fb - fa).norm(), 0.0);  // nothing else moves, the network density neither
+  y.head<6>() *= 0.0;  // a network that carries nothing: the floor 0.01 p_ref
+  EXPECT_NEAR(law.extension_rate(y, L), 500 * g * 0.5 / (0.01 * p_n), 1e-9 * law.extension_rate(y, L));
+  EXPECT_EQ(law.extension_rate(y, Mat3::Zero()), 0.0);  // at rest nothing is stretched
+  // Turns: by 90 degrees the fabric is never anti-aligned (the same network to the
+  // integrator's tolerance); a reversal loses more of its pressure, the same network; with
+  // nu = 1 the unloaded network opens: more of it is lost than with nu = 1 alone.
+  const double a90 = zeta_min_after_turn(*without, 90), b90 = zeta_min_after_turn(*with, 90);
+  const auto a = reversal_numbers(*without, 0.1, 100.0, 140.0), b = reversal_numbers(*with, 0.1, 100.0, 140.0);
+  keys["network_break_pressure_exponent"] = "1";
+  const auto c = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  keys["network_extension_stiffness"] = "0";
+  const auto d = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  std::printf("network_extension_stiffness = 500: zeta_min after 90 degrees %.6g -> %.6g; reversal p_min/p_ss %.4g -> "
+              "%.4g, zeta_min %.4g -> %.4g; with nu = 1: zeta_min %.4g -> %.4g\n",
+              a90, b90, a.p_min / a.p_ss, b.p_min / b.p_ss, a.zeta_min, b.zeta_min, d.zeta_min, c.zeta_min);
+  EXPECT_NEAR(b90, a90, 1e-6);
+  EXPECT_LT(b.p_min / b.p_ss, 0.5 * a.p_min / a.p_ss);
+  EXPECT_NEAR(b.zeta_min, a.zeta_min, 1e-6);
+  EXPECT_LT(c.zeta_min, d.zeta_min - 0.05);
+  EXPECT_THROW(structured({{"network_extension_stiffness", "-1"}}), InputError);
+}
+
 // network_rigidity_jamming phi_J: zeta_c(phi) = zeta_c / (1 + exp(-(phi - phi_J)/w)). The
 // threshold against its formula; a reversal well below phi_J keeps a pressure while its network
 // is below zeta_c (the constant threshold gives exactly 0 there), well above it the pressure
