@@ -200,7 +200,11 @@ f=$out/scene.prm
   if [ "${FIT_REVERSAL:-0}" = 1 ]; then echo "  set Fit reversal = true"; fi
   if [ -n "${LAW:-}" ]; then
     # network_rest is the measured start of each run; phi_ref is not a key of the study (0.6).
-    sed -n '/subsection structured_zr/,/^ *end/p' "$LAW" | grep '^ *set ' | grep -v 'network_rest\|phi_reference'
+    # EXTENSION: K_e set on top of FILE's law (a law fitted without it: where s >= 0 in every
+    # fitted run the fitted protocols score the same, so that law is still the fit).
+    sed -n '/subsection structured_zr/,/^ *end/p' "$LAW" | grep '^ *set ' | grep -v 'network_rest\|phi_reference' |
+      if [ -n "$extension" ]; then grep -v network_extension_stiffness; else cat; fi
+    if [ -n "$extension" ]; then echo "  set network_extension_stiffness = $extension"; fi
   else
   {
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
