@@ -41,7 +41,7 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
                                                  "network_collapse", "network_break_pressure_exponent",
                                                  "network_rigidity_jamming", "network_rigidity_jamming_width",
-                                                 "network_extension_stiffness", "Z_ss",
+                                                 "network_extension_stiffness", "network_extension_opening", "Z_ss",
                                                  "Z_offset"};
   return names;
 }
@@ -173,6 +173,7 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   // K_e [stress]: the DEM's steady shear gives ~940 at phi 0.60 and 0.62 (docs/structure.md,
   // "Why K_e"); no fitted protocol turns past 90 degrees, so it is set, not fitted.
   if (name == "network_extension_stiffness") return {0, 1e5, 1000};
+  if (name == "network_extension_opening") return {0, 1, 0.5};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

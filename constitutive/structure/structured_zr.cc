@@ -64,6 +64,8 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
     throw InputError("Material/structured_zr/network_rigidity_jamming > 0 needs Material/structured_zr/network_rigidity > 0: "
                      "it moves the rigidity threshold across states");
   if (!(p_.k_extension >= 0)) throw InputError("Material/structured_zr/network_extension_stiffness must be non-negative");
+  if (!(p_.chi_extension >= 0 && p_.chi_extension <= 1))
+    throw InputError("Material/structured_zr/network_extension_opening must be in [0, 1]");
   if (!(p_.nu_pressure >= 0)) throw InputError("Material/structured_zr/network_break_pressure_exponent must be non-negative");
   if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
   if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
@@ -269,6 +271,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot[kPhi] = -phi * k.D.trace();
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
                 k_d * zeta * e - collapse_rate(zeta, g, phi);
+  if (x != 0 && p_.chi_extension != 0) ydot[kZeta] -= p_.chi_extension * x * zeta;
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
@@ -509,6 +512,7 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.phi_jamming = v.real("network_rigidity_jamming");
   p.jamming_width = v.real("network_rigidity_jamming_width");
   p.k_extension = v.real("network_extension_stiffness");
+  p.chi_extension = v.real("network_extension_opening");
   return p;
 }
 
@@ -589,6 +593,10 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "relative rate K_e g (-s)/p_n (elastic unloading of stretched contacts; by the stress-force-fabric relation K_e "
        "= Z phi k_n m/(pi d), m = -a:D'/g of the steady fabric: a constant of the DEM's steady shear; 0: the law "
        "without it)"},
+      {"network_extension_opening", "0", K::Double, 0, 1, "",
+       "structured_zr: chi, the network density loses chi times the relative rate x of network_extension_stiffness "
+       "(stretched contacts open as their forces reach zero; the stretched ones are the half of the directions with "
+       "n.D.n > 0 near isotropy: 1/2 a priori; 0: zeta does not follow) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

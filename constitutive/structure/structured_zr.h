@@ -122,6 +122,12 @@ struct StructureParameters {
   // opens as it unloads. For s >= 0 it is zero, so no fitted protocol sees it (docs/structure.md,
   // "Why K_e"). 0: the law without it.
   double k_extension = 0.0;  // [stress]
+  // Share chi of that relative rate at which the contacts open (network_extension_opening): a
+  // contact opens when its force reaches zero, and with forces spread as exp(-f/<f>) the stretched
+  // contacts open at the relative rate their forces fall, x; the stretched ones are the half of
+  // the directions with n.D.n > 0 for a fabric near isotropy: chi = 1/2 a priori (docs/structure.md,
+  // "Why K_e"). 0: the network density does not follow (only with nu > 0).
+  double chi_extension = 0.0;  // [-]
 };
 
 class StructuredZR final : public Model {

@@ -133,6 +133,11 @@ case ${EXTENSION:-0} in
   1) extension=$(python3 "$(dirname "$0")/extension_stiffness.py" "$data") ;;
   *) extension=$EXTENSION ;;
 esac
+# EXTENSION_OPENING=CHI (with EXTENSION): network_extension_opening set to CHI (0.5 a priori: the
+# stretched half of the contact directions opens as its forces reach zero; default 0, the
+# network density does not follow the extension's unloading).
+opening=${EXTENSION_OPENING:-}
+if [ -n "$opening" ] && [ -z "$extension" ]; then echo "$0: EXTENSION_OPENING needs EXTENSION" >&2; exit 2; fi
 # GAP: start-ups from a packing below jamming are fitted and compared from this strain on,
 # after the gaps of the preparation have closed (Structure/Gap closing strain; why: the
 # paragraph "Gap closing" of docs/structure.md). Default 0.03 (three samples); GAP=0 fits
@@ -203,8 +208,9 @@ f=$out/scene.prm
     # EXTENSION: K_e set on top of FILE's law (a law fitted without it: where s >= 0 in every
     # fitted run the fitted protocols score the same, so that law is still the fit).
     sed -n '/subsection structured_zr/,/^ *end/p' "$LAW" | grep '^ *set ' | grep -v 'network_rest\|phi_reference' |
-      if [ -n "$extension" ]; then grep -v network_extension_stiffness; else cat; fi
+      if [ -n "$extension" ]; then grep -v 'network_extension_stiffness\|network_extension_opening'; else cat; fi
     if [ -n "$extension" ]; then echo "  set network_extension_stiffness = $extension"; fi
+    if [ -n "$opening" ]; then echo "  set network_extension_opening = $opening"; fi
   else
   {
   # The start values of study A2 (examples/structure/README.md); network_viscous_floor
@@ -228,6 +234,7 @@ f=$out/scene.prm
     echo "  set network_rigidity_jamming_width = $(awk "BEGIN { print 0.005 * ($scale) }")"
   fi
   if [ -n "$extension" ]; then echo "  set network_extension_stiffness = $extension"; fi
+  if [ -n "$opening" ]; then echo "  set network_extension_opening = $opening"; fi
   if [ "${ALIGNED_PRODUCTION:-0}" = 1 ]; then echo "  set network_load_alignment = $(awk "BEGIN { print 1 * ($scale) }")"; fi
   for kv in fabric_rate=20 fabric_amplitude=0.1 network_build=100 network_break=10 network_break_exponent=2 \
     network_fabric_rate=3 network_creation_alignment=2 network_viscous=1 network_alignment=1 fabric_renewal=0.1; do
@@ -238,7 +245,9 @@ f=$out/scene.prm
     sed -n '/subsection structured_zr/,/^ *end/p' "$START_LAW" | grep '^ *set ' |
       grep -v 'network_rest\|phi_reference' | sed 's/^ */  /' >"$f.start"
     # A key set by a flag (not a start value) is the flag's, not FILE's.
-    if [ -n "$extension" ]; then grep -v 'network_extension_stiffness' "$f.start" >"$f.start2" && mv "$f.start2" "$f.start"; fi
+    if [ -n "$extension" ]; then
+      grep -v 'network_extension_stiffness\|network_extension_opening' "$f.start" >"$f.start2" && mv "$f.start2" "$f.start"
+    fi
     # A key of FILE wins over its a-priori start; the a-priori starts of keys FILE lacks stay.
     cat "$f.start"
     while IFS= read -r line; do

@@ -723,7 +723,24 @@ TEST(StructuredZR, AStretchedNetworkUnloadsAtTheContactStiffness) {
   EXPECT_LT(b.p_min / b.p_ss, 0.5 * a.p_min / a.p_ss);
   EXPECT_NEAR(b.zeta_min, a.zeta_min, 1e-6);
   EXPECT_LT(c.zeta_min, d.zeta_min - 0.05);
+  // network_extension_opening chi: the network loses chi x zeta on top, nothing else moves.
+  keys = {{"network_break", "8"}, {"network_build", "4"}, {"network_extension_stiffness", "500"}};
+  auto kept = structured(keys);
+  keys["network_extension_opening"] = "0.5";
+  auto opened = structured(keys);
+  y = with->steady_state(L, 0.6);
+  y.segment<6>(StructuredZR::kFabric) *= -0.5;
+  kept->rate(y, L, Mat3::Zero(), fa);
+  opened->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_NEAR(fb[StructuredZR::kZeta] - fa[StructuredZR::kZeta], -0.5 * x * y[StructuredZR::kZeta], 1e-12);
+  fb[StructuredZR::kZeta] = fa[StructuredZR::kZeta];
+  EXPECT_EQ((fb - fa).norm(), 0.0);
+  const auto o = reversal_numbers(*opened, 0.1, 100.0, 140.0);
+  std::printf("network_extension_opening = 0.5: reversal zeta_min %.4g -> %.4g\n", b.zeta_min, o.zeta_min);
+  EXPECT_LT(o.zeta_min, b.zeta_min - 0.05);
+  EXPECT_NEAR(zeta_min_after_turn(*opened, 90), b90, 1e-6);  // never stretched: the same network
   EXPECT_THROW(structured({{"network_extension_stiffness", "-1"}}), InputError);
+  EXPECT_THROW(structured({{"network_extension_opening", "1.5"}}), InputError);
 }
 
 // network_rigidity_jamming phi_J: zeta_c(phi) = zeta_c / (1 + exp(-(phi - phi_J)/w)). The
