@@ -183,11 +183,6 @@ void Simulation::evaluate_forces(bool measure, bool zeroed) {
     if (rotations_)
       for (std::size_t i = 0; i < n; ++i) p_.torque[i].setZero();
   }
-  prepare_forces(measure);
-  law_->compute(ctx_);
-}
-
-void Simulation::prepare_forces(bool measure) {
   const double t = time();
   const bool window = in_window(t);
   ctx_.time = t;
@@ -199,8 +194,7 @@ void Simulation::prepare_forces(bool measure) {
   ctx_.touching = measure && want_groups_ ? &touching_ : nullptr;
   ctx_.sums.clear();
   ctx_.visit = shell_.enabled() ? shell_.pair_set() : contact::whole_list(nl_, store_);
-  // Sized here, not by the loop: a loop run by a team must not resize what its threads share.
-  if (ctx_.scratch.size() < std::size_t(std::max(1, ctx_.threads))) ctx_.scratch.resize(std::size_t(std::max(1, ctx_.threads)));
+  law_->compute(ctx_);
 }
 
 double Simulation::second_kick(std::size_t b, std::size_t e) {
@@ -252,95 +246,57 @@ void Simulation::step() {
   const bool shell = shell_.enabled();
   // Equal spheres: one inverse mass and inertia instead of two arrays streamed every step.
   const double inv_m = uniform_inv_mass_, inv_i = uniform_inv_inertia_;
-  using MaxPair = std::pair<double, double>;  // largest |d|^2 since the build and since the shell's refresh
-  const auto first_pass = [&](std::size_t b, std::size_t e) {
-    double m2 = 0.0, s2 = 0.0;
-    // Plain doubles rather than Eigen packets: writing one component of a packet and
-    // reading it back stalls (dem/contact/v3.h); the arithmetic is the same.
-    for (std::size_t i = b; i < e; ++i) {
-      double* v = p_.v[i].data();
-      double* x = p_.x[i].data();
-      double* d = p_.peculiar_displacement[i].data();
-      double* f = p_.f[i].data();
-      const double s = h * (inv_m > 0 ? inv_m : p_.inv_mass[i]);
-      v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
-      // The force loop adds into f: zeroed here, while it is in cache (evaluate_forces).
-      f[0] = f[1] = f[2] = 0.0;
-      if (rot) {
-        double* w = p_.w[i].data();
-        double* tq = p_.torque[i].data();
-        const double sw = h * (inv_i > 0 ? inv_i : p_.inv_inertia[i]);
-        w[0] += sw * tq[0], w[1] += sw * tq[1], w[2] += sw * tq[2];
-        tq[0] = tq[1] = tq[2] = 0.0;
-      }
-      const double dy = x[1] - y0;
-      d[0] += dt * (v[0] - gx * dy), d[1] += dt * v[1], d[2] += dt * (v[2] - gz * dy);
-      m2 = std::max(m2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (shell) {
-        const Vec3& r = shell_.reference(i);
-        const double e0 = d[0] - r.x(), e1 = d[1] - r.y(), e2 = d[2] - r.z();
-        s2 = std::max(s2, e0 * e0 + e1 * e1 + e2 * e2);
-      }
-      x[0] += dt * v[0], x[1] += dt * v[1], x[2] += dt * v[2];
-      box_.wrap(p_.x[i], p_.v[i]);
-    }
-    return MaxPair{m2, s2};
-  };
-  const auto larger = [](const MaxPair& a, const MaxPair& b) {
-    return MaxPair{std::max(a.first, b.first), std::max(a.second, b.second)};
-  };
+  const auto max_d2 = reduce_parts(
+      n, threads_, std::pair<double, double>{0.0, 0.0},
+      [&](std::size_t b, std::size_t e) {
+        double m2 = 0.0, s2 = 0.0;
+        // Plain doubles rather than Eigen packets: writing one component of a packet and
+        // reading it back stalls (dem/contact/v3.h); the arithmetic is the same.
+        for (std::size_t i = b; i < e; ++i) {
+          double* v = p_.v[i].data();
+          double* x = p_.x[i].data();
+          double* d = p_.peculiar_displacement[i].data();
+          double* f = p_.f[i].data();
+          const double s = h * (inv_m > 0 ? inv_m : p_.inv_mass[i]);
+          v[0] += s * f[0], v[1] += s * f[1], v[2] += s * f[2];
+          // The force loop adds into f: zeroed here, while it is in cache (evaluate_forces).
+          f[0] = f[1] = f[2] = 0.0;
+          if (rot) {
+            double* w = p_.w[i].data();
+            double* tq = p_.torque[i].data();
+            const double sw = h * (inv_i > 0 ? inv_i : p_.inv_inertia[i]);
+            w[0] += sw * tq[0], w[1] += sw * tq[1], w[2] += sw * tq[2];
+            tq[0] = tq[1] = tq[2] = 0.0;
+          }
+          const double dy = x[1] - y0;
+          d[0] += dt * (v[0] - gx * dy), d[1] += dt * v[1], d[2] += dt * (v[2] - gz * dy);
+          m2 = std::max(m2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          if (shell) {
+            const Vec3& r = shell_.reference(i);
+            const double e0 = d[0] - r.x(), e1 = d[1] - r.y(), e2 = d[2] - r.z();
+            s2 = std::max(s2, e0 * e0 + e1 * e1 + e2 * e2);
+          }
+          x[0] += dt * v[0], x[1] += dt * v[1], x[2] += dt * v[2];
+          box_.wrap(p_.x[i], p_.v[i]);
+        }
+        return std::pair<double, double>{m2, s2};
+      },
+      [](const std::pair<double, double>& a, const std::pair<double, double>& b) {
+        return std::pair<double, double>{std::max(a.first, b.first), std::max(a.second, b.second)};
+      });
   strain_since_build_ += std::abs(g) * dt;
   shell_.strain_since_refresh += std::abs(g) * dt;
   strain_ += g * dt;
-  // What the list and the shell need after this pass's displacements (largest |d|, not squared).
-  const auto list_work = [&](const MaxPair& m) {
-    if (nl_.needs_rebuild(std::sqrt(m.first), strain_since_build_)) return 2;
-    if (shell && shell_.needs_refresh(std::sqrt(m.second), shell_.strain_since_refresh)) return 1;
-    return 0;
-  };
+  if (nl_.needs_rebuild(std::sqrt(max_d2.first), strain_since_build_)) rebuild_neighbours();
+  else if (shell && shell_.needs_refresh(std::sqrt(max_d2.second), shell_.strain_since_refresh))
+    shell_.refresh(p_, box_, nl_, store_, threads_);
   ++step_;
   const bool sample = step_ % sample_every_ == 0;
   // The second half-kick runs inside the force loop's parallel region, on each thread's
   // particles once their forces are summed.
   ctx_.epilogue = [](void* self, std::size_t b, std::size_t e) { return static_cast<Simulation*>(self)->second_kick(b, e); };
   ctx_.epilogue_data = this;
-  int renew = 0;  // 0: nothing, 1: the shell's refresh, 2: the list's rebuild
-#ifdef _OPENMP
-  if (threads_ > 1 && n > 0) {
-    // One parallel region for the whole step (docs/dem.md, "Threads"): the first pass on each
-    // thread's part, a barrier, then every thread takes the same maximum in thread order (so
-    // the same decision) and, when neither the list nor the shell must be renewed (all but
-    // ~1 % of the steps), the force loop in this same team. Otherwise the region ends and the
-    // renewal and the force loop follow as separate regions. The parts are those of
-    // reduce_parts and for_parts: the same bytes as the step with its regions apart.
-    prepare_forces(sample);
-    ctx_.in_team = true;
-    if (team_max_.size() < std::size_t(threads_)) team_max_.resize(std::size_t(threads_));
-#pragma omp parallel num_threads(threads_)
-    {
-      const int t = thread_index(), tt = team_size();
-      const auto r = part_of(n, t, tt);
-      team_max_[std::size_t(t)] = first_pass(r.first, r.second);
-#pragma omp barrier
-      MaxPair m{0.0, 0.0};
-      for (int u = 0; u < tt; ++u) m = larger(m, team_max_[std::size_t(u)]);
-      const int need = list_work(m);
-      if (t == 0) renew = need;
-      if (need == 0) law_->compute(ctx_);
-    }
-    ctx_.in_team = false;
-    if (renew == 2) rebuild_neighbours();
-    else if (renew == 1) shell_.refresh(p_, box_, nl_, store_, threads_);
-    if (renew != 0) evaluate_forces(sample, true);
-  } else
-#endif
-  {
-    const MaxPair m = reduce_parts(n, threads_, MaxPair{0.0, 0.0}, first_pass, larger);
-    renew = list_work(m);
-    if (renew == 2) rebuild_neighbours();
-    else if (renew == 1) shell_.refresh(p_, box_, nl_, store_, threads_);
-    evaluate_forces(sample, true);
-  }
+  evaluate_forces(sample, true);
   ctx_.epilogue = nullptr;
   if (!std::isfinite(ctx_.epilogue_sum)) check_finite();
   if (want_energy_) {

@@ -100,8 +100,6 @@ class Simulation {
   void read_state(std::istream& in);  // a checkpoint after its fingerprint
   /// zeroed: f and torque are already zero (the first half-kick zeroes them as it reads them).
   void evaluate_forces(bool measure, bool zeroed = false);
-  /// Everything evaluate_forces sets in the force context before the loop runs.
-  void prepare_forces(bool measure);
   /// Equal masses / inertias of every sphere (0: they differ): one reduced mass for the
   /// pair loop, and the kicks read no per-particle array for them. Called once the spheres
   /// exist (they do not change afterwards).
@@ -129,7 +127,6 @@ class Simulation {
   std::unique_ptr<Protocol> protocol_;
   bool rotations_ = false;
   int threads_ = 1;  // Run/Threads (0 = available_threads())
-  std::vector<std::pair<double, double>> team_max_;  // each thread's largest |d|^2 in the one-region step
   bool want_pressure_ = false, want_fabric_ = false, want_groups_ = false, want_ages_ = false, want_energy_ = false;
   double dt_ = 0.0, t_c_ = 0.0;
   long step_ = 0, total_steps_ = 0, sample_every_ = 1;

@@ -161,9 +161,9 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
   Particles& p = *c.particles;
   const std::size_t npairs = c.visit.size, n = p.size();
   const int T = std::max(1, c.threads);
-  if (c.scratch.size() < std::size_t(T)) c.scratch.resize(std::size_t(T));  // not in a team: sized before
+  if (c.scratch.size() < std::size_t(T)) c.scratch.resize(std::size_t(T));
   int used = 1;
-  const auto part = [&](std::size_t k0, std::size_t k1, int t) {
+  for_parts(npairs, T, [&](std::size_t k0, std::size_t k1, int t) {
     PairScratch& out = c.scratch[std::size_t(t)];
     out.sums.clear();
     out.touching.clear();
@@ -200,20 +200,7 @@ void pair_loop(const Normal& normal, const Tangential& tangential, ForceContext&
       }
     }
     if (c.epilogue) out.epilogue_value = c.epilogue(c.epilogue_data, r.first, r.second);
-  };
-  if (c.in_team && T > 1) {
-    // This thread's part of the enclosing region's team (the same parts as for_parts), then
-    // thread 0 merges once every part is done.
-    const int t = thread_index(), tt = team_size();
-    const auto r = part_of(npairs, t, tt);
-    part(r.first, r.second, t);
-#ifdef _OPENMP
-#pragma omp barrier
-#endif
-    if (t != 0) return;
-  } else {
-    for_parts(npairs, T, part);
-  }
+  });
   c.epilogue_sum = 0.0;
   for (int t = 0; t < used; ++t) {
     const PairScratch& out = c.scratch[std::size_t(t)];

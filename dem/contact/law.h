@@ -73,11 +73,6 @@ struct ForceContext {
   AgeStatistics* lifetimes = nullptr;   // record lifetimes of contacts that end
   std::vector<std::uint32_t>* touching = nullptr;  // with measure: pair indices in contact
   int threads = 1;  // threads of the pair loop (dem/threads.h)
-  /// Called by every thread of an enclosing parallel region of `threads` threads (the step's
-  /// one region, docs/dem.md "Threads"): the loop takes this thread's part in that team
-  /// instead of opening a region of its own, and thread 0 alone merges the parts after a
-  /// barrier (the others return). scratch must hold `threads` entries beforehand.
-  bool in_team = false;
   /// Per-particle work that needs only the particle's own complete force (the second
   /// half-kick of the step): run by each thread on its part of the particles inside the
   /// loop's parallel region, which saves the step one more region (docs/dem.md, "Threads").
