@@ -41,7 +41,8 @@ const std::vector<std::string>& structure_fit_parameter_names() {
                                                  "network_load_alignment", "network_unloading", "network_rigidity",
                                                  "network_collapse", "network_break_pressure_exponent",
                                                  "network_rigidity_jamming", "network_rigidity_jamming_width",
-                                                 "network_extension_stiffness", "network_extension_opening", "Z_ss",
+                                                 "network_extension_stiffness", "network_extension_opening",
+                                                 "network_load_opening", "network_load_exponent", "Z_ss",
                                                  "Z_offset"};
   return names;
 }
@@ -174,6 +175,10 @@ StructureBounds structure_fit_bounds(const std::string& name) {
   // "Why K_e"); no fitted protocol turns past 90 degrees, so it is set, not fitted.
   if (name == "network_extension_stiffness") return {0, 1e5, 1000};
   if (name == "network_extension_opening") return {0, 1, 0.5};
+  // k_u g: up to 200 per unit strain, the unsupported contacts gone within a strain of 0.01.
+  if (name == "network_load_opening") return {0, 200, 10};
+  // Z/Z_ss = (p/p_ss)^kappa_u: the DEM's start-ups give ~0.1 at phi 0.60 and 0.62 and ~1 at 0.58.
+  if (name == "network_load_exponent") return {0.01, 2, 0.1};
   if (name == "Z_ss") return {0.1, 12, 5};
   if (name == "Z_offset") return {0, 6, 1};
   std::string known;

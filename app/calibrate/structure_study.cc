@@ -33,7 +33,7 @@ const std::vector<std::pair<std::string, std::string>> kStartKeys = {
     {"network_unloading", "1"}, {"network_rigidity", "0"}, {"network_collapse", "0"}, {"network_break_phi_slope", "0"},
     {"network_break_pressure_exponent", "0"}, {"network_rigidity_jamming", "0"},
     {"network_rigidity_jamming_width", "0.005"}, {"network_extension_stiffness", "0"},
-    {"network_extension_opening", "0"},
+    {"network_extension_opening", "0"}, {"network_load_opening", "0"}, {"network_load_exponent", "0.1"},
     {"fabric_amplitude_phi_slope", "0"}};
 
 std::string real_text(double x) {
@@ -677,7 +677,7 @@ StructureStudy run_structure_study(const CalibrationResult& cal, const std::vect
                         "network_load_alignment", "network_unloading", "network_rigidity", "network_collapse",
                         "network_break_pressure_exponent", "network_rigidity_jamming",
                         "network_rigidity_jamming_width", "network_extension_stiffness",
-                        "network_extension_opening"})
+                        "network_extension_opening", "network_load_opening", "network_load_exponent"})
     if (study.fit.material.has(k)) prm << "    set " << k << " = " << study.fit.material.text(k) << "\n";
   prm << "  end\nend\n";
   study.material_prm = prm.str();

@@ -66,6 +66,8 @@ StructuredZR::StructuredZR(std::unique_ptr<CoefficientLaw> law, const StructureP
   if (!(p_.k_extension >= 0)) throw InputError("Material/structured_zr/network_extension_stiffness must be non-negative");
   if (!(p_.chi_extension >= 0 && p_.chi_extension <= 1))
     throw InputError("Material/structured_zr/network_extension_opening must be in [0, 1]");
+  if (!(p_.k_load_opening >= 0)) throw InputError("Material/structured_zr/network_load_opening must be non-negative");
+  if (!(p_.kappa_load > 0)) throw InputError("Material/structured_zr/network_load_exponent must be positive");
   if (!(p_.nu_pressure >= 0)) throw InputError("Material/structured_zr/network_break_pressure_exponent must be non-negative");
   if (!(p_.k_collapse >= 0)) throw InputError("Material/structured_zr/network_collapse must be non-negative");
   if (p_.k_collapse > 0 && p_.zeta_rigid == 0)
@@ -194,6 +196,36 @@ double StructuredZR::extension_rate(const State& y, double s, double g, const Ma
   return p_.k_extension * g * (-s) / std::max(network_pressure(y), kPressureFloor * p_ref);
 }
 
+double StructuredZR::supported_density(const State& y, const Mat3& L) const {
+  if (p_.k_load_opening == 0) return 1.0;
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 1.0;
+  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
+  return supported_density(y, production(y[kPhi], k, c), c);
+}
+
+double StructuredZR::supported_density(const State& y, const Mat3& P, const Coefficients& c) const {
+  if (p_.k_load_opening == 0) return 1.0;
+  const double p_ref = reference_pressure(P, c);
+  if (!(p_ref > 0)) return 1.0;
+  const double load = std::max(network_pressure(y), kPressureFloor * p_ref) / p_ref;
+  return load >= 1 ? 1.0 : std::pow(load, p_.kappa_load);
+}
+
+double StructuredZR::load_opening_rate(const State& y, const Mat3& L) const {
+  if (p_.k_load_opening == 0) return 0.0;
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return 0.0;
+  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
+  return load_opening_rate(y, k.gamma_eq, production(y[kPhi], k, c), c);
+}
+
+double StructuredZR::load_opening_rate(const State& y, double g, const Mat3& P, const Coefficients& c) const {
+  if (p_.k_load_opening == 0 || !(g > 0)) return 0.0;
+  // Opening only: a network below what its load supports is rebuilt by creation, not by this.
+  return p_.k_load_opening * g * std::max(0.0, y[kZeta] - supported_density(y, P, c));
+}
+
 Mat3 StructuredZR::production(double, const Kinematics& k, const Coefficients& c) const {
   return zr_production(k, c);
 }
@@ -272,6 +304,7 @@ void StructuredZR::rate(const State& y, const Mat3& L, const Mat3& Ldot, State& 
   ydot[kZeta] = p_.k_build * g * creation * (1.0 - zeta) * (1.0 - p_.cooperative + p_.cooperative * zeta) -
                 k_d * zeta * e - collapse_rate(zeta, g, phi);
   if (x != 0 && p_.chi_extension != 0) ydot[kZeta] -= p_.chi_extension * x * zeta;
+  if (p_.k_load_opening != 0) ydot[kZeta] -= load_opening_rate(y, g, P, c);
   // Only the rate change of c4 is moved into sp (as in the ZR split); the changes of v with
   // the network and the fabric act on sigma directly.
   Mat3 viscous_rate = c4_rate_term(phi, k, Ldot);
@@ -301,9 +334,10 @@ void StructuredZR::rate_jacobian(const State& y, const Mat3& L, const Mat3& Ldot
   // amplitude (below, f = 1).
   // Central differences too with the pressure's destruction factor (network_break_pressure_exponent)
   // and with a rigidity threshold that depends on phi (network_rigidity_jamming).
-  // And with the extension's unloading (network_extension_stiffness).
+  // And with the extension's unloading (network_extension_stiffness) and the opening of unloaded
+  // contacts (network_load_opening).
   if (law_->depends_on_phi() || p_.kappa_fabric != 0 || p_.nu_pressure != 0 || p_.phi_jamming != 0 ||
-      p_.k_extension != 0) {
+      p_.k_extension != 0 || p_.k_load_opening != 0) {
     Model::rate_jacobian(y, L, Ldot, J);
     return;
   }
@@ -465,6 +499,12 @@ State StructuredZR::steady_state(const Mat3& L, double phi) const {
     if (extension_rate(y, L) != 0)
       throw NumericalError("structured_zr: no steady state with network_extension_stiffness in a flow whose steady "
                            "fabric points along its extension (alignment < 0)");
+    // In the steady flows this computes the network carries what its density needs (simple shear:
+    // p_n = p_ref and zeta = 1, to rounding); a flow whose fixed point it were not is refused.
+    if (p_.k_load_opening != 0 && load_opening_rate(y, L) > 1e-9 * p_.k_load_opening * k.gamma_eq)
+      throw NumericalError("structured_zr: no steady state with network_load_opening in a flow whose steady network "
+                           "holds more contacts than its load supports (zeta " + std::to_string(y[kZeta]) +
+                           " > " + std::to_string(supported_density(y, L)) + ")");
     if (p_.nu_pressure == 0) return y;
     const double F_next = pressure_break_factor(y, L);
     if (std::abs(F_next - pf) <= 1e-13 * pf) return y;
@@ -513,6 +553,8 @@ StructureParameters structure_parameters(const ParameterValues& v) {
   p.jamming_width = v.real("network_rigidity_jamming_width");
   p.k_extension = v.real("network_extension_stiffness");
   p.chi_extension = v.real("network_extension_opening");
+  p.k_load_opening = v.real("network_load_opening");
+  p.kappa_load = v.real("network_load_exponent");
   return p;
 }
 
@@ -597,6 +639,14 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "structured_zr: chi, the network density loses chi times the relative rate x of network_extension_stiffness "
        "(stretched contacts open as their forces reach zero; the stretched ones are the half of the directions with "
        "n.D.n > 0 near isotropy: 1/2 a priori; 0: zeta does not follow) [-]"},
+      {"network_load_opening", "0", K::Double, 0, 1e4, "",
+       "structured_zr: k_u > 0, contacts the network's load does not support open at k_u g (zeta - Psi) where zeta > "
+       "Psi = min(1, (p_n/p_ref)^kappa_u), p_n and p_ref as for network_break_pressure_exponent (the DEM's "
+       "coordination number follows its pressure by one relation on start-ups and after every turn; 0 in steady "
+       "simple shear; 0: the law without it) [-]"},
+      {"network_load_exponent", "0.1", K::Double, 1e-6, 8, "",
+       "structured_zr: kappa_u, the network density a load supports, Psi = (p_n/p_ref)^kappa_u (the DEM near "
+       "jamming: ~0.1 at phi 0.60; used with network_load_opening > 0) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "
        "contact takes its share of the stress; > 1: the network unloads faster than it loses contacts, as a packing "

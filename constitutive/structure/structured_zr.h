@@ -128,6 +128,19 @@ struct StructureParameters {
   // the directions with n.D.n > 0 for a fabric near isotropy: chi = 1/2 a priori (docs/structure.md,
   // "Why K_e"). 0: the network density does not follow (only with nu > 0).
   double chi_extension = 0.0;  // [-]
+  // Contacts that carry no load open (network_load_opening k_u, network_load_exponent kappa_u).
+  // In the DEM the coordination number follows the pressure the network carries by one
+  // relation per state, Z/Z_ss ~ (p/p_ss)^kappa_u (kappa_u ~ 0.1 at phi 0.60), on the start-up
+  // from an unjammed packing and on the rebuild after every turn alike, whatever the turn
+  // (examples/structure/turn_response.py; docs/structure.md, "Why k_u"). Where the network holds
+  // more contacts than its load supports, zeta > Psi = min(1, (p_n / p_ref)^kappa_u) (p_n, p_ref
+  // as for nu, p_n floored at 0.01 p_ref), they open at k_u g (zeta - Psi); none are created by
+  // it. In steady simple shear p_n = p_ref and zeta = 1: zero. The start-ups and the turns up to
+  // 90 degrees, which unload the network by up to half at phi 0.60, fix both keys; a turn past
+  // 90 degrees that unloads it further then loses its contacts through the same relation.
+  // 0: the law without it.
+  double k_load_opening = 0.0;  // [-]
+  double kappa_load = 0.1;      // [-]
 };
 
 class StructuredZR final : public Model {
@@ -162,6 +175,12 @@ class StructuredZR final : public Model {
   /// relative rate at which a network stretched along its fabric loses its structural stress;
   /// 0 when K_e = 0, s >= 0, at rest, or where the ZR production is not compressive.
   double extension_rate(const State& y, const Mat3& L) const;
+  /// k_u g max(0, zeta - Psi), Psi = min(1, (max(p_n, kPressureFloor p_ref) / p_ref)^kappa_u)
+  /// (network_load_opening): the rate at which the contacts the network's load does not support
+  /// open; 0 when k_u = 0, at rest, or where the ZR production is not compressive.
+  double load_opening_rate(const State& y, const Mat3& L) const;
+  /// Psi, the network density the load p_n supports (1 when k_u = 0 or p_ref <= 0).
+  double supported_density(const State& y, const Mat3& L) const;
   const StructureParameters& parameters() const { return p_; }
   /// f(phi) = exp(-lambda (phi - phi_ref)) (fabric_amplitude_phi_slope), at most the factor
   /// that takes the larger of a_s, a_c to 2/sqrt 3; 1 when lambda = 0.
@@ -227,6 +246,9 @@ class StructuredZR final : public Model {
   double pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const;
   /// extension_rate from the caller's alignment s, shear rate g, ZR production P and coefficients.
   double extension_rate(const State& y, double s, double g, const Mat3& P, const Coefficients& c) const;
+  /// supported_density and load_opening_rate from the caller's shear rate, ZR production and coefficients.
+  double supported_density(const State& y, const Mat3& P, const Coefficients& c) const;
+  double load_opening_rate(const State& y, double g, const Mat3& P, const Coefficients& c) const;
   /// p_ref = -tr(P)/(3 r_ZR), the ZR law's steady structural pressure, and p_n = -h(zeta) tr(sp)/3.
   double reference_pressure(const Mat3& P, const Coefficients& c) const;
   double network_pressure(const State& y) const;

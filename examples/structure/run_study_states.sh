@@ -114,6 +114,11 @@ if [ "${COLLAPSE:-0}" = 1 ]; then free="$free, network_collapse"; fi
 # that opens a contact is its overlap, proportional to its force): contacts and their stress
 # are destroyed at k_d (p_ref/p_n)^nu, faster as the network unloads (docs/structure.md, "Why nu").
 if [ "${PRESSURE_BREAK:-0}" = 1 ]; then free="$free, network_break_pressure_exponent"; fi
+# LOAD_OPENING=1: network_load_opening k_u and network_load_exponent kappa_u free (starts 10 and
+# 0.1 a priori: the DEM's start-ups at phi 0.60 give Z/Z_ss = (p/p_ss)^0.1; k_u = 10: unsupported
+# contacts open within a strain of ~0.1): contacts the network's load does not support open (docs/structure.md,
+# "Why k_u").
+if [ "${LOAD_OPENING:-0}" = 1 ]; then free="$free, network_load_opening, network_load_exponent"; fi
 # RIGIDITY_JAMMING=1 (with RIGIDITY=1): the rigidity threshold depends on phi, zeta_c(phi) =
 # zeta_c / (1 + exp(-(phi - phi_J)/w)) (network_rigidity_jamming phi_J, start 0.595 a priori:
 # the middle of random loose and random close packing, 0.55-0.64; width w, start 0.005 a
@@ -226,6 +231,10 @@ f=$out/scene.prm
   if [ -n "${RIGIDITY_FIXED:-}" ]; then echo "  set network_rigidity = $RIGIDITY_FIXED"; fi
   if [ "${COLLAPSE:-0}" = 1 ]; then echo "  set network_collapse = $(awk "BEGIN { print 10 * ($scale) }")"; fi
   if [ "${PRESSURE_BREAK:-0}" = 1 ]; then echo "  set network_break_pressure_exponent = $(awk "BEGIN { print 1 * ($scale) }")"; fi
+  if [ "${LOAD_OPENING:-0}" = 1 ]; then
+    echo "  set network_load_opening = $(awk "BEGIN { print 10 * ($scale) }")"
+    echo "  set network_load_exponent = $(awk "BEGIN { print 0.1 * ($scale) }")"
+  fi
   if [ "${RIGIDITY_JAMMING:-0}" = 1 ]; then
     # phi_J is a position, not a size: START_SCALE moves it by (scale - 1) x 0.02 (one state's spacing).
     # RIGIDITY_JAMMING_START: another start; e.g. 0.56 with START_LAW (zeta_c(phi) within 2 %

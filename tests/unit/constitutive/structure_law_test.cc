@@ -669,6 +669,25 @@ TEST(StructuredZR, ContactsOpenFasterAsTheNetworkUnloads) {
   EXPECT_THROW(structured({{"network_break_pressure_exponent", "-1"}}), InputError);
 }
 
+// The test law without and with the keys `extra` (whose steady simple shear must be the ZR
+// one), and the steady state of the law with them in simple shear at g = 0.4, phi = 0.6.
+struct KeyPair {
+  std::unique_ptr<Model> without, with;
+  Mat3 L;
+  State y;
+};
+
+KeyPair key_pair(std::map<std::string, std::string> keys, const std::map<std::string, std::string>& extra) {
+  KeyPair k;
+  k.without = structured(keys);
+  for (const auto& [key, value] : extra) keys[key] = value;
+  k.with = structured(keys);
+  expect_steady_simple_shear_is_zr(*k.with);
+  k.L = simple_shear(0.4);
+  k.y = k.with->steady_state(k.L, 0.6);
+  return k;
+}
+
 // network_extension_stiffness K_e: where the fabric that carries the load points along the
 // extension (s < 0) the network's pressure falls at K_e g (-s), its structural stress at the
 // relative rate K_e g (-s)/p_n. Checked through rate() against that formula (a fabric turned
@@ -678,14 +697,13 @@ TEST(StructuredZR, ContactsOpenFasterAsTheNetworkUnloads) {
 // opening as the network unloads) more of its network.
 TEST(StructuredZR, AStretchedNetworkUnloadsAtTheContactStiffness) {
   std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
-  auto without = structured(keys);
+  auto pair = key_pair(keys, {{"network_extension_stiffness", "500"}});
   keys["network_extension_stiffness"] = "500";
-  auto with = structured(keys);
+  const auto &without = pair.without, &with = pair.with;
   const auto& law = dynamic_cast<const StructuredZR&>(*with);
-  expect_steady_simple_shear_is_zr(*with);
   const double g = 0.4;
-  const Mat3 L = simple_shear(g);
-  State y = with->steady_state(L, 0.6);
+  const Mat3 L = pair.L;
+  State y = pair.y;
   EXPECT_EQ(law.extension_rate(y, L), 0.0);
   State fa, fb;
   without->rate(y, L, Mat3::Zero(), fa);
@@ -741,6 +759,59 @@ TEST(StructuredZR, AStretchedNetworkUnloadsAtTheContactStiffness) {
   EXPECT_NEAR(zeta_min_after_turn(*opened, 90), b90, 1e-6);  // never stretched: the same network
   EXPECT_THROW(structured({{"network_extension_stiffness", "-1"}}), InputError);
   EXPECT_THROW(structured({{"network_extension_opening", "1.5"}}), InputError);
+}
+
+// network_load_opening k_u, network_load_exponent kappa_u: where the network holds more contacts
+// than its load supports, zeta > Psi = min(1, (p_n/p_ref)^kappa_u), they open at k_u g (zeta - Psi).
+// The rate against that formula (from the state's own p_n and the steady p_ref), zero where the
+// network is at or below Psi and at rest, nothing but zeta moving; steady simple shear the ZR one;
+// an unloaded network loses contacts down to what its load supports; bad values refused.
+TEST(StructuredZR, ContactsTheLoadDoesNotSupportOpen) {
+  std::map<std::string, std::string> keys = {{"network_break", "8"}, {"network_build", "4"}};
+  auto pair = key_pair(keys, {{"network_load_opening", "20"}, {"network_load_exponent", "0.25"}});
+  keys["network_load_opening"] = "20";
+  const auto &without = pair.without, &with = pair.with;
+  const auto& law = dynamic_cast<const StructuredZR&>(*with);
+  const double g = 0.4;
+  const Mat3 L = pair.L;
+  State y = pair.y;
+  const double p_ref = -(y[0] + y[1] + y[2]) / 3.0;  // steady simple shear: p_n = p_ref, zeta = 1
+  ASSERT_GT(p_ref, 0.0);
+  EXPECT_NEAR(law.supported_density(y, L), 1.0, 1e-12);
+  EXPECT_LT(law.load_opening_rate(y, L), 1e-12);
+  // The network unloaded to 1/16 of its steady pressure: it supports 16^-0.25 = 1/2 of its contacts.
+  y.head<6>() /= 16.0;
+  EXPECT_NEAR(law.supported_density(y, L), 0.5, 1e-12);
+  const double rate = law.load_opening_rate(y, L);
+  EXPECT_NEAR(rate, 20 * g * (1.0 - 0.5), 1e-12);
+  State fa, fb;
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_NEAR(fb[StructuredZR::kZeta] - fa[StructuredZR::kZeta], -rate, 1e-12);
+  fb[StructuredZR::kZeta] = fa[StructuredZR::kZeta];
+  EXPECT_EQ((fb - fa).norm(), 0.0);  // nothing else moves
+  // At or below what the load supports, and at rest: no opening, and none created by it.
+  y[StructuredZR::kZeta] = 0.4;
+  EXPECT_EQ(law.load_opening_rate(y, L), 0.0);
+  without->rate(y, L, Mat3::Zero(), fa);
+  with->rate(y, L, Mat3::Zero(), fb);
+  EXPECT_EQ((fb - fa).norm(), 0.0);
+  y[StructuredZR::kZeta] = 1.0;
+  EXPECT_EQ(law.load_opening_rate(y, Mat3::Zero()), 0.0);
+  // Floored like nu: a network that carries nothing supports 0.01^kappa_u of its contacts.
+  y.head<6>() *= 0.0;
+  EXPECT_NEAR(law.supported_density(y, L), std::pow(0.01, 0.25), 1e-12);
+  // A reversal unloads this network to half its pressure while it keeps 0.6 of its contacts: with
+  // kappa_u = 1 that is more than the load supports, and it loses more contacts; zeta >= 0 is kept
+  // (the term vanishes at zeta = Psi > 0).
+  keys["network_load_exponent"] = "1";
+  const auto a = reversal_numbers(*without, 0.1, 100.0, 140.0), b = reversal_numbers(*structured(keys), 0.1, 100.0, 140.0);
+  std::printf("network_load_opening = 20, exponent 1: reversal p_min/p_ss %.4g -> %.4g, zeta_min %.4g -> %.4g\n",
+              a.p_min / a.p_ss, b.p_min / b.p_ss, a.zeta_min, b.zeta_min);
+  EXPECT_LT(b.zeta_min, a.zeta_min - 0.02);
+  EXPECT_GT(b.zeta_min, 0.0);
+  EXPECT_THROW(structured({{"network_load_opening", "-1"}}), InputError);
+  EXPECT_THROW(structured({{"network_load_opening", "1"}, {"network_load_exponent", "0"}}), InputError);
 }
 
 // network_rigidity_jamming phi_J: zeta_c(phi) = zeta_c / (1 + exp(-(phi - phi_J)/w)). The
