@@ -208,7 +208,11 @@ double StructuredZR::supported_density(const State& y, const Mat3& P, const Coef
   if (p_.k_load_opening == 0) return 1.0;
   const double p_ref = reference_pressure(P, c);
   if (!(p_ref > 0)) return 1.0;
-  const double load = std::max(network_pressure(y), kPressureFloor * p_ref) / p_ref;
+  // The load of the structural stress sp, not of the share h sp that the network carries: below
+  // the rigidity threshold h = 0, and a density taken from h sp would be 0.01^kappa_u, below a
+  // threshold zeta_c > 0.01^kappa_u, for good: a network that could never carry load again.
+  // Production rebuilds sp whatever h is, and with it the density the network may hold.
+  const double load = std::max(-(y[0] + y[1] + y[2]) / 3.0, kPressureFloor * p_ref) / p_ref;
   return load >= 1 ? 1.0 : std::pow(load, p_.kappa_load);
 }
 
@@ -641,11 +645,12 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "n.D.n > 0 near isotropy: 1/2 a priori; 0: zeta does not follow) [-]"},
       {"network_load_opening", "0", K::Double, 0, 1e4, "",
        "structured_zr: k_u > 0, contacts the network's load does not support open at k_u g (zeta - Psi) where zeta > "
-       "Psi = min(1, (p_n/p_ref)^kappa_u), p_n and p_ref as for network_break_pressure_exponent (the DEM's "
+       "Psi = min(1, (p_s/p_ref)^kappa_u), p_s = -tr(sp)/3 the structural pressure (rebuilt by production below the "
+       "rigidity threshold too), p_ref as for network_break_pressure_exponent (the DEM's "
        "coordination number follows its pressure by one relation on start-ups and after every turn; 0 in steady "
        "simple shear; 0: the law without it) [-]"},
       {"network_load_exponent", "0.1", K::Double, 1e-6, 8, "",
-       "structured_zr: kappa_u, the network density a load supports, Psi = (p_n/p_ref)^kappa_u (the DEM near "
+       "structured_zr: kappa_u, the network density a load supports, Psi = (p_s/p_ref)^kappa_u (the DEM near "
        "jamming: ~0.1 at phi 0.60; used with network_load_opening > 0) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "

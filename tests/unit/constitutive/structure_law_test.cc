@@ -293,6 +293,7 @@ TEST(StructuredZR, StressUpdateTangentMatchesFiniteDifferences) {
 
 struct ReversalNumbers {
   double p_ss, p_min, strain_p_min, zeta_min, strain_fabric_flip, strain_p90, strain_sxy_zero;
+  double p_end, zeta_end;  // at the end of the run
 };
 
 // Steady simple shear (s = 1, e = 0, zeta = 1) of the structured law m is the ZR one at every rate.
@@ -328,6 +329,8 @@ ReversalNumbers reversal_numbers(const Model& m, double g, double t_switch, doub
     if (std::isnan(r.strain_sxy_zero) && s.sigma(0, 1) < 0) r.strain_sxy_zero = strain;
     if (std::isnan(r.strain_p90) && strain > r.strain_p_min && pr > r.p_min + 0.9 * (r.p_ss - r.p_min))
       r.strain_p90 = strain;
+    r.p_end = pr;
+    r.zeta_end = structured_state ? s.y[StructuredZR::kZeta] : 1.0;
   }
   return r;
 }
@@ -810,6 +813,20 @@ TEST(StructuredZR, ContactsTheLoadDoesNotSupportOpen) {
               a.p_min / a.p_ss, b.p_min / b.p_ss, a.zeta_min, b.zeta_min);
   EXPECT_LT(b.zeta_min, a.zeta_min - 0.02);
   EXPECT_GT(b.zeta_min, 0.0);
+  // With a rigidity threshold and the extension's unloading a reversal empties the network's
+  // load: the network must still come back to its steady state under the new shear. Were the
+  // supported density taken from the load h sp that it carries, a network below zeta_c would carry
+  // none, support only 0.01^kappa_u = 0.63 of its contacts, below zeta_c = 0.8, and never carry
+  // load again; taken from sp, which production rebuilds whatever h is, it recovers.
+  const auto trap = reversal_numbers(*structured({{"network_break", "8"}, {"network_build", "4"},
+                                                  {"network_rigidity", "0.8"}, {"network_extension_stiffness", "500"},
+                                                  {"network_load_opening", "10"}, {"network_load_exponent", "0.1"}}),
+                                     0.1, 100.0, 400.0);
+  std::printf("with zeta_c 0.8 and K_e 500: reversal p_min/p_ss %.3g, zeta_min %.3g; after strain 30 p/p_ss %.6g, "
+              "zeta %.6g\n", trap.p_min / trap.p_ss, trap.zeta_min, trap.p_end / trap.p_ss, trap.zeta_end);
+  EXPECT_LT(trap.zeta_min, 0.8);  // the network did fall below its rigidity threshold
+  EXPECT_NEAR(trap.p_end / trap.p_ss, 1.0, 1e-3);
+  EXPECT_NEAR(trap.zeta_end, 1.0, 1e-3);
   EXPECT_THROW(structured({{"network_load_opening", "-1"}}), InputError);
   EXPECT_THROW(structured({{"network_load_opening", "1"}, {"network_load_exponent", "0"}}), InputError);
 }
