@@ -208,12 +208,13 @@ double StructuredZR::supported_density(const State& y, const Mat3& P, const Coef
   if (p_.k_load_opening == 0) return 1.0;
   const double p_ref = reference_pressure(P, c);
   if (!(p_ref > 0)) return 1.0;
-  // The load of the structural stress sp, not of the share h sp that the network carries: below
-  // the rigidity threshold h = 0, and a density taken from h sp would be 0.01^kappa_u, below a
-  // threshold zeta_c > 0.01^kappa_u, for good: a network that could never carry load again.
-  // Production rebuilds sp whatever h is, and with it the density the network may hold.
-  const double load = std::max(-(y[0] + y[1] + y[2]) / 3.0, kPressureFloor * p_ref) / p_ref;
-  return load >= 1 ? 1.0 : std::pow(load, p_.kappa_load);
+  // The rigidity relation p_n / p_ref = h(zeta) = (zeta - zeta_c)/(1 - zeta_c) inverted, with the
+  // exponent kappa_u: a network that carries nothing supports zeta_c, the floppy network, so
+  // creation can always take it past zeta_c, where it carries load again (with a support below
+  // zeta_c a network there could never carry load again).
+  const double zc = rigidity_threshold(y[kPhi]);
+  const double load = std::min(1.0, std::max(0.0, network_pressure(y)) / p_ref);
+  return zc + (1.0 - zc) * std::pow(load, p_.kappa_load);
 }
 
 double StructuredZR::load_opening_rate(const State& y, const Mat3& L) const {
@@ -645,12 +646,12 @@ std::vector<ParameterSpec> structure_parameter_specs() {
        "n.D.n > 0 near isotropy: 1/2 a priori; 0: zeta does not follow) [-]"},
       {"network_load_opening", "0", K::Double, 0, 1e4, "",
        "structured_zr: k_u > 0, contacts the network's load does not support open at k_u g (zeta - Psi) where zeta > "
-       "Psi = min(1, (p_s/p_ref)^kappa_u), p_s = -tr(sp)/3 the structural pressure (rebuilt by production below the "
-       "rigidity threshold too), p_ref as for network_break_pressure_exponent (the DEM's "
+       "Psi = zeta_c + (1 - zeta_c) min(1, p_n/p_ref)^kappa_u, p_n and p_ref as for network_break_pressure_exponent, "
+       "zeta_c the rigidity threshold (0 without one; a network that carries nothing supports zeta_c) (the DEM's "
        "coordination number follows its pressure by one relation on start-ups and after every turn; 0 in steady "
        "simple shear; 0: the law without it) [-]"},
       {"network_load_exponent", "0.1", K::Double, 1e-6, 8, "",
-       "structured_zr: kappa_u, the network density a load supports, Psi = (p_s/p_ref)^kappa_u (the DEM near "
+       "structured_zr: kappa_u, the network density a load supports, Psi = zeta_c + (1 - zeta_c) (p_n/p_ref)^kappa_u (the DEM near "
        "jamming: ~0.1 at phi 0.60; used with network_load_opening > 0) [-]"},
       {"network_unloading", "1", K::Double, 0, 64, "",
        "structured_zr: u, the structural stress is lost at u k_d e while the network is at k_d e (1: a destroyed "

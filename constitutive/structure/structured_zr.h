@@ -133,9 +133,10 @@ struct StructureParameters {
   // relation per state, Z/Z_ss ~ (p/p_ss)^kappa_u (kappa_u ~ 0.1 at phi 0.60), on the start-up
   // from an unjammed packing and on the rebuild after every turn alike, whatever the turn
   // (examples/structure/turn_response.py; docs/structure.md, "Why k_u"). Where the network holds
-  // more contacts than its load supports, zeta > Psi = min(1, (p_s / p_ref)^kappa_u) (p_s =
-  // -tr(sp)/3, which production rebuilds even below the rigidity threshold; p_ref as for nu, p_s
-  // floored at 0.01 p_ref), they open at k_u g (zeta - Psi); none are created by
+  // more contacts than its load supports, zeta > Psi = zeta_c + (1 - zeta_c) min(1, p_n/p_ref)^kappa_u
+  // (p_n, p_ref as for nu; zeta_c the rigidity threshold, 0 without one: the rigidity relation
+  // p_n/p_ref = (zeta - zeta_c)/(1 - zeta_c) inverted with an exponent), they open at
+  // k_u g (zeta - Psi); none are created by
   // it. In steady simple shear p_n = p_ref and zeta = 1: zero. The start-ups and the turns up to
   // 90 degrees, which unload the network by up to half at phi 0.60, fix both keys; a turn past
   // 90 degrees that unloads it further then loses its contacts through the same relation.
@@ -176,11 +177,11 @@ class StructuredZR final : public Model {
   /// relative rate at which a network stretched along its fabric loses its structural stress;
   /// 0 when K_e = 0, s >= 0, at rest, or where the ZR production is not compressive.
   double extension_rate(const State& y, const Mat3& L) const;
-  /// k_u g max(0, zeta - Psi), Psi = min(1, (max(p_s, kPressureFloor p_ref) / p_ref)^kappa_u), p_s = -tr(sp)/3
+  /// k_u g max(0, zeta - Psi), Psi = zeta_c + (1 - zeta_c) min(1, max(0, p_n) / p_ref)^kappa_u
   /// (network_load_opening): the rate at which the contacts the network's load does not support
   /// open; 0 when k_u = 0, at rest, or where the ZR production is not compressive.
   double load_opening_rate(const State& y, const Mat3& L) const;
-  /// Psi, the network density the structural load p_s supports (1 when k_u = 0 or p_ref <= 0).
+  /// Psi, the network density the load p_n supports (1 when k_u = 0 or p_ref <= 0).
   double supported_density(const State& y, const Mat3& L) const;
   const StructureParameters& parameters() const { return p_; }
   /// f(phi) = exp(-lambda (phi - phi_ref)) (fabric_amplitude_phi_slope), at most the factor

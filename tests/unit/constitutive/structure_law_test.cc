@@ -801,9 +801,19 @@ TEST(StructuredZR, ContactsTheLoadDoesNotSupportOpen) {
   EXPECT_EQ((fb - fa).norm(), 0.0);
   y[StructuredZR::kZeta] = 1.0;
   EXPECT_EQ(law.load_opening_rate(y, Mat3::Zero()), 0.0);
-  // Floored like nu: a network that carries nothing supports 0.01^kappa_u of its contacts.
+  // Without a rigidity threshold a network that carries nothing supports no contacts; with one,
+  // zeta_c of them (the rigidity relation inverted), and half its load supports zeta_c + (1 - zeta_c) / 2^kappa_u.
   y.head<6>() *= 0.0;
-  EXPECT_NEAR(law.supported_density(y, L), std::pow(0.01, 0.25), 1e-12);
+  EXPECT_EQ(law.supported_density(y, L), 0.0);
+  keys["network_load_exponent"] = "0.25";
+  keys["network_rigidity"] = "0.5";
+  auto rigid = structured(keys);
+  const auto& rigid_law = dynamic_cast<const StructuredZR&>(*rigid);
+  EXPECT_EQ(rigid_law.supported_density(y, L), 0.5);
+  y = pair.y;
+  y[StructuredZR::kZeta] = 0.75;  // h = 1/2: carries half the steady pressure
+  EXPECT_NEAR(rigid_law.supported_density(y, L), 0.5 + 0.5 * std::pow(0.5, 0.25), 1e-12);
+  keys.erase("network_rigidity");
   // A reversal unloads this network to half its pressure while it keeps 0.6 of its contacts: with
   // kappa_u = 1 that is more than the load supports, and it loses more contacts; zeta >= 0 is kept
   // (the term vanishes at zeta = Psi > 0).
@@ -814,10 +824,10 @@ TEST(StructuredZR, ContactsTheLoadDoesNotSupportOpen) {
   EXPECT_LT(b.zeta_min, a.zeta_min - 0.02);
   EXPECT_GT(b.zeta_min, 0.0);
   // With a rigidity threshold and the extension's unloading a reversal empties the network's
-  // load: the network must still come back to its steady state under the new shear. Were the
-  // supported density taken from the load h sp that it carries, a network below zeta_c would carry
-  // none, support only 0.01^kappa_u = 0.63 of its contacts, below zeta_c = 0.8, and never carry
-  // load again; taken from sp, which production rebuilds whatever h is, it recovers.
+  // load: the network must still come back to its steady state under the new shear. Had an
+  // unloaded network a support below zeta_c (in a first form, 0.01^kappa_u = 0.63 < zeta_c = 0.8),
+  // a network below zeta_c would carry nothing and never carry load again (zeta stayed at 0.74,
+  // p at 0); supporting zeta_c, creation takes it past zeta_c and it recovers.
   const auto trap = reversal_numbers(*structured({{"network_break", "8"}, {"network_build", "4"},
                                                   {"network_rigidity", "0.8"}, {"network_extension_stiffness", "500"},
                                                   {"network_load_opening", "10"}, {"network_load_exponent", "0.1"}}),
