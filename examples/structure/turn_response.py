@@ -181,7 +181,7 @@ def main():
         print("| series | minimum p, Z | " + " | ".join("p %g" % v for v in LEVELS) + " |")
         print("|---|---|" + "---|" * len(LEVELS))
         if start is not None:
-            print("| start-up (fitted, %d seeds) | - | %s |" % (n_start, " | ".join(fmt(v) for v in start)))
+            print("| start-up (a fitted protocol, %d seeds) | - | %s |" % (n_start, " | ".join(fmt(v) for v in start)))
         for theta, (pm, zm, zs) in paths:
             print("| %g (%s) | %.3f, %.3f | %s |" % (theta, "fitted" if theta in FITTED else "held out", pm, zm,
                                                     " | ".join(fmt(v) for v in zs)))
