@@ -136,10 +136,11 @@ struct StructureParameters {
   // more contacts than its load supports, zeta > Psi = zeta_c + (1 - zeta_c) min(1, p_n/p_ref)^kappa_u
   // (p_n, p_ref as for nu; zeta_c the rigidity threshold, 0 without one: the rigidity relation
   // p_n/p_ref = (zeta - zeta_c)/(1 - zeta_c) inverted with an exponent), they open at
-  // k_u g (zeta - Psi); none are created by
-  // it. In steady simple shear p_n = p_ref and zeta = 1: zero. The start-ups and the turns up to
-  // 90 degrees, which unload the network by up to half at phi 0.60, fix both keys; a turn past
-  // 90 degrees that unloads it further then loses its contacts through the same relation.
+  // k_u g (zeta - Psi); none are created by it. In steady simple shear p_n = p_ref and zeta = 1:
+  // zero. The start-ups and the turns up to 90 degrees, which unload the network by up to half
+  // at phi 0.60, are the fitted protocols that see it; a turn past 90 degrees that unloads it
+  // further loses its contacts through the same relation, but never below zeta_c (fitted with a
+  // rigidity threshold kappa_u came out undetermined; examples/structure/README.md).
   // 0: the law without it.
   double k_load_opening = 0.0;  // [-]
   double kappa_load = 0.1;      // [-]
