@@ -154,12 +154,19 @@ double StructuredZR::break_rate(double phi) const {
   return p_.kappa_break == 0 ? p_.k_break : p_.k_break * std::exp(-p_.kappa_break * (phi - p_.phi_break));
 }
 
+template <class F>
+double StructuredZR::at_shear_rate(const State& y, const Mat3& L, double at_rest, F f) const {
+  const Kinematics k(L);
+  if (!(k.gamma_eq > 0)) return at_rest;
+  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
+  return f(k.gamma_eq, production(y[kPhi], k, c), c);
+}
+
 double StructuredZR::pressure_break_factor(const State& y, const Mat3& L) const {
   if (p_.nu_pressure == 0) return 1.0;
-  const Kinematics k(L);
-  if (!(k.gamma_eq > 0)) return 1.0;
-  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
-  return pressure_break_factor(y, production(y[kPhi], k, c), c);
+  return at_shear_rate(y, L, 1.0, [&](double, const Mat3& P, const Coefficients& c) {
+    return pressure_break_factor(y, P, c);
+  });
 }
 
 double StructuredZR::pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const {
@@ -181,10 +188,9 @@ double StructuredZR::network_pressure(const State& y) const {
 
 double StructuredZR::extension_rate(const State& y, const Mat3& L) const {
   if (p_.k_extension == 0) return 0.0;
-  const Kinematics k(L);
-  if (!(k.gamma_eq > 0)) return 0.0;
-  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
-  return extension_rate(y, alignment(y, L), k.gamma_eq, production(y[kPhi], k, c), c);
+  return at_shear_rate(y, L, 0.0, [&](double g, const Mat3& P, const Coefficients& c) {
+    return extension_rate(y, alignment(y, L), g, P, c);
+  });
 }
 
 double StructuredZR::extension_rate(const State& y, double s, double g, const Mat3& P, const Coefficients& c) const {
@@ -198,10 +204,9 @@ double StructuredZR::extension_rate(const State& y, double s, double g, const Ma
 
 double StructuredZR::supported_density(const State& y, const Mat3& L) const {
   if (p_.k_load_opening == 0) return 1.0;
-  const Kinematics k(L);
-  if (!(k.gamma_eq > 0)) return 1.0;
-  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
-  return supported_density(y, production(y[kPhi], k, c), c);
+  return at_shear_rate(y, L, 1.0, [&](double, const Mat3& P, const Coefficients& c) {
+    return supported_density(y, P, c);
+  });
 }
 
 double StructuredZR::supported_density(const State& y, const Mat3& P, const Coefficients& c) const {
@@ -219,10 +224,9 @@ double StructuredZR::supported_density(const State& y, const Mat3& P, const Coef
 
 double StructuredZR::load_opening_rate(const State& y, const Mat3& L) const {
   if (p_.k_load_opening == 0) return 0.0;
-  const Kinematics k(L);
-  if (!(k.gamma_eq > 0)) return 0.0;
-  const Coefficients c = law_->evaluate(y[kPhi], k.gamma_eq);
-  return load_opening_rate(y, k.gamma_eq, production(y[kPhi], k, c), c);
+  return at_shear_rate(y, L, 0.0, [&](double g, const Mat3& P, const Coefficients& c) {
+    return load_opening_rate(y, g, P, c);
+  });
 }
 
 double StructuredZR::load_opening_rate(const State& y, double g, const Mat3& P, const Coefficients& c) const {

@@ -245,6 +245,11 @@ class StructuredZR final : public Model {
   /// c1 I + (c2 - c4 r) D + c3 D.D (the network-borne production) and the c4 rate term.
   Mat3 production(double phi, const Kinematics& k, const Coefficients& c) const;
   Mat3 c4_rate_term(double phi, const Kinematics& k, const Mat3& Ldot) const;
+  /// f(g, P, c) at the shear rate g = gamma_eq of L with the ZR production P and the coefficients
+  /// c there; `at_rest` where g = 0. The public overloads that take L are this around the
+  /// overloads below, which rate() calls with what it has computed once.
+  template <class F>
+  double at_shear_rate(const State& y, const Mat3& L, double at_rest, F f) const;
   /// pressure_break_factor from the caller's ZR production P and coefficients (at g > 0).
   double pressure_break_factor(const State& y, const Mat3& P, const Coefficients& c) const;
   /// extension_rate from the caller's alignment s, shear rate g, ZR production P and coefficients.
